@@ -1,0 +1,150 @@
+// hfembree: a terrain heightfield as an Embree 3 user geometry, traced with a 2D-DDA over its cells,
+// and the same surface as a native Embree triangle mesh (the reference the DDA agrees with).
+//
+// The core knows only Embree. It prints nothing, keeps no global state and does no file I/O.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+
+namespace hfe {
+
+// Every invalid input is reported as an hfe::Error naming the problem and the offending value.
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Sample (i, j) sits at (x0 + i*dx, y0 + j*dy). The float expression is evaluated exactly so, and only
+// in Heightfield::vertex(), by the triangle mesh and the DDA alike: both see bit-identical vertices.
+struct Placement {
+  float x0 = 0, y0 = 0, dx = 1, dy = 1;
+};
+
+struct Vec3 {
+  float x = 0, y = 0, z = 0;
+};
+
+struct Bounds {
+  Vec3 lower, upper;
+};
+
+// Largest accepted grid. Each side must stay below 2^24 so that float(i) is exact, and the sample count
+// below 2^30 so that primIDs (2 per cell) fit in 31 bits and the heights in 4 GiB.
+constexpr uint32_t kMaxSide = (1u << 24) - 1;
+constexpr uint64_t kMaxSamples = uint64_t(1) << 30;
+
+class Heightfield {
+ public:
+  // heights[j*nx + i] is the height of sample (i, j); nx, ny >= 2. Copies the samples.
+  // Without a placement the samples span the unit square, as pbrt's heightfield:
+  // dx = 1/(nx-1), dy = 1/(ny-1).
+  Heightfield(uint32_t nx, uint32_t ny, const float* heights);
+  Heightfield(uint32_t nx, uint32_t ny, const float* heights, const Placement& placement);
+
+  uint32_t nx() const { return nx_; }
+  uint32_t ny() const { return ny_; }
+  uint64_t sampleCount() const { return uint64_t(nx_) * ny_; }
+  uint64_t cellCount() const { return uint64_t(nx_ - 1) * (ny_ - 1); }
+  uint32_t triangleCount() const { return uint32_t(2 * cellCount()); }
+  const Placement& placement() const { return placement_; }
+  const float* heights() const { return heights_.get(); }
+  float height(uint32_t i, uint32_t j) const { return heights_[size_t(j) * nx_ + i]; }
+  float minHeight() const { return zmin_; }
+  float maxHeight() const { return zmax_; }
+
+  // The position of sample (i, j), exactly as both geometries use it.
+  Vec3 vertex(uint32_t i, uint32_t j) const {
+    return {placement_.x0 + float(i) * placement_.dx, placement_.y0 + float(j) * placement_.dy, height(i, j)};
+  }
+  // The box of all vertices (exact, no padding).
+  Bounds bounds() const;
+
+  // Texture coordinates of a point of a hit, as pbrt's heightfield: s = x/(nx-1), t = y/(ny-1) in grid
+  // units, where (primID, u, v) is the hit as either geometry reports it.
+  void textureCoords(unsigned primID, float u, float v, float* s, float* t) const;
+
+ private:
+  uint32_t nx_, ny_;
+  Placement placement_;
+  std::shared_ptr<const float[]> heights_;  // shared with the geometries made from it
+  float zmin_, zmax_;
+  friend struct HeightfieldAccess;
+};
+
+// Per-vertex shading normals, the original report's smooth shading: at each sample the average of the
+// dpdu and dpdv of its up to six adjacent triangles, crossed. Built only when asked for.
+class ShadingNormals {
+ public:
+  explicit ShadingNormals(const Heightfield& hf);
+  // The normal at a hit (primID, u, v), interpolated with the hit's barycentrics and normalised.
+  Vec3 interpolate(unsigned primID, float u, float v) const;
+  size_t memoryBytes() const;
+
+ private:
+  uint32_t nx_;
+  std::shared_ptr<const Vec3[]> normals_;
+  size_t count_;
+};
+
+struct GeometryOptions {
+  // Build per-vertex shading normals with the geometry (see shadingNormal()). Off: no memory for them.
+  bool shadingNormals = false;
+  // Test each visited cell's height range against the ray before its triangles. Off only to measure
+  // what the test earns (hf_bench's dda-nocellbounds).
+  bool cellBounds = true;
+  // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
+  // increments on every ray; for measurement only.
+  bool collectStats = false;
+};
+
+// A committed Embree user geometry that traces hf with the 2D-DDA. It holds its own reference to the
+// heights, so hf may be destroyed afterwards. The caller attaches it to scenes as any geometry.
+//
+// Embree 3 has no destruction callback for user geometries, so the traversal data cannot die with the
+// Embree handle by itself: release the geometry with releaseHeightfieldGeometry() (which also drops the
+// caller's Embree reference) once no scene uses it any more, i.e. after rtcReleaseScene, or after
+// rtcDetachGeometry and rtcCommitScene.
+RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options = {});
+void releaseHeightfieldGeometry(RTCGeometry geometry);
+
+// True for a geometry made by newHeightfieldGeometry (its user data is ours).
+bool isHeightfieldGeometry(RTCGeometry geometry);
+
+// The interpolated shading normal at a hit of a heightfield geometry built with shadingNormals on.
+// Throws hfe::Error if the geometry has none.
+Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v);
+
+// Bytes the library itself holds for a heightfield geometry: heights, cell ranges, normals if any.
+// Embree's own allocations for it are not included (measure those with a device memory monitor).
+size_t heightfieldGeometryBytes(RTCGeometry geometry);
+
+struct TraversalStats {
+  uint64_t rays = 0;           // rays whose segment overlapped the heightfield's box
+  uint64_t cellsVisited = 0;   // cells the walk entered
+  uint64_t cellsPassed = 0;    // cells whose height range overlapped the ray
+  uint64_t triangleTests = 0;  // ray-triangle tests run
+};
+// Counters of a geometry built with collectStats on (all zero otherwise); reset sets them to zero.
+TraversalStats traversalStats(RTCGeometry geometry);
+void resetTraversalStats(RTCGeometry geometry);
+
+// The same surface as a native Embree triangle mesh with pbrt's split:
+//   cell (i, j): k=0 = (v(i,j), v(i+1,j), v(i+1,j+1)), k=1 = (v(i,j), v(i+1,j+1), v(i,j+1)),
+//   primID = 2*(j*(nx-1) + i) + k.
+// Committed; Embree owns the vertex and index buffers, so rtcReleaseGeometry frees everything.
+RTCGeometry newTriangleGeometry(RTCDevice device, const Heightfield& hf);
+
+// The cell (i, j) and triangle k of a primID of either geometry.
+struct CellTriangle {
+  uint32_t i, j, k;
+};
+inline CellTriangle cellOfPrimitive(const Heightfield& hf, unsigned primID) {
+  const uint32_t cell = primID >> 1;
+  return {cell % (hf.nx() - 1), cell / (hf.nx() - 1), primID & 1u};
+}
+
+}  // namespace hfe
