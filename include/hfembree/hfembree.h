@@ -75,19 +75,20 @@ class Heightfield {
   friend struct HeightfieldAccess;
 };
 
-// Per-vertex shading normals, the original report's smooth shading: at each sample the average of the
-// dpdu and dpdv of its up to six adjacent triangles, crossed. Built only when asked for.
+// Per-vertex shading normals, the original report's smooth shading: each sample keeps the average dpdu
+// and dpdv of its up to six adjacent triangles; a hit interpolates them with its barycentrics and crosses
+// them. On a grid the tangents are (1, 0, a) and (0, 1, b) with slopes a, b: two floats a sample suffice.
+// Built only when asked for.
 class ShadingNormals {
  public:
   explicit ShadingNormals(const Heightfield& hf);
-  // The normal at a hit (primID, u, v), interpolated with the hit's barycentrics and normalised.
+  // The unit normal at a hit (primID, u, v) of either geometry, in the heightfield's own space.
   Vec3 interpolate(unsigned primID, float u, float v) const;
-  size_t memoryBytes() const;
+  size_t memoryBytes() const { return size_t(nx_) * ny_ * 2 * sizeof(float); }
 
  private:
-  uint32_t nx_;
-  std::shared_ptr<const Vec3[]> normals_;
-  size_t count_;
+  uint32_t nx_, ny_;
+  std::shared_ptr<const float[]> slopes_;  // (a, b) per sample, row-major
 };
 
 struct GeometryOptions {
@@ -111,9 +112,9 @@ struct GeometryOptions {
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options = {});
 void releaseHeightfieldGeometry(RTCGeometry geometry);
 
-// True for a geometry made by newHeightfieldGeometry (its user data is ours).
-bool isHeightfieldGeometry(RTCGeometry geometry);
-
+// The functions below take a geometry made by newHeightfieldGeometry (they read its user data, which the
+// application must leave alone).
+//
 // The interpolated shading normal at a hit of a heightfield geometry built with shadingNormals on.
 // Throws hfe::Error if the geometry has none.
 Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v);

@@ -1,0 +1,224 @@
+// Embree glue: the heightfield as an RTC_GEOMETRY_TYPE_USER geometry with one primitive, whose bounds,
+// intersect and occluded callbacks run the 2D-DDA of traversal.h. Packets (N > 1) are traced lane by
+// lane; inactive lanes are never read for tracing nor written.
+#include <hfembree/hfembree.h>
+
+#include "traversal.h"
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+namespace hfe {
+
+// Grants the geometry a share of the Heightfield's samples instead of a copy.
+struct HeightfieldAccess {
+  static std::shared_ptr<const float[]> heights(const Heightfield& hf) { return hf.heights_; }
+};
+
+namespace {
+
+struct GeometryData {
+  std::shared_ptr<const float[]> heights;
+  std::unique_ptr<float[]> cellRanges;
+  detail::TraversalGrid grid;
+  Bounds bounds;
+  std::unique_ptr<ShadingNormals> normals;
+  size_t bytes = 0;
+  std::atomic<uint64_t> rays{0}, cellsVisited{0}, cellsPassed{0}, triangleTests{0};
+};
+
+// Embree's packets are at most 16 wide; a hit packet of that width for the filter callbacks.
+constexpr unsigned kMaxPacket = 16;
+struct alignas(64) HitPacket {
+  uint32_t words[kMaxPacket * (7 + RTC_MAX_INSTANCE_LEVEL_COUNT)];
+};
+
+void writeHit(RTCHitN* hit, unsigned N, unsigned i, const detail::TriangleHit& h, unsigned primID,
+              unsigned geomID, const RTCIntersectContext* context) {
+  RTCHitN_Ng_x(hit, N, i) = h.Ng.x;
+  RTCHitN_Ng_y(hit, N, i) = h.Ng.y;
+  RTCHitN_Ng_z(hit, N, i) = h.Ng.z;
+  RTCHitN_u(hit, N, i) = h.u;
+  RTCHitN_v(hit, N, i) = h.v;
+  RTCHitN_primID(hit, N, i) = primID;
+  RTCHitN_geomID(hit, N, i) = geomID;
+  for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) RTCHitN_instID(hit, N, i, l) = context->instID[l];
+}
+
+void copyHit(RTCHitN* from, RTCHitN* to, unsigned N, unsigned i) {
+  RTCHitN_Ng_x(to, N, i) = RTCHitN_Ng_x(from, N, i);
+  RTCHitN_Ng_y(to, N, i) = RTCHitN_Ng_y(from, N, i);
+  RTCHitN_Ng_z(to, N, i) = RTCHitN_Ng_z(from, N, i);
+  RTCHitN_u(to, N, i) = RTCHitN_u(from, N, i);
+  RTCHitN_v(to, N, i) = RTCHitN_v(from, N, i);
+  RTCHitN_primID(to, N, i) = RTCHitN_primID(from, N, i);
+  RTCHitN_geomID(to, N, i) = RTCHitN_geomID(from, N, i);
+  for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l)
+    RTCHitN_instID(to, N, i, l) = RTCHitN_instID(from, N, i, l);
+}
+
+detail::RayGeom rayOf(RTCRayN* ray, unsigned N, unsigned i) {
+  return {{RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)},
+          {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)}};
+}
+
+template <bool kStats>
+void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
+  if (!kStats) return;
+  d->rays.fetch_add(c.rays, std::memory_order_relaxed);
+  d->cellsVisited.fetch_add(c.cellsVisited, std::memory_order_relaxed);
+  d->cellsPassed.fetch_add(c.cellsPassed, std::memory_order_relaxed);
+  d->triangleTests.fetch_add(c.triangleTests, std::memory_order_relaxed);
+}
+
+// Embree's filters read the candidate's distance from the ray's tfar: it is set to the candidate's t for
+// the call and restored if the candidate is rejected.
+template <bool kCellBounds, bool kStats>
+void intersectN(const RTCIntersectFunctionNArguments* args) {
+  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+  detail::TraversalCounters counters;
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] == 0) continue;
+    float& tfar = RTCRayN_tfar(ray, N, i);
+    auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
+      HitPacket candidate;
+      RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
+      writeHit(c, N, i, h, primID, args->geomID, args->context);
+      int valid[kMaxPacket] = {};
+      valid[i] = -1;
+      const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, c, N};
+      const float saved = tfar;
+      tfar = h.t;
+      rtcFilterIntersection(args, &filter);
+      if (valid[i] == 0) {
+        tfar = saved;
+        return tCur;
+      }
+      copyHit(c, hit, N, i);
+      return h.t;
+    };
+    detail::traverse<kCellBounds>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+  }
+  addCounters<kStats>(d, counters);
+}
+
+template <bool kCellBounds, bool kStats>
+void occludedN(const RTCOccludedFunctionNArguments* args) {
+  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  RTCRayN* ray = args->ray;
+  detail::TraversalCounters counters;
+  for (unsigned i = 0; i < N; ++i) {
+    if (args->valid[i] == 0) continue;
+    float& tfar = RTCRayN_tfar(ray, N, i);
+    auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
+      HitPacket candidate;
+      RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
+      writeHit(c, N, i, h, primID, args->geomID, args->context);
+      int valid[kMaxPacket] = {};
+      valid[i] = -1;
+      const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, c, N};
+      const float saved = tfar;
+      tfar = h.t;
+      rtcFilterOcclusion(args, &filter);
+      if (valid[i] == 0) {
+        tfar = saved;
+        return tCur;
+      }
+      tfar = -detail::kInf;  // Embree's mark of an occluded ray
+      return -detail::kInf;
+    };
+    detail::traverse<kCellBounds>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+  }
+  addCounters<kStats>(d, counters);
+}
+
+void boundsOf(const RTCBoundsFunctionArguments* args) {
+  const auto* d = static_cast<const GeometryData*>(args->geometryUserPtr);
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = d->bounds.lower.x, b->lower_y = d->bounds.lower.y, b->lower_z = d->bounds.lower.z;
+  b->upper_x = d->bounds.upper.x, b->upper_y = d->bounds.upper.y, b->upper_z = d->bounds.upper.z;
+}
+
+template <bool kCellBounds, bool kStats>
+void setCallbacks(RTCGeometry g) {
+  rtcSetGeometryIntersectFunction(g, intersectN<kCellBounds, kStats>);
+  rtcSetGeometryOccludedFunction(g, occludedN<kCellBounds, kStats>);
+}
+
+GeometryData* dataOf(RTCGeometry geometry) {
+  auto* d = static_cast<GeometryData*>(rtcGetGeometryUserData(geometry));
+  if (!d) throw Error("not a heightfield geometry (no hfembree data)");
+  return d;
+}
+
+}  // namespace
+
+RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
+  if (!device) throw Error("newHeightfieldGeometry: device is null");
+  auto d = std::make_unique<GeometryData>();
+  const uint32_t nx = hf.nx(), ny = hf.ny();
+  d->heights = HeightfieldAccess::heights(hf);
+  const size_t cells = size_t(nx - 1) * (ny - 1);
+  d->cellRanges.reset(new float[2 * cells]);
+  for (uint32_t j = 0; j + 1 < ny; ++j) {
+    const float* row0 = d->heights.get() + size_t(j) * nx;
+    const float* row1 = row0 + nx;
+    float* range = d->cellRanges.get() + 2 * size_t(j) * (nx - 1);
+    for (uint32_t i = 0; i + 1 < nx; ++i) {
+      range[2 * i] = std::fmin(std::fmin(row0[i], row0[i + 1]), std::fmin(row1[i], row1[i + 1]));
+      range[2 * i + 1] = std::fmax(std::fmax(row0[i], row0[i + 1]), std::fmax(row1[i], row1[i + 1]));
+    }
+  }
+  const Placement& p = hf.placement();
+  d->grid = {{p.x0, p.dx, nx}, {p.y0, p.dy, ny}, d->heights.get(), d->cellRanges.get(), hf.minHeight(),
+             hf.maxHeight()};
+  d->bounds = hf.bounds();
+  if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
+  d->bytes = sizeof(GeometryData) + hf.sampleCount() * sizeof(float) + 2 * cells * sizeof(float) +
+             (d->normals ? d->normals->memoryBytes() : 0);
+
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  if (!g) throw Error("rtcNewGeometry(USER) failed with Embree error " + std::to_string(rtcGetDeviceError(device)));
+  rtcSetGeometryUserPrimitiveCount(g, 1);
+  rtcSetGeometryUserData(g, d.get());
+  rtcSetGeometryBoundsFunction(g, boundsOf, nullptr);
+  if (options.cellBounds)
+    options.collectStats ? setCallbacks<true, true>(g) : setCallbacks<true, false>(g);
+  else
+    options.collectStats ? setCallbacks<false, true>(g) : setCallbacks<false, false>(g);
+  rtcCommitGeometry(g);
+  d.release();
+  return g;
+}
+
+void releaseHeightfieldGeometry(RTCGeometry geometry) {
+  if (!geometry) return;
+  auto* d = static_cast<GeometryData*>(rtcGetGeometryUserData(geometry));
+  rtcReleaseGeometry(geometry);
+  delete d;
+}
+
+Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v) {
+  const GeometryData* d = dataOf(geometry);
+  if (!d->normals) throw Error("heightfield geometry was built without shading normals (GeometryOptions::shadingNormals)");
+  return d->normals->interpolate(primID, u, v);
+}
+
+size_t heightfieldGeometryBytes(RTCGeometry geometry) { return dataOf(geometry)->bytes; }
+
+TraversalStats traversalStats(RTCGeometry geometry) {
+  const GeometryData* d = dataOf(geometry);
+  return {d->rays.load(), d->cellsVisited.load(), d->cellsPassed.load(), d->triangleTests.load()};
+}
+
+void resetTraversalStats(RTCGeometry geometry) {
+  GeometryData* d = dataOf(geometry);
+  d->rays = 0, d->cellsVisited = 0, d->cellsPassed = 0, d->triangleTests = 0;
+}
+
+}  // namespace hfe
