@@ -1,0 +1,167 @@
+// The seeded fBm terrain: determinism across thread counts, seed sensitivity, the sea fraction, the range,
+// the frequency control and parameter validation.
+#include "fbm.h"
+
+#include <hfembree/hfembree.h>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using hfe::terrain::fbm;
+using hfe::terrain::FbmParams;
+
+namespace {
+
+FbmParams small(uint64_t seed = 1) {
+  FbmParams p;
+  p.nx = 300;
+  p.ny = 200;
+  p.seed = seed;
+  return p;
+}
+
+bool bitwiseEqual(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+// Sign changes along every row: a measure of how many features cross the field.
+size_t zeroCrossings(const std::vector<float>& h, uint32_t nx, uint32_t ny) {
+  size_t n = 0;
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 1; i < nx; ++i) n += (h[j * nx + i - 1] < 0) != (h[j * nx + i] < 0);
+  return n;
+}
+
+}  // namespace
+
+TEST(Fbm, SameParamsSameHeightsWhateverTheThreadCount) {
+  const FbmParams p = small();
+  const std::vector<float> a = fbm(p);
+  std::vector<float> one;
+  {
+    tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+    one = fbm(p);
+  }
+  std::vector<float> many;
+  {
+    tbb::global_control wide(tbb::global_control::max_allowed_parallelism, 8);
+    many = fbm(p);
+  }
+  EXPECT_TRUE(bitwiseEqual(a, one));
+  EXPECT_TRUE(bitwiseEqual(a, many));
+  EXPECT_EQ(a.size(), size_t(p.nx) * p.ny);
+}
+
+TEST(Fbm, SeedChangesTheTerrain) {
+  const std::vector<float> a = fbm(small(1)), b = fbm(small(2)), c = fbm(small(1ull << 40));
+  auto correlation = [](const std::vector<float>& x, const std::vector<float>& y) {
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    const double n = double(x.size());
+    for (size_t k = 0; k < x.size(); ++k) {
+      sx += x[k], sy += y[k], sxx += double(x[k]) * x[k], syy += double(y[k]) * y[k], sxy += double(x[k]) * y[k];
+    }
+    return (sxy - sx * sy / n) / std::sqrt((sxx - sx * sx / n) * (syy - sy * sy / n));
+  };
+  // Independent fields are nearly uncorrelated; a seed that only shifted the same field would not be.
+  EXPECT_LT(std::abs(correlation(a, b)), 0.5);
+  EXPECT_LT(std::abs(correlation(a, c)), 0.5);
+  size_t same = 0;
+  for (size_t k = 0; k < a.size(); ++k) same += a[k] == b[k];
+  EXPECT_LT(same, a.size() / 100);
+}
+
+TEST(Fbm, RangeIsPlusMinusAmplitude) {
+  for (float amplitude : {0.5f, 1.0f, 250.0f}) {
+    FbmParams p = small(3);
+    p.amplitude = amplitude;
+    const std::vector<float> h = fbm(p);
+    const auto [lo, hi] = std::minmax_element(h.begin(), h.end());
+    EXPECT_FLOAT_EQ(*lo, -amplitude);
+    EXPECT_FLOAT_EQ(*hi, amplitude);
+    double mean = 0;
+    for (float v : h) {
+      ASSERT_TRUE(std::isfinite(v));
+      mean += v;
+    }
+    mean /= double(h.size());
+    // Gradient noise has no bias: the mean sits well inside the range.
+    EXPECT_LT(std::abs(mean), 0.5 * amplitude);
+  }
+}
+
+TEST(Fbm, SeaFractionIsHonoured) {
+  for (float fraction : {0.1f, 0.4f, 0.9f}) {
+    FbmParams p = small(5);
+    p.seaFraction = fraction;
+    const std::vector<float> h = fbm(p);
+    const float level = *std::min_element(h.begin(), h.end());
+    const size_t flat = size_t(std::count(h.begin(), h.end(), level));
+    EXPECT_NEAR(double(flat) / double(h.size()), fraction, 0.01) << "fraction " << fraction;
+    // Above the sea the terrain is untouched: the same samples as without a sea.
+    FbmParams dry = p;
+    dry.seaFraction = 0;
+    const std::vector<float> d = fbm(dry);
+    for (size_t k = 0; k < h.size(); ++k) ASSERT_EQ(h[k], std::max(d[k], level)) << k;
+  }
+}
+
+TEST(Fbm, BaseFrequencySetsFeatureCount) {
+  FbmParams lowF = small(9), highF = small(9);
+  lowF.octaves = highF.octaves = 1;
+  lowF.baseFrequency = 2;
+  highF.baseFrequency = 16;
+  const size_t low = zeroCrossings(fbm(lowF), lowF.nx, lowF.ny);
+  const size_t high = zeroCrossings(fbm(highF), highF.nx, highF.ny);
+  // About 8x the features: allow a wide margin, the noise is random.
+  EXPECT_GT(double(high), 3.0 * double(low));
+  EXPECT_GT(low, size_t(0));
+}
+
+TEST(Fbm, MoreOctavesAddFineDetail) {
+  FbmParams one = small(4), eight = small(4);
+  one.octaves = 1;
+  eight.octaves = 8;
+  auto roughness = [](const std::vector<float>& h, uint32_t nx, float amplitude) {
+    double s = 0;  // mean squared second difference along rows, relative to the range
+    for (size_t k = 1; k + 1 < h.size(); ++k)
+      if (k % nx != 0 && k % nx != nx - 1) s += std::pow((h[k - 1] - 2 * h[k] + h[k + 1]) / amplitude, 2);
+    return s;
+  };
+  EXPECT_GT(roughness(fbm(eight), eight.nx, 1), 10 * roughness(fbm(one), one.nx, 1));
+}
+
+TEST(Fbm, InvalidParamsThrow) {
+  struct Case {
+    void (*set)(FbmParams&);
+    const char* fragment;
+  };
+  const Case cases[] = {
+      {[](FbmParams& p) { p.nx = 1; }, "at least 2x2"},
+      {[](FbmParams& p) { p.nx = 1u << 24; }, "larger than the library accepts"},
+      {[](FbmParams& p) { p.nx = 1u << 16, p.ny = 1u << 16; }, "larger than the library accepts"},
+      {[](FbmParams& p) { p.octaves = 0; }, "octaves"},
+      {[](FbmParams& p) { p.baseFrequency = 0; }, "base frequency"},
+      {[](FbmParams& p) { p.baseFrequency = NAN; }, "base frequency"},
+      {[](FbmParams& p) { p.lacunarity = 0.5f; }, "lacunarity"},
+      {[](FbmParams& p) { p.gain = 0; }, "gain"},
+      {[](FbmParams& p) { p.amplitude = -1; }, "amplitude"},
+      {[](FbmParams& p) { p.amplitude = INFINITY; }, "amplitude"},
+      {[](FbmParams& p) { p.seaFraction = 1; }, "sea fraction"},
+      {[](FbmParams& p) { p.seaFraction = -0.1f; }, "sea fraction"},
+      {[](FbmParams& p) { p.octaves = 32, p.lacunarity = 4; }, "too high"},
+  };
+  for (const Case& c : cases) {
+    FbmParams p = small();
+    c.set(p);
+    try {
+      fbm(p);
+      ADD_FAILURE() << "no error for " << c.fragment;
+    } catch (const hfe::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.fragment), std::string::npos) << e.what();
+    }
+  }
+}
