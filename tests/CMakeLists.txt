@@ -17,3 +17,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
 foreach(part io terrain render bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
+
+# The installed package, used by an outside project (only meaningful for an unsanitized build, whose
+# flags the consumer does not share).
+if(NOT HFE_SANITIZE)
+  add_test(NAME consumer.installed_package
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+endif()

@@ -1,0 +1,35 @@
+// Traces one ray at a small heightfield through the installed package and checks the hit against the
+// reference triangle mesh. Exit code 0 only if both agree and the ray hits.
+#include <hfembree/hfembree.h>
+
+#include <cmath>
+#include <cstdio>
+
+int main() {
+  const float heights[9] = {0.0f, 0.1f, 0.2f, 0.1f, 0.5f, 0.3f, 0.2f, 0.3f, 0.4f};
+  const hfe::Heightfield hf(3, 3, heights);
+  RTCDevice device = rtcNewDevice(nullptr);
+  RTCGeometry geoms[2] = {hfe::newHeightfieldGeometry(device, hf), hfe::newTriangleGeometry(device, hf)};
+  float t[2];
+  unsigned prim[2];
+  for (int k = 0; k < 2; ++k) {
+    RTCScene scene = rtcNewScene(device);
+    rtcAttachGeometry(scene, geoms[k]);
+    rtcCommitScene(scene);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh{};
+    rh.ray = {0.3f, 0.4f, 2.0f, 0.0f, 0.05f, 0.1f, -1.0f, 0.0f, INFINITY, ~0u, 0, 0};
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &context, &rh);
+    t[k] = rh.ray.tfar;
+    prim[k] = rh.hit.primID;
+    rtcReleaseScene(scene);
+  }
+  hfe::releaseHeightfieldGeometry(geoms[0]);
+  rtcReleaseGeometry(geoms[1]);
+  rtcReleaseDevice(device);
+  std::printf("dda: t=%.7g primID=%u   bvh: t=%.7g primID=%u\n", t[0], prim[0], t[1], prim[1]);
+  const bool ok = std::isfinite(t[1]) && prim[0] == prim[1] && std::fabs(t[0] - t[1]) <= 1e-5f * t[1];
+  return ok ? 0 : 1;
+}
