@@ -1,12 +1,14 @@
 // The 2D walk over a heightfield's cells along a ray (Amanatides & Woo), with no Embree types.
 //
 // Float reasoning. The walk never accumulates t: each next-crossing t is computed afresh from the very
-// float grid-line coordinate X(i) = x0 + i*dx that the triangle vertices use, so the walk and the triangle
-// edges agree on where each line is, and a long walk does not drift. Where the ray passes within rounding
-// of a grid vertex (both crossings at the same t), the walk also visits the corner cell it would skip,
-// so a hit on that vertex is not lost between two cells.
+// float grid-line coordinate x0 + i*dx that the triangle vertices use, so the walk and the triangle edges
+// agree on where each line is, and a long walk does not drift. A coarser level of blocks of cells uses
+// the same expression at every block's first cell line, so its crossings are bit-identical to the cells'.
+// Where the ray passes within rounding of a grid vertex (both crossings at the same t), the walk also
+// visits the corner cell it would skip, so a hit on that vertex is not lost between two cells.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -15,30 +17,43 @@ namespace hfe::detail {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// One axis of the grid: lines at x0 + i*dx for i in [0, n-1], cells [0, n-2].
+// min and max as single instructions: std::fmin/fmax are library calls with NaN rules we do not need
+// (a NaN in a ray fails the box clip or every triangle test, so the walk still ends).
+inline float minf(float a, float b) { return a < b ? a : b; }
+inline float maxf(float a, float b) { return a > b ? a : b; }
+
+// One axis of the grid at some level: `count` cells (or blocks) of `stride` grid cells each; the last one
+// may be shorter. Line k sits at x0 + min(k*stride, cells)*dx.
 struct Axis {
   float x0, dx;
-  uint32_t n;
-  float line(uint32_t i) const { return x0 + float(i) * dx; }
+  uint32_t count;   // cells (or blocks) along this axis
+  uint32_t stride;  // grid cells per cell of this level
+  uint32_t cells;   // grid cells along this axis
+  float line(uint32_t k) const { return x0 + float(std::min(k * stride, cells)) * dx; }
 };
 
-// The cell index along one axis that contains coordinate p, clamped to [0, n-2], consistent with line().
-inline uint32_t cellIndex(const Axis& a, float p) {
-  const float g = (p - a.x0) / a.dx;
-  const uint32_t last = a.n - 2;
-  uint32_t i = !(g > 0.0f) ? 0u : g >= float(last) ? last : uint32_t(g);
-  while (i < last && a.line(i + 1) <= p) ++i;
-  while (i > 0 && a.line(i) > p) --i;
-  return i;
+inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1, samples - 1}; }
+inline Axis blockAxis(const Axis& cells, uint32_t block) {
+  return {cells.x0, cells.dx, (cells.cells + block - 1) / block, block, cells.cells};
+}
+
+// The index along one axis of the cell that contains coordinate p, clamped to [lo, hi], consistent with
+// line(): line(k) <= p < line(k+1) unless clamped.
+inline uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
+  const float g = (p - a.x0) / (a.dx * float(a.stride));
+  uint32_t k = !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
+  while (k < hi && a.line(k + 1) <= p) ++k;
+  while (k > lo && a.line(k) > p) --k;
+  return k;
 }
 
 // The ray along one axis: o + t*d, with d == 0 (either sign) meaning it never crosses a line.
 struct AxisWalk {
-  int step;          // +1, -1 or 0
+  int step;  // +1, -1 or 0
   float o, invD;
-  float nextT(const Axis& a, uint32_t i) const {
+  float nextT(const Axis& a, uint32_t k) const {
     if (step == 0) return kInf;
-    return (a.line(step > 0 ? i + 1 : i) - o) * invD;
+    return (a.line(step > 0 ? k + 1 : k) - o) * invD;
   }
 };
 
@@ -51,38 +66,42 @@ inline AxisWalk axisWalk(float o, float d) {
 // Relative width within which two crossings count as one (the ray passes through a grid vertex).
 constexpr float kCornerTie = 64.0f * std::numeric_limits<float>::epsilon();
 
-// Visits the cells from (i, j) on, in order along the ray, from t = tEnter while cells start before tMax.
-// visit(i, j, t0, t1, tMax) tests cell (i, j) over [t0, t1] and returns the new tMax (smaller after a hit,
-// -inf to stop at once). Returns the final tMax.
+// A rectangle of cells [i0, i1] x [j0, j1] that a walk stays in.
+struct CellRect {
+  uint32_t i0, i1, j0, j1;
+};
+
+// Visits the cells of `rect` from (i, j) on, in order along the ray, from t = tEnter while cells start
+// before tMax. visit(i, j, t0, t1, tMax) handles cell (i, j) over [t0, t1] and returns the new tMax
+// (smaller after a hit, -inf to stop at once). Returns the final tMax.
 template <class Visit>
-float walkCells(const Axis& ax, const Axis& ay, const AxisWalk& wx, const AxisWalk& wy, uint32_t i, uint32_t j,
-                float tEnter, float tMax, Visit&& visit) {
+float walkCells(const Axis& ax, const Axis& ay, const AxisWalk& wx, const AxisWalk& wy, const CellRect& rect,
+                uint32_t i, uint32_t j, float tEnter, float tMax, Visit&& visit) {
   float tx = wx.nextT(ax, i), ty = wy.nextT(ay, j);
   float t0 = tEnter;
-  const uint32_t lastI = ax.n - 2, lastJ = ay.n - 2;
   for (;;) {
-    const float tNext = std::fmin(tx, ty);
-    tMax = visit(i, j, t0, std::fmin(tNext, tMax), tMax);
+    const float tNext = minf(tx, ty);
+    tMax = visit(i, j, t0, minf(tNext, tMax), tMax);
     if (!(tNext < tMax)) return tMax;
     const bool corner = std::fabs(tx - ty) <= kCornerTie * std::fabs(tNext);
     if (tx <= ty) {
       if (corner) {  // also the cell across the nearly shared vertex, if it exists
         const uint32_t jj = j + uint32_t(wy.step);
-        if (jj <= lastJ) tMax = visit(i, jj, t0, std::fmin(ty, tMax), tMax);
+        if (jj >= rect.j0 && jj <= rect.j1) tMax = visit(i, jj, t0, minf(ty, tMax), tMax);
         if (!(tNext < tMax)) return tMax;
       }
       i += uint32_t(wx.step);
-      if (i > lastI) return tMax;  // unsigned: also catches stepping below 0
+      if (i < rect.i0 || i > rect.i1) return tMax;  // unsigned: also catches stepping below 0
       t0 = tx;
       tx = wx.nextT(ax, i);
     } else {
       if (corner) {
         const uint32_t ii = i + uint32_t(wx.step);
-        if (ii <= lastI) tMax = visit(ii, j, t0, std::fmin(tx, tMax), tMax);
+        if (ii >= rect.i0 && ii <= rect.i1) tMax = visit(ii, j, t0, minf(tx, tMax), tMax);
         if (!(tNext < tMax)) return tMax;
       }
       j += uint32_t(wy.step);
-      if (j > lastJ) return tMax;
+      if (j < rect.j0 || j > rect.j1) return tMax;
       t0 = ty;
       ty = wy.nextT(ay, j);
     }

@@ -20,7 +20,7 @@ namespace {
 
 struct GeometryData {
   std::shared_ptr<const float[]> heights;
-  std::unique_ptr<float[]> cellRanges;
+  std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // per level: [min, max] of each cell or block
   detail::TraversalGrid grid;
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
@@ -74,7 +74,7 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
 
 // Embree's filters read the candidate's distance from the ray's tfar: it is set to the candidate's t for
 // the call and restored if the candidate is rejected.
-template <bool kCellBounds, bool kStats>
+template <bool kCellBounds, int kLevels, bool kStats>
 void intersectN(const RTCIntersectFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
@@ -101,12 +101,12 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
       copyHit(c, hit, N, i);
       return h.t;
     };
-    detail::traverse<kCellBounds>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }
 
-template <bool kCellBounds, bool kStats>
+template <bool kCellBounds, int kLevels, bool kStats>
 void occludedN(const RTCOccludedFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
@@ -132,7 +132,7 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
       tfar = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    detail::traverse<kCellBounds>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }
@@ -144,10 +144,39 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
   b->upper_x = d->bounds.upper.x, b->upper_y = d->bounds.upper.y, b->upper_z = d->bounds.upper.z;
 }
 
-template <bool kCellBounds, bool kStats>
+template <bool kCellBounds, int kLevels, bool kStats>
 void setCallbacks(RTCGeometry g) {
-  rtcSetGeometryIntersectFunction(g, intersectN<kCellBounds, kStats>);
-  rtcSetGeometryOccludedFunction(g, occludedN<kCellBounds, kStats>);
+  rtcSetGeometryIntersectFunction(g, intersectN<kCellBounds, kLevels, kStats>);
+  rtcSetGeometryOccludedFunction(g, occludedN<kCellBounds, kLevels, kStats>);
+}
+
+// The callbacks for a set of options, chosen once here so the hot path has no branch on them.
+template <bool kCellBounds, int kLevels>
+void setCallbacks(RTCGeometry g, int levels, bool stats) {
+  if constexpr (kLevels > 1) {
+    if (levels < kLevels) return setCallbacks<kCellBounds, kLevels - 1>(g, levels, stats);
+  }
+  stats ? setCallbacks<kCellBounds, kLevels, true>(g) : setCallbacks<kCellBounds, kLevels, false>(g);
+}
+
+// [min, max] of each block of a level from those of its children one level down; edge blocks may have
+// fewer children.
+std::unique_ptr<float[]> blockRanges(const float* child, const detail::Axis& cx, const detail::Axis& cy,
+                                     const detail::Axis& bx, const detail::Axis& by) {
+  using detail::kFanout;
+  std::unique_ptr<float[]> ranges(new float[2 * size_t(bx.count) * by.count]);
+  for (uint32_t bj = 0; bj < by.count; ++bj)
+    for (uint32_t bi = 0; bi < bx.count; ++bi) {
+      float lo = detail::kInf, hi = -detail::kInf;
+      for (uint32_t j = bj * kFanout; j < std::min(cy.count, (bj + 1) * kFanout); ++j)
+        for (uint32_t i = bi * kFanout; i < std::min(cx.count, (bi + 1) * kFanout); ++i) {
+          lo = std::fmin(lo, child[2 * (size_t(j) * cx.count + i)]);
+          hi = std::fmax(hi, child[2 * (size_t(j) * cx.count + i) + 1]);
+        }
+      ranges[2 * (size_t(bj) * bx.count + bi)] = lo;
+      ranges[2 * (size_t(bj) * bx.count + bi) + 1] = hi;
+    }
+  return ranges;
 }
 
 GeometryData* dataOf(RTCGeometry geometry) {
@@ -164,22 +193,40 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
   const size_t cells = size_t(nx - 1) * (ny - 1);
-  d->cellRanges.reset(new float[2 * cells]);
+  d->ranges[0].reset(new float[2 * cells]);
   for (uint32_t j = 0; j + 1 < ny; ++j) {
     const float* row0 = d->heights.get() + size_t(j) * nx;
     const float* row1 = row0 + nx;
-    float* range = d->cellRanges.get() + 2 * size_t(j) * (nx - 1);
+    float* range = d->ranges[0].get() + 2 * size_t(j) * (nx - 1);
     for (uint32_t i = 0; i + 1 < nx; ++i) {
       range[2 * i] = std::fmin(std::fmin(row0[i], row0[i + 1]), std::fmin(row1[i], row1[i + 1]));
       range[2 * i + 1] = std::fmax(std::fmax(row0[i], row0[i + 1]), std::fmax(row1[i], row1[i + 1]));
     }
   }
   const Placement& p = hf.placement();
-  d->grid = {{p.x0, p.dx, nx}, {p.y0, p.dy, ny}, d->heights.get(), d->cellRanges.get(), hf.minHeight(),
-             hf.maxHeight()};
+  detail::TraversalGrid& grid = d->grid;
+  grid.x[0] = detail::cellAxis(p.x0, p.dx, nx);
+  grid.y[0] = detail::cellAxis(p.y0, p.dy, ny);
+  grid.ranges[0] = d->ranges[0].get();
+  size_t rangeBytes = 2 * cells * sizeof(float);
+  // A block level pays only while it has more than one block along a side: one block is the box clip.
+  int levels = 1;
+  for (uint32_t scale = detail::kFanout; options.blockLevels && levels < detail::kMaxLevels;
+       scale *= detail::kFanout, ++levels) {
+    const detail::Axis bx = detail::blockAxis(grid.x[0], scale), by = detail::blockAxis(grid.y[0], scale);
+    if (bx.count <= 1 && by.count <= 1) break;
+    d->ranges[levels] = blockRanges(grid.ranges[levels - 1], grid.x[levels - 1], grid.y[levels - 1], bx, by);
+    grid.x[levels] = bx;
+    grid.y[levels] = by;
+    grid.ranges[levels] = d->ranges[levels].get();
+    rangeBytes += 2 * size_t(bx.count) * by.count * sizeof(float);
+  }
+  grid.heights = d->heights.get();
+  grid.zmin = hf.minHeight();
+  grid.zmax = hf.maxHeight();
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
-  d->bytes = sizeof(GeometryData) + hf.sampleCount() * sizeof(float) + 2 * cells * sizeof(float) +
+  d->bytes = sizeof(GeometryData) + hf.sampleCount() * sizeof(float) + rangeBytes +
              (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
@@ -188,9 +235,9 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   rtcSetGeometryUserData(g, d.get());
   rtcSetGeometryBoundsFunction(g, boundsOf, nullptr);
   if (options.cellBounds)
-    options.collectStats ? setCallbacks<true, true>(g) : setCallbacks<true, false>(g);
+    setCallbacks<true, detail::kMaxLevels>(g, levels, options.collectStats);
   else
-    options.collectStats ? setCallbacks<false, true>(g) : setCallbacks<false, false>(g);
+    setCallbacks<false, detail::kMaxLevels>(g, levels, options.collectStats);
   rtcCommitGeometry(g);
   d.release();
   return g;

@@ -1,5 +1,7 @@
 // A ray against a whole heightfield: clip to its box, walk the cells, test each cell's height range with
-// the walk's own entry and exit t, and only then the cell's two triangles. No Embree types here.
+// the walk's own entry and exit t, and only then the cell's two triangles. Optionally a coarser walk over
+// blocks of cells first, with each block's height range, so that long and grazing rays skip whole blocks
+// above (or below) the terrain. No Embree types here.
 #pragma once
 
 #include "cell_triangles.h"
@@ -10,11 +12,16 @@
 
 namespace hfe::detail {
 
-// What the traversal reads: the heights, per-cell [min, max] and the grid axes.
+// Children per block side from one level to the next: level 0 is the cells, level l has blocks of
+// 8^l x 8^l cells. Up to kMaxLevels levels in all.
+constexpr uint32_t kFanout = 8;
+constexpr int kMaxLevels = 4;
+
+// What the traversal reads: the heights, and per level the axes and the [min, max] of every cell or block.
 struct TraversalGrid {
-  Axis ax, ay;
-  const float* heights;     // nx*ny, row-major
-  const float* cellRanges;  // 2 per cell: min, max, row-major over (nx-1)*(ny-1) cells
+  Axis x[kMaxLevels], y[kMaxLevels];  // level 0: cells
+  const float* ranges[kMaxLevels];    // 2 per cell or block, row-major: min, max
+  const float* heights;               // nx*ny, row-major
   float zmin, zmax;
 };
 
@@ -27,9 +34,9 @@ struct TraversalCounters {
 constexpr float kRangePad = 1024.0f * std::numeric_limits<float>::epsilon();
 
 inline CellCorners cellCorners(const TraversalGrid& g, uint32_t i, uint32_t j) {
-  const uint32_t nx = g.ax.n;
+  const uint32_t nx = g.x[0].count + 1;
   const float* h = g.heights + size_t(j) * nx + i;
-  const float x0 = g.ax.line(i), x1 = g.ax.line(i + 1), y0 = g.ay.line(j), y1 = g.ay.line(j + 1);
+  const float x0 = g.x[0].line(i), x1 = g.x[0].line(i + 1), y0 = g.y[0].line(j), y1 = g.y[0].line(j + 1);
   return {{x0, y0, h[0]}, {x1, y0, h[1]}, {x0, y1, h[nx]}, {x1, y1, h[nx + 1]}};
 }
 
@@ -41,42 +48,70 @@ inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, flo
     const float inv = 1.0f / d;
     float ta = (a - o) * inv, tb = (b - o) * inv;
     if (ta > tb) std::swap(ta, tb);
-    const float pad = kRangePad * std::fmax(std::fabs(ta), std::fabs(tb));
-    lo = std::fmax(lo, ta - pad);
-    hi = std::fmin(hi, tb + pad);
+    const float pad = kRangePad * maxf(std::fabs(ta), std::fabs(tb));
+    lo = maxf(lo, ta - pad);
+    hi = minf(hi, tb + pad);
     return true;
   };
-  const float zpad = kRangePad * std::fmax(std::fabs(g.zmin), std::fabs(g.zmax));
-  if (!slab(r.org.x, r.dir.x, g.ax.x0, g.ax.line(g.ax.n - 1))) return false;
-  if (!slab(r.org.y, r.dir.y, g.ay.x0, g.ay.line(g.ay.n - 1))) return false;
+  const float zpad = kRangePad * maxf(std::fabs(g.zmin), std::fabs(g.zmax));
+  if (!slab(r.org.x, r.dir.x, g.x[0].line(0), g.x[0].line(g.x[0].count))) return false;
+  if (!slab(r.org.y, r.dir.y, g.y[0].line(0), g.y[0].line(g.y[0].count))) return false;
   if (!slab(r.org.z, r.dir.z, g.zmin - zpad, g.zmax + zpad)) return false;
   t0 = lo;
   t1 = hi;
   return lo <= hi;
 }
 
-// Traces one ray. onHit(hit, primID, tMax) is called for each candidate hit closer than the current tMax,
-// nearest first within a cell, and returns the new tMax: the hit's t if accepted, -inf to end the walk
-// (occlusion), or tMax unchanged if a filter rejected it. Returns the final tMax.
-template <bool kCellBounds, class OnHit>
-float traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, TraversalCounters& counters,
-               OnHit&& onHit) {
+// Whether the ray's z over [t0, t1], widened by pad, overlaps range = {min, max}.
+struct RayHeights {
+  float oz, dz, pad;
+  bool overlaps(const float* range, float t0, float t1) const {
+    const float za = oz + t0 * dz, zb = oz + t1 * dz;
+    return !(minf(za, zb) - pad > range[1] || maxf(za, zb) + pad < range[0]);
+  }
+};
+
+// The walk at level L over `rect` from (i, j): a block whose height range the ray's overlaps is entered,
+// walking its children at level L-1 from where the ray enters it; level 0 visits cells.
+template <int L, class VisitCell>
+float walkLevel(const TraversalGrid& g, const RayGeom& r, const AxisWalk& wx, const AxisWalk& wy,
+                const RayHeights& rz, const CellRect& rect, uint32_t i, uint32_t j, float t0, float tMax,
+                VisitCell& visitCell) {
+  if constexpr (L == 0) {
+    return walkCells(g.x[0], g.y[0], wx, wy, rect, i, j, t0, tMax, visitCell);
+  } else {
+    auto visitBlock = [&](uint32_t bi, uint32_t bj, float b0, float b1, float tCur) -> float {
+      if (!rz.overlaps(g.ranges[L] + 2 * (size_t(bj) * g.x[L].count + bi), b0, b1)) return tCur;
+      const Axis &cx = g.x[L - 1], &cy = g.y[L - 1];
+      const CellRect child{bi * kFanout, std::min(bi * kFanout + kFanout, cx.count) - 1, bj * kFanout,
+                           std::min(bj * kFanout + kFanout, cy.count) - 1};
+      const uint32_t ci = cellIndex(cx, r.org.x + b0 * r.dir.x, child.i0, child.i1);
+      const uint32_t cj = cellIndex(cy, r.org.y + b0 * r.dir.y, child.j0, child.j1);
+      return walkLevel<L - 1>(g, r, wx, wy, rz, child, ci, cj, b0, tCur, visitCell);
+    };
+    return walkCells(g.x[L], g.y[L], wx, wy, rect, i, j, t0, tMax, visitBlock);
+  }
+}
+
+// Traces one ray through kLevels levels. onHit(hit, primID, tMax) is called for each candidate hit closer
+// than the current tMax, nearest first within a cell, and returns the new tMax: the hit's t if accepted,
+// -inf to end the walk (occlusion), or tMax unchanged if a filter rejected it.
+template <bool kCellBounds, int kLevels, class OnHit>
+void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, TraversalCounters& counters,
+              OnHit&& onHit) {
   float tEnter, tExit;
-  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return tfar;
+  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   ++counters.rays;
   const AxisWalk wx = axisWalk(r.org.x, r.dir.x), wy = axisWalk(r.org.y, r.dir.y);
-  // The height range of the ray over a cell, padded relative to the magnitudes the z(t) rounding scales with.
-  const float padBase = kRangePad * std::fabs(r.org.z), padSlope = kRangePad * std::fabs(r.dir.z);
+  // One padding for the whole segment: z(t) rounds relative to |oz| + |t*dz|, largest at its far end.
+  const RayHeights rz{r.org.z, r.dir.z,
+                      kRangePad * (std::fabs(r.org.z) +
+                                   std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))};
+  const Axis &ax = g.x[0], &ay = g.y[0];
 
-  float tMax = tfar;
-  auto visit = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
+  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     ++counters.cellsVisited;
-    if (kCellBounds) {
-      const float za = r.org.z + t0 * r.dir.z, zb = r.org.z + t1 * r.dir.z;
-      const float pad = padBase + padSlope * std::fmax(std::fabs(t0), std::fabs(t1));
-      const float* range = g.cellRanges + 2 * (size_t(j) * (g.ax.n - 1) + i);
-      if (std::fmin(za, zb) - pad > range[1] || std::fmax(za, zb) + pad < range[0]) return tCur;
-    }
+    if (kCellBounds && !rz.overlaps(g.ranges[0] + 2 * (size_t(j) * ax.count + i), t0, t1)) return tCur;
     ++counters.cellsPassed;
     const CellCorners c = cellCorners(g, i, j);
     TriangleHit h0, h1;
@@ -84,7 +119,7 @@ float traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar
     const bool hit0 = intersectCellTriangle(r, c, 0, tnear, tCur, h0);
     const bool hit1 = intersectCellTriangle(r, c, 1, tnear, tCur, h1);
     if (!hit0 && !hit1) return tCur;
-    const unsigned prim0 = 2u * (j * (g.ax.n - 1) + i);
+    const unsigned prim0 = 2u * (j * ax.count + i);
     if (hit0 && hit1) {  // a ray through both triangles of one cell: the nearer one first
       const bool firstIs1 = h1.t < h0.t;
       tCur = onHit(firstIs1 ? h1 : h0, prim0 + (firstIs1 ? 1u : 0u), tCur);
@@ -95,25 +130,29 @@ float traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar
     return hit0 ? onHit(h0, prim0, tCur) : onHit(h1, prim0 + 1u, tCur);
   };
 
-  // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
-  // it, and rounding decides which one's triangles report the hit: walk both columns (rows).
   const float px = r.org.x + tEnter * r.dir.x, py = r.org.y + tEnter * r.dir.y;
-  const uint32_t i = cellIndex(g.ax, px), j = cellIndex(g.ay, py);
+  const CellRect all{0, ax.count - 1, 0, ay.count - 1};
+  const uint32_t i = cellIndex(ax, px, all.i0, all.i1), j = cellIndex(ay, py, all.j0, all.j1);
+  constexpr int top = kLevels - 1;
+  uint32_t topScale = 1;
+  for (int l = 0; l < top; ++l) topScale *= kFanout;
+  const CellRect topRect{0, g.x[top].count - 1, 0, g.y[top].count - 1};
+  float tMax = walkLevel<top>(g, r, wx, wy, rz, topRect, i / topScale, j / topScale, tEnter, minf(tfar, tExit),
+                              visitCell);
+
+  // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
+  // it, and rounding decides which one's triangles report the hit: walk the other column (row) as well.
   auto neighbour = [](const Axis& a, const AxisWalk& w, uint32_t c, float p) -> uint32_t {
     if (w.step != 0) return c;
-    const float tol = 4.0f * std::numeric_limits<float>::epsilon() * std::fmax(std::fabs(p), a.dx);
+    const float tol = 4.0f * std::numeric_limits<float>::epsilon() * maxf(std::fabs(p), a.dx);
     if (c > 0 && std::fabs(p - a.line(c)) <= tol) return c - 1;
-    if (c + 2 < a.n && std::fabs(p - a.line(c + 1)) <= tol) return c + 1;
+    if (c + 1 < a.count && std::fabs(p - a.line(c + 1)) <= tol) return c + 1;
     return c;
   };
-  const uint32_t i2 = neighbour(g.ax, wx, i, px), j2 = neighbour(g.ay, wy, j, py);
-
-  tMax = walkCells(g.ax, g.ay, wx, wy, i, j, tEnter, std::fmin(tMax, tExit), visit);
-  if (i2 != i && tMax >= tEnter) tMax = walkCells(g.ax, g.ay, wx, wy, i2, j, tEnter, std::fmin(tMax, tExit), visit);
-  if (j2 != j && tMax >= tEnter) tMax = walkCells(g.ax, g.ay, wx, wy, i, j2, tEnter, std::fmin(tMax, tExit), visit);
-  if (i2 != i && j2 != j && tMax >= tEnter)
-    tMax = walkCells(g.ax, g.ay, wx, wy, i2, j2, tEnter, std::fmin(tMax, tExit), visit);
-  return tMax;
+  const uint32_t i2 = neighbour(ax, wx, i, px), j2 = neighbour(ay, wy, j, py);
+  if (i2 != i && tMax >= tEnter) tMax = walkCells(ax, ay, wx, wy, all, i2, j, tEnter, tMax, visitCell);
+  if (j2 != j && tMax >= tEnter) tMax = walkCells(ax, ay, wx, wy, all, i, j2, tEnter, tMax, visitCell);
+  if (i2 != i && j2 != j && tMax >= tEnter) walkCells(ax, ay, wx, wy, all, i2, j2, tEnter, tMax, visitCell);
 }
 
 }  // namespace hfe::detail
