@@ -1,0 +1,613 @@
+#include "scene_parser.h"
+
+#include "param_set.h"
+#include "sampler.h"
+
+#include <hfembree/pbrt_lexer.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace hfe::render {
+
+namespace {
+
+constexpr int kMaxIncludeDepth = 32;
+constexpr int kMaxResolution = 16384;
+constexpr int kMaxPixelSamples = 4096;
+
+// The attributes AttributeBegin/End save and restore, as pbrt-v2's GraphicsState.
+struct GraphicsState {
+  int material = 0;
+  std::map<std::string, int, std::less<>> floatTextures, colorTextures, namedMaterials;
+};
+
+struct SavedState {
+  bool attribute;  // AttributeBegin (else TransformBegin)
+  Transform ctm;
+  GraphicsState graphics;
+  std::string where;
+};
+
+std::string inQuotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
+
+std::string describe(const pbrt::Token& t) {
+  switch (t.kind) {
+    case pbrt::TokenKind::String: return "string " + inQuotes(t.text);
+    case pbrt::TokenKind::Number: return "number " + std::string(t.text);
+    default: return pbrt::kindName(t.kind);
+  }
+}
+
+class Parser {
+ public:
+  Parser(const fs::path& file, std::vector<fs::path> searchDirs)
+      : mainFile_(file), searchDirs_(std::move(searchDirs)) {
+    scene_.sceneFile = file.string();
+    scene_.materials.push_back(MaterialDesc{});  // pbrt's default material: matte, Kd 0.5
+  }
+
+  SceneDesc run() {
+    if (!fs::is_regular_file(mainFile_)) throw Error(mainFile_.string() + ": cannot open scene file");
+    const int lastLine = parseFile(mainFile_, 0);
+    if (phase_ != Phase::Ended)
+      throw Error(mainFile_.string() + ":" + std::to_string(lastLine) +
+                  ": end of file before WorldEnd (truncated scene?)");
+    return std::move(scene_);
+  }
+
+ private:
+  enum class Phase { Options, World, Ended };
+
+  // Returns the last line of the file.
+  int parseFile(const fs::path& file, int depth) {
+    pbrt::Lexer lex = pbrt::Lexer::fromFile(file.string());
+    for (;;) {
+      const pbrt::Token t = lex.next();
+      if (t.kind == pbrt::TokenKind::End) return t.line;
+      if (t.kind != pbrt::TokenKind::Identifier)
+        lex.error(t.line, "expected a directive, found " + describe(t));
+      directive(lex, std::string(t.text), t.line, file, depth);
+    }
+  }
+
+  void requirePhase(pbrt::Lexer& lex, int line, const std::string& name, bool world) {
+    if (phase_ == Phase::Ended) lex.error(line, name + ": directive after WorldEnd");
+    if (world && phase_ != Phase::World) lex.error(line, name + ": not allowed before WorldBegin");
+    if (!world && phase_ != Phase::Options) lex.error(line, name + ": not allowed inside WorldBegin/WorldEnd");
+  }
+
+  void requireNotEnded(pbrt::Lexer& lex, int line, const std::string& name) {
+    if (phase_ == Phase::Ended) lex.error(line, name + ": directive after WorldEnd");
+  }
+
+  Vec3f readVec3(pbrt::Lexer& lex) {
+    const std::vector<double> v = pbrt::readNumbers(lex, 3);
+    return {float(v[0]), float(v[1]), float(v[2])};
+  }
+
+  void directive(pbrt::Lexer& lex, const std::string& name, int line, const fs::path& file, int depth) {
+    if (name == "Identity") {
+      requireNotEnded(lex, line, name);
+      ctm_ = Transform();
+    } else if (name == "Translate") {
+      requireNotEnded(lex, line, name);
+      ctm_ = ctm_ * translate(readVec3(lex));
+    } else if (name == "Scale") {
+      requireNotEnded(lex, line, name);
+      const Vec3f s = readVec3(lex);
+      ctm_ = ctm_ * scale(s.x, s.y, s.z);
+    } else if (name == "Rotate") {
+      requireNotEnded(lex, line, name);
+      const std::vector<double> v = pbrt::readNumbers(lex, 4);
+      const Vec3f axis{float(v[1]), float(v[2]), float(v[3])};
+      if (lengthSquared(axis) == 0) lex.error(line, "Rotate: the axis is zero");
+      ctm_ = ctm_ * rotate(float(v[0]), axis);
+    } else if (name == "LookAt") {
+      requireNotEnded(lex, line, name);
+      const std::vector<double> v = pbrt::readNumbers(lex, 9);
+      const Vec3f eye{float(v[0]), float(v[1]), float(v[2])}, look{float(v[3]), float(v[4]), float(v[5])},
+          up{float(v[6]), float(v[7]), float(v[8])};
+      if (lengthSquared(look - eye) == 0) lex.error(line, "LookAt: the eye and the look-at point coincide");
+      if (lengthSquared(up) == 0 || lengthSquared(cross(normalize(up), normalize(look - eye))) < 1e-12f)
+        lex.error(line, "LookAt: the up vector is zero or parallel to the viewing direction");
+      ctm_ = ctm_ * lookAt(eye, look, up);
+    } else if (name == "Transform" || name == "ConcatTransform") {
+      requireNotEnded(lex, line, name);
+      const std::vector<double> v = pbrt::readNumbers(lex, 16);
+      const Transform t(matrixFromPbrt(v.data()));
+      ctm_ = name == "Transform" ? t : ctm_ * t;
+    } else if (name == "CoordinateSystem") {
+      requireNotEnded(lex, line, name);
+      coordSystems_[std::string(lex.expectString())] = ctm_;
+    } else if (name == "CoordSysTransform") {
+      requireNotEnded(lex, line, name);
+      const std::string sys(lex.expectString());
+      const auto it = coordSystems_.find(sys);
+      if (it == coordSystems_.end()) lex.error(line, "CoordSysTransform: no coordinate system " + inQuotes(sys));
+      ctm_ = it->second;
+    } else if (name == "ReverseOrientation") {
+      // Flips surface normals; every surface here is two-sided for direct lighting, so there is nothing
+      // to record (pbrt-v2 renders the same image).
+      requirePhase(lex, line, name, true);
+    } else if (name == "WorldBegin") {
+      requirePhase(lex, line, name, false);
+      phase_ = Phase::World;
+      ctm_ = Transform();
+      coordSystems_["world"] = ctm_;
+    } else if (name == "WorldEnd") {
+      requirePhase(lex, line, name, true);
+      if (!stack_.empty())
+        lex.error(line, std::string("WorldEnd: ") + (stack_.back().attribute ? "AttributeBegin" : "TransformBegin") +
+                            " at " + stack_.back().where + " is not closed");
+      phase_ = Phase::Ended;
+    } else if (name == "AttributeBegin" || name == "TransformBegin") {
+      requirePhase(lex, line, name, true);
+      stack_.push_back({name == "AttributeBegin", ctm_, gs_, lex.location(line)});
+    } else if (name == "AttributeEnd" || name == "TransformEnd") {
+      requirePhase(lex, line, name, true);
+      const bool attribute = name == "AttributeEnd";
+      if (stack_.empty()) lex.error(line, name + " without a matching " + (attribute ? "AttributeBegin" : "TransformBegin"));
+      if (stack_.back().attribute != attribute)
+        lex.error(line, name + " closes the " + (attribute ? "TransformBegin" : "AttributeBegin") + " at " +
+                            stack_.back().where);
+      ctm_ = stack_.back().ctm;
+      if (attribute) gs_ = std::move(stack_.back().graphics);
+      stack_.pop_back();
+    } else if (name == "Include") {
+      requireNotEnded(lex, line, name);
+      const std::string included(lex.expectString());
+      if (depth + 1 > kMaxIncludeDepth) lex.error(line, "Include: nested too deeply (a cycle?)");
+      const fs::path resolved = resolve(included, file, lex, line, "Include");
+      parseFile(resolved, depth + 1);
+    } else if (name == "Film") {
+      requirePhase(lex, line, name, false);
+      film(lex, line);
+    } else if (name == "Sampler") {
+      requirePhase(lex, line, name, false);
+      sampler(lex, line);
+    } else if (name == "Camera") {
+      requirePhase(lex, line, name, false);
+      camera(lex, line);
+    } else if (name == "PixelFilter") {
+      requirePhase(lex, line, name, false);
+      pixelFilter(lex, line);
+    } else if (name == "SurfaceIntegrator") {
+      requirePhase(lex, line, name, false);
+      surfaceIntegrator(lex, line);
+    } else if (name == "Accelerator") {
+      // The acceleration structure is the command line's --accel; pbrt's choice has no effect on the image.
+      requirePhase(lex, line, name, false);
+      const std::string type(lex.expectString());
+      static const std::set<std::string> kKnown = {"bvh", "kdtree", "grid"};
+      ParamSet ps(pbrt::parseParams(lex), lex, line, "Accelerator " + inQuotes(type));
+      if (!kKnown.count(type)) ps.error("unknown accelerator");
+      ps.checkAllUsed();
+    } else if (name == "Texture") {
+      requirePhase(lex, line, name, true);
+      texture(lex, line, file);
+    } else if (name == "Material") {
+      requirePhase(lex, line, name, true);
+      const std::string type(lex.expectString());
+      ParamSet ps(pbrt::parseParams(lex), lex, line, "Material " + inQuotes(type));
+      gs_.material = material(type, ps);
+    } else if (name == "MakeNamedMaterial") {
+      requirePhase(lex, line, name, true);
+      const std::string matName(lex.expectString());
+      ParamSet ps(pbrt::parseParams(lex), lex, line, "MakeNamedMaterial " + inQuotes(matName));
+      const std::string type = ps.getString("type", "");
+      if (type.empty()) ps.error("missing \"string type\"");
+      gs_.namedMaterials[matName] = material(type, ps);
+    } else if (name == "NamedMaterial") {
+      requirePhase(lex, line, name, true);
+      const std::string matName(lex.expectString());
+      const auto it = gs_.namedMaterials.find(matName);
+      if (it == gs_.namedMaterials.end()) lex.error(line, "NamedMaterial: no material named " + inQuotes(matName));
+      gs_.material = it->second;
+    } else if (name == "LightSource") {
+      requirePhase(lex, line, name, true);
+      light(lex, line);
+    } else if (name == "Shape") {
+      requirePhase(lex, line, name, true);
+      shape(lex, line, file);
+    } else {
+      static const std::set<std::string> kPbrtDirectives = {
+          "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",
+          "ObjectBegin", "ObjectEnd", "ObjectInstance", "Renderer", "TransformTimes", "VolumeIntegrator",
+          "Volume", "Integrator"};
+      if (kPbrtDirectives.count(name)) lex.error(line, name + ": unsupported directive");
+      lex.error(line, "unknown directive " + inQuotes(name));
+    }
+  }
+
+  // The first existing file among: next to the including file, next to the main scene, the search dirs.
+  fs::path resolve(const std::string& name, const fs::path& fromFile, pbrt::Lexer& lex, int line,
+                   const std::string& what) {
+    const fs::path p(name);
+    if (p.is_absolute()) {
+      if (fs::is_regular_file(p)) return p;
+      lex.error(line, what + ": cannot find " + inQuotes(name));
+    }
+    std::vector<fs::path> dirs = {fromFile.parent_path(), mainFile_.parent_path()};
+    dirs.insert(dirs.end(), searchDirs_.begin(), searchDirs_.end());
+    std::string looked;
+    std::set<fs::path> seen;
+    for (const fs::path& d : dirs) {
+      const fs::path dir = d.empty() ? fs::path(".") : d;
+      if (!seen.insert(dir.lexically_normal()).second) continue;
+      const fs::path candidate = dir / p;
+      if (fs::is_regular_file(candidate)) return candidate;
+      looked += (looked.empty() ? "" : ", ") + dir.string();
+    }
+    lex.error(line, what + ": cannot find " + inQuotes(name) + " (looked in " + looked + ")");
+  }
+
+  void film(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "Film " + inQuotes(type));
+    if (type != "image") ps.error("unsupported film (only \"image\")");
+    FilmDesc& f = scene_.film;
+    f.filename = ps.getString("filename", f.filename);
+    f.xResolution = ps.getInt("xresolution", f.xResolution);
+    f.yResolution = ps.getInt("yresolution", f.yResolution);
+    for (const char* r : {"xresolution", "yresolution"}) {
+      const int v = r[0] == 'x' ? f.xResolution : f.yResolution;
+      if (v < 1 || v > kMaxResolution)
+        ps.error(ps.lineOf(r), std::string(r) + " " + std::to_string(v) + " is out of range [1, " +
+                                   std::to_string(kMaxResolution) + "]");
+    }
+    if (f.filename.empty()) ps.error(ps.lineOf("filename"), "empty filename");
+    ps.checkAllUsed();
+  }
+
+  void sampler(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "Sampler " + inQuotes(type));
+    SamplerDesc& s = scene_.sampler;
+    s.name = type;
+    int count = 0;
+    if (type == "stratified") {
+      s.xSamples = ps.getInt("xsamples", 2);
+      s.ySamples = ps.getInt("ysamples", 2);
+      s.jitter = ps.getBool("jitter", true);
+      if (s.xSamples < 1 || s.ySamples < 1 || s.xSamples * int64_t(s.ySamples) > kMaxPixelSamples)
+        ps.error("xsamples * ysamples must be in [1, " + std::to_string(kMaxPixelSamples) + "]");
+      ps.checkAllUsed();
+      return;
+    }
+    if (type == "bestcandidate" || type == "lowdiscrepancy" || type == "halton" || type == "random") {
+      count = ps.getInt("pixelsamples", 4);
+    } else if (type == "adaptive") {
+      // Its extra samples at edges refine the same expected image; the minimum count is taken everywhere.
+      count = ps.getInt("minsamples", 4);
+      ps.getInt("maxsamples", 32);
+      const std::string method = ps.getString("method", "contrast");
+      if (method != "contrast" && method != "shapeid") ps.error(ps.lineOf("method"), "unknown method " + inQuotes(method));
+    } else {
+      ps.error("unknown sampler");
+    }
+    if (count < 1 || count > kMaxPixelSamples)
+      ps.error(ps.lineOf("pixelsamples"), "sample count " + std::to_string(count) + " is out of range [1, " +
+                                              std::to_string(kMaxPixelSamples) + "]");
+    s.jitter = true;
+    stratify(count, &s.xSamples, &s.ySamples);
+    ps.checkAllUsed();
+  }
+
+  void camera(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "Camera " + inQuotes(type));
+    if (type != "perspective") ps.error("unsupported camera (only \"perspective\")");
+    if (!ctm_.invertible()) ps.error("the camera transform is singular");
+    CameraDesc& c = scene_.camera;
+    c.cameraToWorld = ctm_.inverse();
+    coordSystems_["camera"] = c.cameraToWorld;
+    c.fov = ps.getFloat("fov", 90);
+    const float halfFov = ps.getFloat("halffov", -1);
+    if (halfFov > 0) c.fov = 2 * halfFov;
+    if (!(c.fov > 0 && c.fov < 180)) ps.error(ps.lineOf("fov"), "fov must be in (0, 180) degrees");
+    if (const std::vector<double>* sw = ps.getFloats("screenwindow")) {
+      if (sw->size() != 4) ps.error(ps.lineOf("screenwindow"), "screenwindow takes 4 values");
+      for (int i = 0; i < 4; ++i) c.screenWindow[i] = float((*sw)[i]);
+      if (!(c.screenWindow[0] < c.screenWindow[1] && c.screenWindow[2] < c.screenWindow[3]))
+        ps.error(ps.lineOf("screenwindow"), "screenwindow must be xmin xmax ymin ymax with min < max");
+      c.hasScreenWindow = true;
+    }
+    c.frameAspectRatio = ps.getFloat("frameaspectratio", 0);
+    if (c.frameAspectRatio < 0) ps.error(ps.lineOf("frameaspectratio"), "frameaspectratio must be positive");
+    if (ps.getFloat("lensradius", 0) != 0) ps.error(ps.lineOf("lensradius"), "depth of field is unsupported");
+    // No effect on a pinhole camera's image in pbrt-v2 (rays start at the eye; nothing moves):
+    ps.getFloat("focaldistance", 1e30f);
+    ps.getFloat("hither", 1e-3f);
+    ps.getFloat("yon", 1e30f);
+    ps.getFloat("shutteropen", 0);
+    ps.getFloat("shutterclose", 1);
+    ps.checkAllUsed();
+  }
+
+  void pixelFilter(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "PixelFilter " + inQuotes(type));
+    if (type != "box") ps.error("unsupported filter (only \"box\")");
+    if (ps.getFloat("xwidth", 0.5f) != 0.5f || ps.getFloat("ywidth", 0.5f) != 0.5f)
+      ps.error("only the default box width 0.5 is supported");
+    ps.checkAllUsed();
+  }
+
+  void surfaceIntegrator(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "SurfaceIntegrator " + inQuotes(type));
+    // For point, spot and distant lights, whitted and directlighting compute the same image.
+    if (type != "directlighting" && type != "whitted")
+      ps.error("unsupported integrator (only \"directlighting\" and \"whitted\")");
+    scene_.maxDepth = ps.getInt("maxdepth", 5);
+    if (scene_.maxDepth < 0 || scene_.maxDepth > 100) ps.error(ps.lineOf("maxdepth"), "maxdepth out of range [0, 100]");
+    if (type == "directlighting") {
+      const std::string strategy = ps.getString("strategy", "all");
+      if (strategy != "all") ps.error(ps.lineOf("strategy"), "only strategy \"all\" is supported");
+    }
+    ps.checkAllUsed();
+  }
+
+  // A "color"/"texture" parameter: the named texture wins, as in pbrt-v2; the colour is then ignored.
+  TextureRef colorParam(ParamSet& ps, std::string_view name, Rgb fallback) {
+    const std::string tex = ps.getTextureName(name);
+    if (tex.empty()) return {-1, ps.getRgb(name, fallback)};
+    const auto it = gs_.colorTextures.find(tex);
+    if (it == gs_.colorTextures.end()) ps.error(ps.lineOf(name), "no color texture named " + inQuotes(tex));
+    ps.markUsed(name);
+    return {it->second, {}};
+  }
+
+  TextureRef floatParam(ParamSet& ps, std::string_view name, float fallback) {
+    const std::string tex = ps.getTextureName(name);
+    if (tex.empty()) return {-1, Rgb(ps.getFloat(name, fallback))};
+    const auto it = gs_.floatTextures.find(tex);
+    if (it == gs_.floatTextures.end()) ps.error(ps.lineOf(name), "no float texture named " + inQuotes(tex));
+    ps.markUsed(name);
+    return {it->second, {}};
+  }
+
+  void texture(pbrt::Lexer& lex, int line, const fs::path& file) {
+    const std::string texName(lex.expectString());
+    const std::string type(lex.expectString());
+    const std::string cls(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "Texture " + inQuotes(texName));
+    TextureDesc t;
+    t.location = {lex.filename(), line};
+    t.name = texName;
+    if (type == "float") t.isFloat = true;
+    else if (type != "color" && type != "spectrum") ps.error("unknown texture type " + inQuotes(type));
+    auto param = [&](std::string_view n, float fallback) {
+      return t.isFloat ? floatParam(ps, n, fallback) : colorParam(ps, n, Rgb(fallback));
+    };
+    if (cls == "constant") {
+      t.kind = TextureKind::Constant;
+      t.value = t.isFloat ? Rgb(ps.getFloat("value", 1)) : ps.getRgb("value", Rgb(1));
+    } else if (cls == "checkerboard" || cls == "imagemap") {
+      if (ps.getString("mapping", "uv") != "uv") ps.error(ps.lineOf("mapping"), "only the \"uv\" mapping is supported");
+      t.su = ps.getFloat("uscale", 1);
+      t.sv = ps.getFloat("vscale", 1);
+      t.du = ps.getFloat("udelta", 0);
+      t.dv = ps.getFloat("vdelta", 0);
+      if (cls == "checkerboard") {
+        t.kind = TextureKind::Checkerboard;
+        if (ps.getInt("dimension", 2) != 2) ps.error(ps.lineOf("dimension"), "only 2D checkerboards are supported");
+        t.tex1 = param("tex1", 1);
+        t.tex2 = param("tex2", 0);
+        // Antialiasing comes from the pixel samples: the checks are point-sampled in either mode.
+        const std::string aa = ps.getString("aamode", "closedform");
+        if (aa != "closedform" && aa != "none") ps.error(ps.lineOf("aamode"), "unknown aamode " + inQuotes(aa));
+      } else {
+        t.kind = TextureKind::Imagemap;
+        const std::string filename = ps.getString("filename", "");
+        if (filename.empty()) ps.error("missing \"string filename\"");
+        t.path = resolve(filename, file, lex, ps.lineOf("filename"), "Texture " + inQuotes(texName)).string();
+        const std::string wrap = ps.getString("wrap", "repeat");
+        if (wrap == "repeat") t.wrap = TextureWrap::Repeat;
+        else if (wrap == "black") t.wrap = TextureWrap::Black;
+        else if (wrap == "clamp") t.wrap = TextureWrap::Clamp;
+        else ps.error(ps.lineOf("wrap"), "unknown wrap mode " + inQuotes(wrap));
+        t.scale = ps.getFloat("scale", 1);
+        t.gamma = ps.getBool("gamma", false);
+        // pbrt's filter choices; lookups here are always bilinear, antialiased by the pixel samples.
+        ps.getFloat("maxanisotropy", 8);
+        ps.getBool("trilinear", false);
+      }
+    } else {
+      ps.error("unsupported texture class " + inQuotes(cls));
+    }
+    ps.checkAllUsed();
+    (t.isFloat ? gs_.floatTextures : gs_.colorTextures)[texName] = int(scene_.textures.size());
+    scene_.textures.push_back(std::move(t));
+  }
+
+  int material(const std::string& type, ParamSet& ps) {
+    MaterialDesc m;
+    if (type == "matte") {
+      m.kind = MaterialKind::Matte;
+      m.kd = colorParam(ps, "Kd", Rgb(0.5f));
+      const TextureRef sigma = floatParam(ps, "sigma", 0);
+      if (sigma.texture >= 0 || sigma.value.r != 0)
+        ps.error(ps.lineOf("sigma"), "Oren-Nayar roughness (sigma != 0) is unsupported");
+    } else if (type == "mirror") {
+      m.kind = MaterialKind::Mirror;
+      m.kr = colorParam(ps, "Kr", Rgb(0.9f));
+    } else if (type == "plastic") {
+      m.kind = MaterialKind::Plastic;
+      m.kd = colorParam(ps, "Kd", Rgb(0.25f));
+      m.ks = colorParam(ps, "Ks", Rgb(0.25f));
+      m.roughness = floatParam(ps, "roughness", 0.1f);
+      if (m.roughness.texture < 0 && !(m.roughness.value.r > 0))
+        ps.error(ps.lineOf("roughness"), "roughness must be positive");
+    } else {
+      ps.error("unsupported material (matte, mirror and plastic are)");
+    }
+    ps.checkAllUsed();
+    scene_.materials.push_back(m);
+    return int(scene_.materials.size()) - 1;
+  }
+
+  void light(pbrt::Lexer& lex, int line) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "LightSource " + inQuotes(type));
+    LightDesc l;
+    const Rgb sc = ps.getRgb("scale", Rgb(1));
+    if (type == "point") {
+      l.kind = LightKind::Point;
+      l.intensity = ps.getRgb("I", Rgb(1)) * sc;
+      // pbrt-v2 places the light at Translate(from) * lightToWorld: "from" is a world-space offset.
+      l.position = ctm_.point({0, 0, 0}) + ps.getPoint("from", {0, 0, 0});
+    } else if (type == "spot") {
+      l.kind = LightKind::Spot;
+      l.intensity = ps.getRgb("I", Rgb(1)) * sc;
+      const float coneAngle = ps.getFloat("coneangle", 30);
+      const float coneDelta = ps.getFloat("conedeltaangle", 5);
+      const Vec3f from = ps.getPoint("from", {0, 0, 0}), to = ps.getPoint("to", {0, 0, 1});
+      if (lengthSquared(to - from) == 0) ps.error("\"from\" and \"to\" coincide");
+      const Vec3f dir = normalize(to - from);
+      Vec3f du, dv;
+      coordinateSystem(dir, &du, &dv);
+      Matrix4 dirToZ = Matrix4::identity();
+      for (int c = 0; c < 3; ++c) dirToZ.m[0][c] = du[c], dirToZ.m[1][c] = dv[c], dirToZ.m[2][c] = dir[c];
+      const Transform lightToWorld = ctm_ * translate(from) * Transform(dirToZ, dirToZ.transposed());
+      if (!lightToWorld.invertible()) ps.error("the light transform is singular");
+      l.position = lightToWorld.point({0, 0, 0});
+      l.worldToLight = lightToWorld.inverse();
+      l.cosTotalWidth = std::cos(radians(coneAngle));
+      l.cosFalloffStart = std::cos(radians(coneAngle - coneDelta));
+    } else if (type == "distant") {
+      l.kind = LightKind::Distant;
+      l.intensity = ps.getRgb("L", Rgb(1)) * sc;
+      const Vec3f from = ps.getPoint("from", {0, 0, 0}), to = ps.getPoint("to", {0, 0, 1});
+      const Vec3f dir = ctm_.vector(from - to);
+      if (!(lengthSquared(dir) > 0)) ps.error("\"from\" and \"to\" give no direction");
+      l.direction = normalize(dir);
+    } else {
+      ps.error("unsupported light (point, spot and distant are)");
+    }
+    ps.checkAllUsed();
+    scene_.lights.push_back(l);
+  }
+
+  void shape(pbrt::Lexer& lex, int line, const fs::path&) {
+    const std::string type(lex.expectString());
+    ParamSet ps(pbrt::parseParams(lex), lex, line, "Shape " + inQuotes(type));
+    ShapeDesc s;
+    s.location = {lex.filename(), line};
+    s.typeName = type;
+    s.objectToWorld = ctm_;
+    s.material = gs_.material;
+    const bool affine = ctm_.matrix().m[3] == std::array<float, 4>{0, 0, 0, 1};
+    if (!affine || !ctm_.invertible()) ps.error("the object transform is singular or not affine");
+    auto positive = [&](const char* n, float v) {
+      if (!(v > 0)) ps.error(ps.lineOf(n), std::string(n) + " must be positive");
+    };
+    auto phiMax = [&]() {
+      const float p = ps.getFloat("phimax", 360);
+      if (!(p > 0 && p <= 360)) ps.error(ps.lineOf("phimax"), "phimax must be in (0, 360]");
+      return p;
+    };
+    if (type == "heightfield" || type == "heightfield2") {
+      s.kind = ShapeKind::Heightfield;
+      s.smoothByDefault = type == "heightfield2";
+      const int nu = ps.getInt("nu", -1), nv = ps.getInt("nv", -1);
+      if (nu < 0) ps.error("missing \"integer nu\"");
+      if (nv < 0) ps.error("missing \"integer nv\"");
+      const std::vector<double>* pz = ps.getFloats("Pz");
+      if (!pz) ps.error("missing \"float Pz\"");
+      if (uint64_t(nu) * uint64_t(nv) != pz->size())
+        ps.error(ps.lineOf("Pz"), "nu*nv = " + std::to_string(uint64_t(nu) * uint64_t(nv)) + " but Pz has " +
+                                      std::to_string(pz->size()) + " values");
+      std::vector<float> heights(pz->begin(), pz->end());
+      try {
+        s.heightfield = std::make_shared<const hfe::Heightfield>(uint32_t(nu), uint32_t(nv), heights.data());
+      } catch (const hfe::Error& e) {
+        ps.error(e.what());
+      }
+    } else if (type == "cylinder") {
+      s.kind = ShapeKind::Cylinder;
+      s.radius = ps.getFloat("radius", 1);
+      const float z0 = ps.getFloat("zmin", -1), z1 = ps.getFloat("zmax", 1);
+      s.zMin = std::min(z0, z1), s.zMax = std::max(z0, z1);
+      s.phiMax = phiMax();
+      positive("radius", s.radius);
+      if (s.zMin == s.zMax) ps.error("zmin and zmax coincide");
+    } else if (type == "sphere") {
+      s.kind = ShapeKind::Sphere;
+      s.radius = ps.getFloat("radius", 1);
+      positive("radius", s.radius);
+      const float z0 = ps.getFloat("zmin", -s.radius), z1 = ps.getFloat("zmax", s.radius);
+      s.zMin = std::clamp(std::min(z0, z1), -s.radius, s.radius);
+      s.zMax = std::clamp(std::max(z0, z1), -s.radius, s.radius);
+      s.phiMax = phiMax();
+      if (s.zMin == s.zMax) ps.error("zmin and zmax coincide");
+    } else if (type == "disk") {
+      s.kind = ShapeKind::Disk;
+      s.height = ps.getFloat("height", 0);
+      s.radius = ps.getFloat("radius", 1);
+      s.innerRadius = ps.getFloat("innerradius", 0);
+      s.phiMax = phiMax();
+      positive("radius", s.radius);
+      if (!(s.innerRadius >= 0 && s.innerRadius < s.radius))
+        ps.error(ps.lineOf("innerradius"), "innerradius must be in [0, radius)");
+    } else if (type == "trianglemesh") {
+      s.kind = ShapeKind::TriangleMesh;
+      triangleMesh(ps, s);
+    } else {
+      ps.error("unsupported shape");
+    }
+    ps.checkAllUsed();
+    scene_.shapes.push_back(std::move(s));
+  }
+
+  void triangleMesh(ParamSet& ps, ShapeDesc& s) {
+    const std::vector<double>* indices = ps.getInts("indices");
+    const std::vector<double>* p = ps.getPoints("P");
+    if (!indices) ps.error("missing \"integer indices\"");
+    if (!p) ps.error("missing \"point P\"");
+    if (indices->empty() || indices->size() % 3 != 0)
+      ps.error(ps.lineOf("indices"), "the index count " + std::to_string(indices->size()) +
+                                         " is not a positive multiple of 3");
+    const size_t nv = p->size() / 3;
+    if (nv >= (size_t(1) << 31)) ps.error(ps.lineOf("P"), "too many vertices");
+    for (double i : *indices) {
+      if (i < 0 || i >= double(nv))
+        ps.error(ps.lineOf("indices"), "index " + std::to_string(int64_t(i)) + " is out of range [0, " +
+                                           std::to_string(nv) + ")");
+      s.indices.push_back(uint32_t(i));
+    }
+    for (size_t i = 0; i < nv; ++i) s.p.push_back({float((*p)[3 * i]), float((*p)[3 * i + 1]), float((*p)[3 * i + 2])});
+    if (const std::vector<double>* n = ps.getNormals("N")) {
+      if (n->size() != p->size()) ps.error(ps.lineOf("N"), "N must have one normal per vertex of P");
+      for (size_t i = 0; i < nv; ++i) s.n.push_back({float((*n)[3 * i]), float((*n)[3 * i + 1]), float((*n)[3 * i + 2])});
+    }
+    const char* uvName = "uv";
+    const std::vector<double>* uv = ps.getFloats(uvName);
+    if (!uv) uv = ps.getFloats(uvName = "st");
+    if (uv) {
+      if (uv->size() != 2 * nv) ps.error(ps.lineOf(uvName), std::string(uvName) + " must have two values per vertex of P");
+      s.uv.assign(uv->begin(), uv->end());
+    }
+  }
+
+  fs::path mainFile_;
+  std::vector<fs::path> searchDirs_;
+  SceneDesc scene_;
+  Phase phase_ = Phase::Options;
+  Transform ctm_;
+  std::map<std::string, Transform> coordSystems_;
+  GraphicsState gs_;
+  std::vector<SavedState> stack_;
+};
+
+}  // namespace
+
+SceneDesc parseScene(const fs::path& file, const std::vector<fs::path>& searchDirs) {
+  return Parser(file, searchDirs).run();
+}
+
+}  // namespace hfe::render

@@ -1,0 +1,128 @@
+#include "textures.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+
+namespace hfe::render {
+
+namespace {
+
+struct UvMapping {
+  float su, sv, du, dv;
+  void map(float u, float v, float* s, float* t) const { *s = su * u + du, *t = sv * v + dv; }
+};
+
+class ConstantTexture final : public Texture {
+ public:
+  explicit ConstantTexture(Rgb value) : value_(value) {}
+  Rgb evaluate(float, float) const override { return value_; }
+
+ private:
+  Rgb value_;
+};
+
+class CheckerboardTexture final : public Texture {
+ public:
+  CheckerboardTexture(UvMapping mapping, const TextureSet& set, TextureRef tex1, TextureRef tex2)
+      : mapping_(mapping), set_(set), tex1_(tex1), tex2_(tex2) {}
+  Rgb evaluate(float u, float v) const override {
+    float s, t;
+    mapping_.map(u, v, &s, &t);
+    // pbrt-v2's test, C++ remainder included (odd negative sums land on tex2 too).
+    const bool even = (int(std::floor(s)) + int(std::floor(t))) % 2 == 0;
+    return set_.evaluate(even ? tex1_ : tex2_, u, v);
+  }
+
+ private:
+  UvMapping mapping_;
+  const TextureSet& set_;
+  TextureRef tex1_, tex2_;
+};
+
+class ImageTexture final : public Texture {
+ public:
+  ImageTexture(UvMapping mapping, TextureWrap wrap, int width, int height, std::vector<Rgb> texels)
+      : mapping_(mapping), wrap_(wrap), width_(width), height_(height), texels_(std::move(texels)) {}
+
+  Rgb evaluate(float u, float v) const override {
+    float s, t;
+    mapping_.map(u, v, &s, &t);
+    // pbrt-v2 MIPMap::triangle at level 0: texel centres at half-integers.
+    s = s * float(width_) - 0.5f;
+    t = t * float(height_) - 0.5f;
+    const float fs = std::floor(s), ft = std::floor(t);
+    if (!std::isfinite(fs) || !std::isfinite(ft) || std::fabs(fs) > 1e9f || std::fabs(ft) > 1e9f) return Rgb(0);
+    const int s0 = int(fs), t0 = int(ft);
+    const float ds = s - fs, dt = t - ft;
+    return (1 - ds) * (1 - dt) * texel(s0, t0) + (1 - ds) * dt * texel(s0, t0 + 1) +
+           ds * (1 - dt) * texel(s0 + 1, t0) + ds * dt * texel(s0 + 1, t0 + 1);
+  }
+
+ private:
+  Rgb texel(int s, int t) const {
+    switch (wrap_) {
+      case TextureWrap::Repeat:
+        s = ((s % width_) + width_) % width_;
+        t = ((t % height_) + height_) % height_;
+        break;
+      case TextureWrap::Clamp:
+        s = std::clamp(s, 0, width_ - 1);
+        t = std::clamp(t, 0, height_ - 1);
+        break;
+      case TextureWrap::Black:
+        if (s < 0 || s >= width_ || t < 0 || t >= height_) return Rgb(0);
+        break;
+    }
+    return texels_[size_t(t) * size_t(width_) + size_t(s)];
+  }
+
+  UvMapping mapping_;
+  TextureWrap wrap_;
+  int width_, height_;
+  std::vector<Rgb> texels_;
+};
+
+[[noreturn]] void fail(const TextureDesc& d, const std::string& what) {
+  throw Error(d.location.str() + ": Texture \"" + d.name + "\": " + what);
+}
+
+std::unique_ptr<Texture> loadImage(const TextureDesc& d, size_t* bytes) {
+  auto in = OIIO::ImageInput::open(d.path);
+  if (!in) fail(d, "cannot read image " + d.path + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
+  if (w < 1 || h < 1 || nc < 1 || int64_t(w) * h > (int64_t(1) << 28))
+    fail(d, "image " + d.path + " has an unusable size");
+  std::vector<float> data(size_t(w) * size_t(h) * size_t(nc));
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, data.data()))
+    fail(d, "cannot read image " + d.path + ": " + in->geterror());
+  std::vector<Rgb> texels(size_t(w) * size_t(h));
+  for (size_t i = 0; i < texels.size(); ++i) {
+    const float* px = &data[i * size_t(nc)];
+    Rgb c = nc >= 3 ? Rgb(px[0], px[1], px[2]) : Rgb(px[0]);
+    if (d.gamma) c = {std::pow(c.r, 2.2f), std::pow(c.g, 2.2f), std::pow(c.b, 2.2f)};
+    c = c * d.scale;
+    // A float texture holds the image's luminance, as pbrt-v2 converts it.
+    texels[i] = d.isFloat ? Rgb(c.luminance()) : c;
+  }
+  *bytes += texels.size() * sizeof(Rgb);
+  return std::make_unique<ImageTexture>(UvMapping{d.su, d.sv, d.du, d.dv}, d.wrap, w, h, std::move(texels));
+}
+
+}  // namespace
+
+TextureSet::TextureSet(const std::vector<TextureDesc>& descs) {
+  for (const TextureDesc& d : descs) {
+    const UvMapping mapping{d.su, d.sv, d.du, d.dv};
+    switch (d.kind) {
+      case TextureKind::Constant: textures_.push_back(std::make_unique<ConstantTexture>(d.value)); break;
+      case TextureKind::Checkerboard:
+        textures_.push_back(std::make_unique<CheckerboardTexture>(mapping, *this, d.tex1, d.tex2));
+        break;
+      case TextureKind::Imagemap: textures_.push_back(loadImage(d, &imageBytes_)); break;
+    }
+  }
+}
+
+}  // namespace hfe::render
