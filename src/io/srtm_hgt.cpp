@@ -1,0 +1,71 @@
+// SRTM .hgt tiles: headerless big-endian int16, 1201x1201 (3") or 3601x3601 (1"), no-data -32768.
+#include <hfembree/io.h>
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "raster_grid.h"
+
+namespace hfe::io {
+
+namespace {
+
+constexpr double kEarthRadius = 6371008.8;  // mean radius (IUGG), metres
+constexpr double kPi = 3.14159265358979323846;
+
+// The latitude of the tile's centre from a standard name such as N22W160 or s16e166, if it has one.
+std::optional<double> centreLatitude(const std::string& path) {
+  const std::string name = std::filesystem::path(path).stem().string();
+  if (name.size() < 7) return {};
+  const char ns = char(std::toupper(static_cast<unsigned char>(name[0])));
+  const char ew = char(std::toupper(static_cast<unsigned char>(name[3])));
+  if ((ns != 'N' && ns != 'S') || (ew != 'E' && ew != 'W')) return {};
+  for (int k : {1, 2, 4, 5, 6})
+    if (!std::isdigit(static_cast<unsigned char>(name[k]))) return {};
+  const int lat = (name[1] - '0') * 10 + (name[2] - '0');
+  if (lat > 89) return {};
+  // The name gives the south-west corner: N22 covers 22..23, S16 covers -16..-15.
+  return (ns == 'N' ? lat : -lat) + 0.5;
+}
+
+}  // namespace
+
+HeightGrid loadSrtmHgt(const std::string& path, const RasterOptions& options) {
+  const std::vector<unsigned char> bytes = detail::readFileBytes(path);
+  uint32_t side = 0;
+  double arcSeconds = 0;
+  if (bytes.size() == size_t(2) * 1201 * 1201) {
+    side = 1201;
+    arcSeconds = 3;
+  } else if (bytes.size() == size_t(2) * 3601 * 3601) {
+    side = 3601;
+    arcSeconds = 1;
+  } else {
+    throw Error(path + ": " + std::to_string(bytes.size()) + " bytes is not an SRTM tile (" +
+                std::to_string(2 * 1201 * 1201) + " bytes for 1201x1201 SRTM-3, " +
+                std::to_string(2 * 3601 * 3601) + " for 3601x3601 SRTM-1)");
+  }
+  detail::RasterSamples raster;
+  raster.width = raster.height = side;
+  raster.values.resize(size_t(side) * side);
+  raster.isVoid.resize(raster.values.size());
+  for (size_t k = 0; k < raster.values.size(); ++k) {
+    const int16_t v = int16_t(uint16_t(bytes[2 * k] << 8 | bytes[2 * k + 1]));
+    raster.values[k] = float(v);
+    raster.isVoid[k] = v == -32768;
+  }
+  float dx, dy;
+  if (options.spacing) {
+    dx = dy = *options.spacing;
+  } else {
+    const double ns = kEarthRadius * kPi / 180.0 * arcSeconds / 3600.0;
+    const std::optional<double> lat = centreLatitude(path);
+    dy = float(ns);
+    dx = float(lat ? ns * std::cos(*lat * kPi / 180.0) : ns);
+  }
+  return detail::gridFromRaster(path, std::move(raster), options.heightScale.value_or(1.0f),
+                                options.heightOffset.value_or(0.0f), dx, dy, options);
+}
+
+}  // namespace hfe::io
