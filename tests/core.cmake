@@ -1,0 +1,17 @@
+# Core tests: every result is checked ray by ray against Embree's own triangle BVH or a double-precision
+# brute force (agreement.h, brute_force.h).
+add_library(hfe_test_agreement STATIC agreement.cpp)
+target_link_libraries(hfe_test_agreement PUBLIC hfembree embree GTest::gtest)
+target_include_directories(hfe_test_agreement PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(hfe_core_test_libs hfe_test_agreement hfembree hfe_terrain embree TBB::tbb)
+# The pbrt and PNG inputs need the loaders; without hfembree_io those cases are not built.
+set(hfe_agreement_defs "")
+if(TARGET hfembree_io)
+  list(APPEND hfe_core_test_libs hfembree_io)
+  set(hfe_agreement_defs HFE_HAVE_IO)
+endif()
+
+hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs})
+target_compile_definitions(test_agreement PRIVATE ${hfe_agreement_defs})
+target_include_directories(test_agreement PRIVATE ${PROJECT_SOURCE_DIR}/src)

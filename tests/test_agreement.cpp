@@ -1,0 +1,279 @@
+// The contract: newHeightfieldGeometry (DDA) returns, ray by ray, what newTriangleGeometry (Embree's own
+// BVH over pbrt's split) returns, through every Embree query path. Allowed exceptions (shared edges,
+// grazing within rounding) are classified by the brute force and must be rare.
+#include "agreement.h"
+
+#include "shared_data.h"
+#include "terrain/fbm.h"
+
+#include <hfembree/hfembree.h>
+#ifdef HFE_HAVE_IO
+#include <hfembree/io.h>
+#endif
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace hfe::test {
+namespace {
+
+// Outside the ray sets aimed at vertices and grid lines, shared-edge and grazing cases must stay below
+// this fraction of the rays.
+constexpr double kRare = 1e-4;
+
+struct RaySet {
+  std::string name;
+  std::vector<Ray> rays;
+  // Sets aimed at vertices and grid lines on purpose have their own, per-set bounds; the generic sets are
+  // bounded together (kRare of all their rays), since a single case in a few thousand rays says nothing.
+  bool generic = true;
+  double maxSharedEdge = 1, maxGrazing = 1;
+};
+
+// Runs cases and keeps the totals the rarity bounds apply to.
+class Tally {
+ public:
+  explicit Tally(std::string name) : name_(std::move(name)) {}
+  void run(const ScenePair& scenes, const RaySet& set, Path path) {
+    const std::string full = name_ + "." + set.name + "." + pathName(path);
+    const AgreementStats s = compareScenes(scenes, set.rays, path);
+    report(full, s);
+    expectAgreement(full, s, set.maxSharedEdge, set.maxGrazing);
+    (set.generic ? generic_ : special_).add(s);
+  }
+  ~Tally() {
+    report(name_ + ".generic", generic_);
+    expectAgreement(name_ + ".generic", generic_, kRare, kRare);
+    if (special_.rays) report(name_ + ".vertex+gridline", special_);
+  }
+
+ private:
+  std::string name_;
+  AgreementStats generic_, special_;
+};
+
+// The ray sets every terrain is tested with; n is the size of the larger sets.
+std::vector<RaySet> raySets(const Heightfield& hf, int n, uint64_t seed) {
+  std::vector<RaySet> sets;
+  sets.push_back({"camera", cameraRays(hf, n, seed + 1)});
+  sets.push_back({"topdown", topDownRays(hf, n / 2, seed + 2)});
+  sets.push_back({"grazing", grazingRays(hf, n / 2, seed + 3)});
+  sets.push_back({"random", randomRays(hf, n / 2, seed + 4)});
+  sets.push_back({"axis", axisParallelRays(hf, n / 2, seed + 5)});
+  sets.push_back({"vertical", verticalRays(hf, n / 4, seed + 6)});
+  sets.push_back({"inside", insideRays(hf, n / 4, seed + 7)});
+  sets.push_back({"below", belowSurfaceRays(hf, n / 4, seed + 8)});
+  sets.push_back({"segment", segmentRays(hf, n / 2, seed + 9)});
+  // Aimed at shared vertices and edges: every hit may legitimately be reported on any adjacent triangle,
+  // and float rounding decides whether the ray slips through at a vertex. On a small grid most vertices
+  // and lines are on the border, i.e. on the silhouette (hf4x4: 15 % grazing); the bound only keeps the
+  // classifier from accepting everything.
+  sets.push_back({"vertex", vertexRays(hf, n / 4, seed + 10), false, 1.0, 0.25});
+  sets.push_back({"gridline", gridLineRays(hf, n / 4, seed + 11), false, 1.0, 0.25});
+  return sets;
+}
+
+// A light above the terrain and one low over its horizon, for shadow rays.
+std::vector<Vec3> lights(const Heightfield& hf) {
+  const Bounds b = hf.bounds();
+  const float cx = 0.5f * (b.lower.x + b.upper.x), cy = 0.5f * (b.lower.y + b.upper.y);
+  const float L = std::max(b.upper.x - b.lower.x, b.upper.y - b.lower.y);
+  const float H = std::max(b.upper.z - b.lower.z, 0.05f * L);
+  return {{cx + 0.3f * L, cy + 0.5f * L, b.upper.z + 1.5f * L},
+          {cx - 2.0f * L, cy + 0.7f * L, b.upper.z + 0.15f * H}};
+}
+
+// Every ray set through rtcIntersect1 and rtcOccluded1, a subset through the packet paths, and shadow
+// rays from the hits through all occlusion paths.
+void checkTerrain(const std::string& name, RTCDevice device, const Heightfield& hf, int n, uint64_t seed,
+                  SceneSetup setup = {}) {
+  setup.heightfields = {&hf};
+  const ScenePair scenes(device, setup);
+  Tally tally(name);
+  const auto sets = raySets(hf, n, seed);
+  for (const RaySet& set : sets) {
+    tally.run(scenes, set, Path::Intersect1);
+    tally.run(scenes, set, Path::Occluded1);
+  }
+  // Packets: camera, random, axis-parallel and vertex rays (sets 0, 3, 4, 9).
+  for (int k : {0, 3, 4, 9}) {
+    RaySet sub = sets[k];
+    sub.rays.resize(std::min<size_t>(sub.rays.size(), n / 4));
+    for (Path p : {Path::Intersect4, Path::Intersect8, Path::Intersect16, Path::Occluded4, Path::Occluded8,
+                   Path::Occluded16})
+      tally.run(scenes, sub, p);
+  }
+  int l = 0;
+  for (const Vec3& light : lights(hf)) {
+    const RaySet shadow{"shadow" + std::to_string(l++), shadowRays(scenes.bvh(), sets[0].rays, light)};
+    for (Path p : {Path::Occluded1, Path::Occluded4, Path::Occluded8, Path::Occluded16})
+      tally.run(scenes, shadow, p);
+  }
+}
+
+std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amplitude, float sea) {
+  terrain::FbmParams p;
+  p.nx = nx;
+  p.ny = ny;
+  p.seed = seed;
+  p.amplitude = amplitude;
+  p.seaFraction = sea;
+  return terrain::fbm(p);
+}
+
+class Agreement : public ::testing::Test {
+ protected:
+  void TearDown() override {
+    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
+  }
+  Device device_;
+};
+
+TEST_F(Agreement, Fbm1000WithSea) {
+  const uint32_t n = 1000;
+  const auto h = fbmHeights(n, n, 7, 150, 0.4f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  checkTerrain("fbm1000sea", device_.get(), hf, 40000, 100);
+}
+
+TEST_F(Agreement, FarFromOrigin) {
+  const uint32_t n = 200;
+  const auto h = fbmHeights(n, n, 11, 20, 0.2f);
+  const Heightfield hf(n, n, h.data(), Placement{1e6f, 1e6f, 1, 1});
+  checkTerrain("far1e6", device_.get(), hf, 16000, 200);
+}
+
+TEST_F(Agreement, TinySpacing) {
+  const uint32_t n = 150;
+  const auto h = fbmHeights(n, n, 12, 150 * 1e-4f * 0.1f, 0.3f);
+  const Heightfield hf(n, n, h.data(), Placement{-3e-3f, 2e-3f, 1e-4f, 1e-4f});
+  checkTerrain("spacing1e-4", device_.get(), hf, 16000, 300);
+}
+
+TEST_F(Agreement, HugeSpacing) {
+  const uint32_t n = 150;
+  const auto h = fbmHeights(n, n, 13, 150 * 1e4f * 0.1f, 0.3f);
+  const Heightfield hf(n, n, h.data(), Placement{-5e5f, 1e5f, 1e4f, 1e4f});
+  checkTerrain("spacing1e4", device_.get(), hf, 16000, 400);
+}
+
+TEST_F(Agreement, NonSquareAnisotropic) {
+  const auto h = fbmHeights(301, 97, 14, 8, 0.0f);
+  const Heightfield hf(301, 97, h.data(), Placement{-12.5f, 3.25f, 0.25f, 1.5f});
+  checkTerrain("aniso301x97", device_.get(), hf, 16000, 500);
+}
+
+TEST_F(Agreement, InsideAnInstance) {
+  const uint32_t n = 128;
+  const auto h = fbmHeights(n, n, 15, 12, 0.25f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.heightfields = {&hf};
+  setup.instanced = true;
+  setup.instanceID = 5;
+  // Rotation by 30 degrees about z, non-uniform scale, a shear and a translation.
+  const float c = std::cos(0.5236f), s = std::sin(0.5236f);
+  setup.objectToWorld = {2 * c, 2 * s, 0, -1.5f * s, 1.5f * c, 0.2f, 0, 0, 3, 1000, -50, 20};
+  const ScenePair scenes(device_.get(), setup);
+  Tally tally("instance");
+  for (const RaySet& objectSet : raySets(hf, 12000, 600)) {
+    RaySet set = objectSet;
+    set.rays = transformRays(objectSet.rays, setup.objectToWorld);
+    for (Path p : kAllPaths) tally.run(scenes, set, p);
+  }
+}
+
+TEST_F(Agreement, TwoHeightfieldsInOneScene) {
+  const auto ha = fbmHeights(128, 128, 16, 10, 0.3f);
+  const auto hb = fbmHeights(96, 80, 17, 10, 0.0f);
+  const Heightfield a(128, 128, ha.data(), Placement{0, 0, 1, 1});
+  // Overlapping a in xy, rotated grid spacing, so each occludes the other somewhere.
+  const Heightfield b(96, 80, hb.data(), Placement{40.5f, 30.25f, 0.75f, 1.25f});
+  SceneSetup setup;
+  setup.heightfields = {&a, &b};
+  setup.geomIDs = {3, 7};
+  const ScenePair scenes(device_.get(), setup);
+  uint64_t hitsB = 0;
+  Tally tally("two");
+  for (const RaySet& set : raySets(a, 12000, 700))
+    for (Path p : kAllPaths) {
+      tally.run(scenes, set, p);
+      if (p == Path::Intersect1)
+        for (const TraceResult& r : trace(scenes.bvh(), set.rays, p)) hitsB += r.hit && r.geomID == 7;
+    }
+  EXPECT_GT(hitsB, 1000u) << "the second heightfield should be hit often enough to matter";
+}
+
+TEST_F(Agreement, FilterRejectingOddPrimIDs) {
+  const uint32_t n = 160;
+  const auto h = fbmHeights(n, n, 18, 15, 0.3f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.heightfields = {&hf};
+  setup.rejectOddPrimIDs = true;
+  const ScenePair filtered(device_.get(), setup);
+  SceneSetup plain;
+  plain.heightfields = {&hf};
+  const ScenePair unfiltered(device_.get(), plain);
+  uint64_t rejectedFirst = 0;
+  Tally tally("filter");
+  for (const RaySet& set : raySets(hf, 12000, 800)) {
+    // Rays through a vertex slip between the accepted triangles of its fan as often as not: only the
+    // generic sets say something about the filter.
+    if (!set.generic) continue;
+    for (Path p : kAllPaths) tally.run(filtered, set, p);
+    for (const TraceResult& r : trace(unfiltered.bvh(), set.rays, Path::Intersect1))
+      rejectedFirst += r.hit && (r.primID & 1u);
+  }
+  // The filter must have turned many nearest hits into later ones, or the case proves nothing.
+  EXPECT_GT(rejectedFirst, 5000u);
+}
+
+TEST_F(Agreement, CellBoundsOffAgrees) {
+  const uint32_t n = 200;
+  const auto h = fbmHeights(n, n, 19, 15, 0.4f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.options.cellBounds = false;
+  checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
+}
+
+TEST_F(Agreement, ShadingNormalsAndStatsOnAgree) {
+  const uint32_t n = 200;
+  const auto h = fbmHeights(n, n, 20, 15, 0.4f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.options.shadingNormals = true;
+  setup.options.collectStats = true;
+  checkTerrain("normals+stats", device_.get(), hf, 8000, 1000, setup);
+}
+
+#ifdef HFE_HAVE_IO
+TEST_F(Agreement, Pbrt4x4) {
+  HFE_REQUIRE_SHARED(path, "scenes/cs348b/hf4x4.pbrt");
+  const Heightfield hf = io::makeHeightfield(io::loadPbrtHeightfield(path.string()));
+  checkTerrain("hf4x4", device_.get(), hf, 16000, 1100);
+}
+
+TEST_F(Agreement, PbrtLand64) {
+  HFE_REQUIRE_SHARED(path, "scenes/cs348b/land.pbrt");
+  const Heightfield hf = io::makeHeightfield(io::loadPbrtHeightfield(path.string()));
+  checkTerrain("land64", device_.get(), hf, 24000, 1200);
+}
+
+TEST_F(Agreement, PugetSound1k) {
+  HFE_REQUIRE_SHARED(path, "dem/ps_height_1k.png");
+  // 0.1 m units, 160 m spacing (dem/SOURCES.md).
+  io::RasterOptions options;
+  options.heightScale = 0.1f;
+  options.spacing = 160.0f;
+  const Heightfield hf = io::makeHeightfield(io::loadImageHeightfield(path.string(), options));
+  checkTerrain("ps1k", device_.get(), hf, 24000, 1300);
+}
+#endif
+
+}  // namespace
+}  // namespace hfe::test
