@@ -1,0 +1,38 @@
+// The benchmark proper: every method on every terrain with the same rays, timed, sized and compared.
+#pragma once
+#include "methods.h"
+#include "record.h"
+#include "terrains.h"
+
+#include <embree3/rtcore.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hfe::bench {
+
+// The ray sets by name, in the order they are measured.
+const std::vector<std::string>& allRaySets();
+
+struct RunConfig {
+  std::vector<TerrainSpec> terrains;
+  std::vector<std::string> raySets = allRaySets();
+  std::vector<Method> methods = allMethods();
+  std::vector<int> threads;  // e.g. {1, all}
+  size_t rays = 1 << 16;     // per ray set (the shadow set has one per camera hit)
+  int repeats = 5;
+  uint64_t seed = 1;
+  bool ddaStats = true;
+  // Embree bytes one method may hold; a build past it is recorded as not fitting. 0: no limit.
+  int64_t memoryLimit = 0;
+  std::function<void(const std::string&)> log = [](const std::string&) {};
+};
+
+// One record per terrain x ray set x method x thread count; methods that failed to build get one
+// record per ray set and thread count with the error. bvh is always built first, as the reference.
+// descriptions, if given, receives each terrain's name and description (where it came from, its scale).
+std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, MemoryMonitor& monitor,
+                                 std::vector<std::string>* descriptions = nullptr);
+
+}  // namespace hfe::bench

@@ -1,0 +1,137 @@
+#include "methods.h"
+
+#include <chrono>
+
+namespace hfe::bench {
+namespace {
+
+const char* embreeErrorName(RTCError e) {
+  switch (e) {
+    case RTC_ERROR_NONE: return "none";
+    case RTC_ERROR_UNKNOWN: return "unknown";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "?";
+}
+
+}  // namespace
+
+const std::vector<Method>& allMethods() {
+  static const std::vector<Method> methods{Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,
+                                           Method::Bvh,       Method::BvhCompact,      Method::BvhRobust,
+                                           Method::BvhHigh,   Method::Grid};
+  return methods;
+}
+
+std::string methodName(Method m) {
+  switch (m) {
+    case Method::Dda: return "dda";
+    case Method::DdaNoCellBounds: return "dda-nocellbounds";
+    case Method::DdaFlat: return "dda-flat";
+    case Method::Bvh: return "bvh";
+    case Method::BvhCompact: return "bvh-compact";
+    case Method::BvhRobust: return "bvh-robust";
+    case Method::BvhHigh: return "bvh-high";
+    case Method::Grid: return "grid";
+  }
+  return "?";
+}
+
+Method parseMethod(const std::string& name) {
+  std::string valid;
+  for (Method m : allMethods()) {
+    if (methodName(m) == name) return m;
+    valid += (valid.empty() ? "" : ", ") + methodName(m);
+  }
+  throw Error("unknown method '" + name + "' (methods: " + valid + ")");
+}
+
+bool isDda(Method m) { return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat; }
+
+BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightfield& hf, Method method,
+                         bool collectStats)
+    : method_(method) {
+  rtcGetDeviceError(device);  // clear any earlier error so the one checked below is ours
+  const int64_t before = monitor.current();
+  monitor.resetPeak();
+  const auto start = std::chrono::steady_clock::now();
+  scene_ = rtcNewScene(device);
+  RTCGeometry geometry = nullptr;
+  try {
+    switch (method) {
+      case Method::Dda:
+      case Method::DdaNoCellBounds:
+      case Method::DdaFlat: {
+        // Each ablation turns off one trick of the default configuration.
+        GeometryOptions options;
+        options.cellBounds = method != Method::DdaNoCellBounds;
+        options.blockLevels = method != Method::DdaFlat;
+        options.collectStats = collectStats;
+        heightfield_ = newHeightfieldGeometry(device, hf, options);
+        rtcAttachGeometry(scene_, heightfield_);
+        break;
+      }
+      case Method::Bvh:
+      case Method::BvhCompact:
+      case Method::BvhRobust:
+      case Method::BvhHigh:
+        if (method == Method::BvhCompact) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_COMPACT);
+        if (method == Method::BvhRobust) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+        if (method == Method::BvhHigh) rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        geometry = newTriangleGeometry(device, hf);
+        break;
+      case Method::Grid:
+        grid_ = std::make_unique<GridGeometry>(device, hf);
+        geometry = grid_->geometry();
+        break;
+    }
+  } catch (...) {
+    rtcReleaseScene(scene_);
+    throw;
+  }
+  if (geometry) {
+    rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);  // the scene keeps it
+  }
+  rtcCommitScene(scene_);
+  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  embreeBytes_ = monitor.current() - before;
+  embreePeakBytes_ = monitor.peak() - before;
+  if (heightfield_) libraryBytes_ = int64_t(heightfieldGeometryBytes(heightfield_));
+  if (const RTCError e = rtcGetDeviceError(device); e != RTC_ERROR_NONE) {
+    const bool refused = monitor.refused();
+    monitor.clearRefused();
+    release();
+    throw Error("building " + methodName(method) + " on " + std::to_string(hf.nx()) + "x" +
+                std::to_string(hf.ny()) + " failed: Embree error " + embreeErrorName(e) +
+                (refused ? " (past the benchmark's memory limit)" : ""));
+  }
+}
+
+BuiltMethod::~BuiltMethod() { release(); }
+
+void BuiltMethod::release() {
+  if (scene_) rtcReleaseScene(scene_);
+  scene_ = nullptr;
+  if (heightfield_) releaseHeightfieldGeometry(heightfield_);
+  heightfield_ = nullptr;
+  grid_.reset();
+}
+
+void BuiltMethod::toPbrtPrimIDs(std::vector<Hit>* hits) const {
+  if (!grid_) return;
+  for (Hit& h : *hits)
+    if (h.hit() && h.primID != RTC_INVALID_GEOMETRY_ID) h.primID = grid_->pbrtPrimID(h.primID, h.u, h.v);
+}
+
+TraversalStats BuiltMethod::stats() const { return heightfield_ ? traversalStats(heightfield_) : TraversalStats{}; }
+
+void BuiltMethod::resetStats() const {
+  if (heightfield_) resetTraversalStats(heightfield_);
+}
+
+}  // namespace hfe::bench

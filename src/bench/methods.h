@@ -1,0 +1,57 @@
+// The ways of tracing a heightfield that hf_bench compares, each built into its own Embree scene.
+#pragma once
+#include "grid_geometry.h"
+#include "memory_monitor.h"
+#include "rays.h"
+
+#include <hfembree/hfembree.h>
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hfe::bench {
+
+enum class Method { Dda, DdaNoCellBounds, DdaFlat, Bvh, BvhCompact, BvhRobust, BvhHigh, Grid };
+
+const std::vector<Method>& allMethods();
+std::string methodName(Method m);
+// Parses a method name as methodName() writes it; throws hfe::Error naming the valid ones.
+Method parseMethod(const std::string& name);
+bool isDda(Method m);
+
+// One method's committed scene over one heightfield, with what it cost to build.
+class BuiltMethod {
+ public:
+  // Builds the method's geometry and scene on the device. collectStats applies to the DDA methods.
+  // Throws hfe::Error when Embree fails (for example RTC_ERROR_OUT_OF_MEMORY past the monitor's limit).
+  BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightfield& hf, Method method,
+              bool collectStats = false);
+  ~BuiltMethod();
+  BuiltMethod(const BuiltMethod&) = delete;
+  BuiltMethod& operator=(const BuiltMethod&) = delete;
+
+  Method method() const { return method_; }
+  RTCScene scene() const { return scene_; }
+  double buildSeconds() const { return buildSeconds_; }
+  int64_t embreeBytes() const { return embreeBytes_; }        // retained after the commit
+  int64_t embreePeakBytes() const { return embreePeakBytes_; }  // highest during the build
+  int64_t libraryBytes() const { return libraryBytes_; }      // hfe::heightfieldGeometryBytes
+  // Rewrites the primIDs of hits from this method's scene as pbrt primIDs (only the grid's differ).
+  void toPbrtPrimIDs(std::vector<Hit>* hits) const;
+  TraversalStats stats() const;
+  void resetStats() const;
+
+ private:
+  void release();
+  Method method_;
+  RTCScene scene_ = nullptr;
+  RTCGeometry heightfield_ = nullptr;  // the DDA geometry, released with releaseHeightfieldGeometry
+  std::unique_ptr<GridGeometry> grid_;
+  double buildSeconds_ = 0;
+  int64_t embreeBytes_ = 0, embreePeakBytes_ = 0, libraryBytes_ = 0;
+};
+
+}  // namespace hfe::bench

@@ -1,0 +1,137 @@
+#include "record_output.h"
+
+#include <hfembree/hfembree.h>
+
+// nlohmann/json (Debian nlohmann-json3-dev): a well-kept JSON library instead of hand-written escaping.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+namespace hfe::bench {
+namespace {
+
+std::ofstream openOutput(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw Error("cannot write " + path);
+  return out;
+}
+
+double fraction(uint64_t count, uint64_t of) { return of ? double(count) / double(of) : 0.0; }
+
+nlohmann::ordered_json toJson(const Record& r) {
+  nlohmann::ordered_json j;
+  j["terrain"] = r.terrain;
+  j["nx"] = r.nx;
+  j["ny"] = r.ny;
+  j["samples"] = r.samples();
+  j["ray_set"] = r.raySet;
+  j["rays"] = r.rays;
+  j["method"] = r.method;
+  j["threads"] = r.threads;
+  if (!r.error.empty()) {
+    j["error"] = r.error;
+    return j;
+  }
+  j["repeats"] = r.repeats;
+  j["mrays_per_s"] = {{"median", r.mraysMedian}, {"min", r.mraysMin}, {"max", r.mraysMax}};
+  j["ns_per_ray"] = r.nsPerRay();
+  j["ratio_to_bvh"] = r.ratioToBvh > 0 ? nlohmann::ordered_json(r.ratioToBvh) : nlohmann::ordered_json();
+  j["build_s"] = r.buildSeconds;
+  j["memory"] = {{"embree_bytes", r.embreeBytes},
+                 {"embree_peak_bytes", r.embreePeakBytes},
+                 {"library_bytes", r.libraryBytes},
+                 {"bytes_per_sample", r.bytesPerSample()}};
+  const Accuracy& a = r.accuracy;
+  j["accuracy_vs_bvh"] = {
+      {"rays", a.rays},
+      {"both_hit", a.bothHit},
+      {"hit_miss_disagreements", a.hitMissDisagreements},
+      {"hit_miss_fraction", fraction(a.hitMissDisagreements, a.rays)},
+      {"primid_unexplained", a.primIDUnexplained},
+      {"primid_unexplained_fraction", fraction(a.primIDUnexplained, a.bothHit)},
+      {"primid_shared_edge", a.primIDExplained},
+      {"primid_shared_edge_fraction", fraction(a.primIDExplained, a.bothHit)},
+      {"rel_dt_max", a.relDtMax},
+      {"rel_dt_p999", a.relDtP999}};
+  if (r.hasStats)
+    j["dda_stats"] = {{"box_rays_fraction", r.boxRays},
+                      {"cells_visited_per_ray", r.cellsVisited},
+                      {"cells_passed_per_ray", r.cellsPassed},
+                      {"triangle_tests_per_ray", r.triangleTests}};
+  return j;
+}
+
+std::string humanBytes(double b) {
+  char s[32];
+  if (b >= 1 << 30) std::snprintf(s, sizeof s, "%.2fG", b / (1 << 30));
+  else if (b >= 1 << 20) std::snprintf(s, sizeof s, "%.1fM", b / (1 << 20));
+  else std::snprintf(s, sizeof s, "%.0fk", b / 1024);
+  return s;
+}
+
+}  // namespace
+
+void writeTable(std::ostream& out, const std::vector<Record>& records) {
+  char line[400];
+  std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3s %8s %17s %6s %8s %7s %6s %7s %8s %8s %8s %9s %6s %6s\n",
+                "terrain", "rays", "method", "thr", "Mray/s", "[min, max]", "x bvh", "ns/ray", "build", "B/smp",
+                "mem", "hit/miss", "primID", "dt/t.max", "dt/t.999", "cells", "tests");
+  out << line;
+  for (const Record& r : records) {
+    if (!r.error.empty()) {
+      std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3d   -- %s\n", r.terrain.c_str(), r.raySet.c_str(),
+                    r.method.c_str(), r.threads, r.error.c_str());
+      out << line;
+      continue;
+    }
+    char range[40], stats[40] = "     -      -";
+    std::snprintf(range, sizeof range, "[%.2f, %.2f]", r.mraysMin, r.mraysMax);
+    if (r.hasStats) std::snprintf(stats, sizeof stats, "%6.2f %6.2f", r.cellsVisited, r.triangleTests);
+    std::snprintf(line, sizeof line,
+                  "%-14s %-8s %-16s %3d %8.3f %17s %6.2f %8.1f %6.2fs %6.1f %7s %8llu %8llu %8.1e %9.1e %s\n",
+                  r.terrain.c_str(), r.raySet.c_str(), r.method.c_str(), r.threads, r.mraysMedian, range,
+                  r.ratioToBvh, r.nsPerRay(), r.buildSeconds, r.bytesPerSample(),
+                  humanBytes(double(r.embreeBytes + r.libraryBytes)).c_str(),
+                  (unsigned long long)r.accuracy.hitMissDisagreements,
+                  (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax, r.accuracy.relDtP999,
+                  stats);
+    out << line;
+  }
+}
+
+void writeJson(const std::string& path, const Machine& machine, const std::string& command,
+               const std::vector<Record>& records) {
+  nlohmann::ordered_json j;
+  j["machine"] = {{"cpu_model", machine.cpuModel}, {"cores", machine.cores},
+                  {"memory", machine.memory},      {"os", machine.os},
+                  {"compiler", machine.compiler},  {"embree_version", machine.embreeVersion},
+                  {"date", machine.date}};
+  j["command"] = command;
+  j["records"] = nlohmann::ordered_json::array();
+  for (const Record& r : records) j["records"].push_back(toJson(r));
+  openOutput(path) << j.dump(1) << "\n";
+}
+
+void writeCsv(const std::string& path, const std::vector<Record>& records) {
+  std::ofstream out = openOutput(path);
+  out << "terrain,nx,ny,ray_set,rays,method,threads,repeats,mrays_median,mrays_min,mrays_max,ns_per_ray,"
+         "ratio_to_bvh,build_s,embree_bytes,embree_peak_bytes,library_bytes,bytes_per_sample,both_hit,"
+         "hit_miss_disagreements,primid_unexplained,primid_shared_edge,rel_dt_max,rel_dt_p999,"
+         "box_rays_fraction,cells_visited_per_ray,cells_passed_per_ray,triangle_tests_per_ray,error\n";
+  out.precision(9);
+  for (const Record& r : records) {
+    const Accuracy& a = r.accuracy;
+    out << r.terrain << ',' << r.nx << ',' << r.ny << ',' << r.raySet << ',' << r.rays << ',' << r.method << ','
+        << r.threads << ',' << r.repeats << ',' << r.mraysMedian << ',' << r.mraysMin << ',' << r.mraysMax << ','
+        << r.nsPerRay() << ',' << r.ratioToBvh << ',' << r.buildSeconds << ',' << r.embreeBytes << ','
+        << r.embreePeakBytes << ',' << r.libraryBytes << ',' << r.bytesPerSample() << ',' << a.bothHit << ','
+        << a.hitMissDisagreements << ',' << a.primIDUnexplained << ',' << a.primIDExplained << ',' << a.relDtMax
+        << ',' << a.relDtP999 << ',';
+    if (r.hasStats) out << r.boxRays << ',' << r.cellsVisited << ',' << r.cellsPassed << ',' << r.triangleTests;
+    else out << ",,,";
+    out << ',' << '"' << r.error << '"' << '\n';
+  }
+}
+
+}  // namespace hfe::bench

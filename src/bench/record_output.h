@@ -1,0 +1,18 @@
+// hf_bench's records as a table for people, and as JSON and CSV for programs.
+#pragma once
+#include "machine.h"
+#include "record.h"
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace hfe::bench {
+
+void writeTable(std::ostream& out, const std::vector<Record>& records);
+// {"machine": {...}, "command": ..., "records": [one object per record]}
+void writeJson(const std::string& path, const Machine& machine, const std::string& command,
+               const std::vector<Record>& records);
+void writeCsv(const std::string& path, const std::vector<Record>& records);
+
+}  // namespace hfe::bench

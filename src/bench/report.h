@@ -1,0 +1,27 @@
+// hf_bench --report DIR: the error-against-run-time report, DIR/report.md with PNG plots (gnuplot).
+#pragma once
+#include "benchmark_run.h"
+#include "machine.h"
+#include "memory_monitor.h"
+
+#include <embree3/rtcore.h>
+
+#include <filesystem>
+#include <string>
+
+namespace hfe::bench {
+
+struct ReportConfig {
+  std::filesystem::path dir;
+  std::filesystem::path shared;
+  std::string scene;    // --scene: one more pbrt scene for the render-error part (empty: none)
+  std::string command;  // as typed, written into the report
+  Machine machine;
+  RunConfig run;        // the main run (terrains, ray sets, methods, threads, repeats)
+};
+
+// Runs the main benchmark, the size sweep and the render-error part, then writes DIR/report.md,
+// DIR/report.json, DIR/report.csv, DIR/data/ (the plotted numbers) and DIR/*.png.
+void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& monitor);
+
+}  // namespace hfe::bench

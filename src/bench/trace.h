@@ -1,0 +1,16 @@
+// Tracing a ray set through an Embree scene on a given number of threads, timed.
+#pragma once
+#include "rays.h"
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+namespace hfe::bench {
+
+// Traces every ray of the set (rtcIntersect1, or rtcOccluded1 for occlusion sets) on `threads` threads
+// that take chunks of rays from a shared counter, writes one Hit per ray to *hits (resized) and returns
+// the wall-clock seconds from the first ray to the last.
+double traceRays(RTCScene scene, const RaySet& set, int threads, std::vector<Hit>* hits);
+
+}  // namespace hfe::bench

@@ -1,0 +1,160 @@
+// hf_bench --quick --json: the records have the documented shape, cover every terrain x ray set x
+// method x thread count, and their accuracy figures are sane (methods that trace the same triangles
+// agree with bvh). Speed is never judged here.
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int run(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string("'") + HF_BENCH_EXE + "' " + args + " >'" + log.string() + "' 2>&1";
+  return std::system(cmd.c_str());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+class BenchQuick : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("hf_bench_quick_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    status_ = run("--quick --json '" + (dir_ / "q.json").string() + "' --csv '" + (dir_ / "q.csv").string() + "'",
+                  dir_ / "q.log");
+    if (status_ == 0) doc_ = json::parse(std::ifstream(dir_ / "q.json"));
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static inline fs::path dir_;
+  static inline int status_ = -1;
+  static inline json doc_;
+};
+
+TEST_F(BenchQuick, RunsAndWritesJsonWithTheMachine) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  const json& m = doc_.at("machine");
+  for (const char* key : {"cpu_model", "compiler", "embree_version", "date"})
+    EXPECT_FALSE(m.at(key).get<std::string>().empty()) << key;
+  EXPECT_GE(m.at("cores").get<int>(), 1);
+  EXPECT_NE(doc_.at("command").get<std::string>().find("--quick"), std::string::npos);
+}
+
+TEST_F(BenchQuick, CoversEveryCombinationOnce) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  std::set<std::string> terrains, sets, methods;
+  std::set<int> threads;
+  std::map<std::string, int> seen;
+  for (const json& r : doc_.at("records")) {
+    const std::string t = r.at("terrain"), s = r.at("ray_set"), m = r.at("method");
+    const int th = r.at("threads");
+    terrains.insert(t), sets.insert(s), methods.insert(m), threads.insert(th);
+    ++seen[t + "/" + s + "/" + m + "/" + std::to_string(th)];
+  }
+  EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
+  for (const char* m : {"dda", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid"})
+    EXPECT_TRUE(methods.count(m)) << m;
+  EXPECT_TRUE(threads.count(1));
+  EXPECT_EQ(seen.size(), terrains.size() * sets.size() * methods.size() * threads.size());
+  for (const auto& [key, count] : seen) EXPECT_EQ(count, 1) << key;
+}
+
+TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  for (const json& r : doc_.at("records")) {
+    const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" +
+                           r.at("method").get<std::string>() + "/" + std::to_string(r.at("threads").get<int>());
+    ASSERT_FALSE(r.contains("error")) << id << ": " << r.dump();
+    EXPECT_GE(r.at("repeats").get<int>(), 5) << id;
+    const json& t = r.at("mrays_per_s");
+    EXPECT_GT(t.at("min").get<double>(), 0) << id;
+    EXPECT_LE(t.at("min").get<double>(), t.at("median").get<double>()) << id;
+    EXPECT_LE(t.at("median").get<double>(), t.at("max").get<double>()) << id;
+    EXPECT_NEAR(r.at("ns_per_ray").get<double>(), 1e3 / t.at("median").get<double>(), 1e-6 * r.at("ns_per_ray").get<double>());
+    const json& mem = r.at("memory");
+    const double bytes = mem.at("embree_bytes").get<double>() + mem.at("library_bytes").get<double>();
+    EXPECT_GT(bytes, 0) << id;
+    EXPECT_NEAR(mem.at("bytes_per_sample").get<double>(), bytes / r.at("samples").get<double>(), 1e-6) << id;
+    // Every method stores at least the heights: 4 bytes a sample.
+    EXPECT_GE(mem.at("bytes_per_sample").get<double>(), 4.0) << id;
+    EXPECT_GE(r.at("build_s").get<double>(), 0) << id;
+    EXPECT_EQ(r.at("samples").get<uint64_t>(), r.at("nx").get<uint64_t>() * r.at("ny").get<uint64_t>()) << id;
+  }
+}
+
+TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  for (const json& r : doc_.at("records")) {
+    const std::string method = r.at("method");
+    const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" + method;
+    const json& a = r.at("accuracy_vs_bvh");
+    const uint64_t rays = a.at("rays"), both = a.at("both_hit"), hm = a.at("hit_miss_disagreements");
+    EXPECT_EQ(rays, r.at("rays").get<uint64_t>()) << id;
+    EXPECT_LE(both + hm, rays) << id;
+    EXPECT_NEAR(a.at("hit_miss_fraction").get<double>(), double(hm) / double(rays), 1e-12) << id;
+    const double p999 = a.at("rel_dt_p999"), max = a.at("rel_dt_max");
+    EXPECT_LE(p999, max) << id;
+    if (method == "bvh") {
+      // The reference against its own second trace: deterministic, so exactly equal.
+      EXPECT_EQ(hm, 0u) << id;
+      EXPECT_EQ(a.at("primid_unexplained").get<uint64_t>(), 0u) << id;
+      EXPECT_EQ(max, 0.0) << id;
+      continue;
+    }
+    // Every method traces the same triangles: disagreements are rounding on edges, and rare.
+    EXPECT_LE(a.at("hit_miss_fraction").get<double>(), 2e-3) << id;
+    EXPECT_LE(a.at("primid_unexplained_fraction").get<double>(), 2e-3) << id;
+    EXPECT_LT(p999, 1e-4) << id;
+    if (r.at("ray_set") != "shadow") EXPECT_GT(both, rays / 20) << id << ": too few hits to judge accuracy";
+  }
+}
+
+TEST_F(BenchQuick, DdaStatisticsArePlausible) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  int withStats = 0;
+  for (const json& r : doc_.at("records")) {
+    const std::string method = r.at("method");
+    const bool dda = method.rfind("dda", 0) == 0;
+    ASSERT_EQ(r.contains("dda_stats"), dda) << method;
+    if (!dda) continue;
+    ++withStats;
+    const json& s = r.at("dda_stats");
+    const double visited = s.at("cells_visited_per_ray"), passed = s.at("cells_passed_per_ray"),
+                 tests = s.at("triangle_tests_per_ray"), box = s.at("box_rays_fraction");
+    EXPECT_GT(box, 0);
+    EXPECT_LE(box, 1);
+    EXPECT_GE(visited, passed);
+    EXPECT_GT(visited, 0);
+    EXPECT_LE(tests, 2 * visited + 1e-9);  // two triangles a cell at most
+    if (method == "dda") EXPECT_LE(tests, 2 * passed + 1e-9);
+  }
+  EXPECT_GT(withStats, 0);
+}
+
+TEST(BenchCli, BadInputGivesAClearErrorAndNonZeroExit) {
+  const fs::path log = fs::temp_directory_path() / ("hf_bench_bad_" + std::to_string(::getpid()) + ".log");
+  EXPECT_NE(run("--terrain /nonexistent/terrain.hgt --rays 16", log), 0);
+  EXPECT_NE(slurp(log).find("/nonexistent/terrain.hgt"), std::string::npos) << slurp(log);
+  EXPECT_NE(run("--rays many", log), 0);
+  EXPECT_NE(slurp(log).find("--rays"), std::string::npos) << slurp(log);
+  EXPECT_NE(run("--methods dda,kdtree", log), 0);
+  EXPECT_NE(slurp(log).find("kdtree"), std::string::npos) << slurp(log);
+  EXPECT_NE(run("--frobnicate", log), 0);
+  fs::remove(log);
+}
+
+}  // namespace
