@@ -165,3 +165,89 @@ TEST(Fbm, InvalidParamsThrow) {
     }
   }
 }
+
+// --- hf_terrain, the tool: its files hold exactly fbm()'s heights; usage errors exit non-zero. ----------
+
+#include <hfembree/io.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace {
+
+std::filesystem::path toolDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hfe_test_hf_terrain_" + std::to_string(::getpid()) + "_" + info->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+int runTool(const std::string& args) {
+  const int status = std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>/dev/null >/dev/null").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(HfTerrain, FilesHoldTheGeneratorsHeights) {
+  const auto dir = toolDir();
+  FbmParams p;
+  p.nx = 61;
+  p.ny = 47;
+  p.seed = 12345678901234ull;
+  p.octaves = 5;
+  p.baseFrequency = 3;
+  p.gain = 0.6f;
+  p.amplitude = 0.25f;
+  p.seaFraction = 0.2f;
+  const std::vector<float> expected = fbm(p);
+  const std::string args = "--nx 61 --ny 47 --seed 12345678901234 --octaves 5 --frequency 3 --gain 0.6 "
+                           "--amplitude 0.25 --sea-fraction 0.2 -o ";
+  ASSERT_EQ(runTool(args + (dir / "t.pbrt").string()), 0);
+  ASSERT_EQ(runTool(args + (dir / "t.tif").string()), 0);
+  ASSERT_EQ(runTool(args + (dir / "t.png").string()), 0);
+  const hfe::io::HeightGrid pbrt = hfe::io::loadPbrtHeightfield((dir / "t.pbrt").string());
+  EXPECT_EQ(pbrt.nx, p.nx);
+  EXPECT_EQ(pbrt.ny, p.ny);
+  EXPECT_TRUE(bitwiseEqual(pbrt.heights, expected));
+  EXPECT_TRUE(bitwiseEqual(hfe::io::loadImageHeightfield((dir / "t.tif").string()).heights, expected));
+  const hfe::io::HeightGrid png = hfe::io::loadImageHeightfield((dir / "t.png").string());
+  for (size_t k = 0; k < expected.size(); ++k) ASSERT_NEAR(png.heights[k], expected[k], 0.5 / 65535 + 1e-7) << k;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HfTerrain, SeaLPresetIsAGentleThousandSquareField) {
+  const auto dir = toolDir();
+  const std::string out = (dir / "sea-l.pbrt").string();
+  ASSERT_EQ(runTool("--preset sea-l -o " + out), 0);
+  const hfe::io::HeightGrid g = hfe::io::loadPbrtHeightfield(out);
+  EXPECT_EQ(g.nx, 1000u);
+  EXPECT_EQ(g.ny, 1000u);
+  const auto [lo, hi] = std::minmax_element(g.heights.begin(), g.heights.end());
+  EXPECT_EQ(*lo, -0.5f);
+  EXPECT_EQ(*hi, 0.5f);
+  // Gently rolling: neighbouring samples differ by a small part of the range everywhere.
+  float steepest = 0;
+  for (uint32_t j = 0; j < g.ny; ++j)
+    for (uint32_t i = 1; i < g.nx; ++i) steepest = std::max(steepest, std::abs(g.height(i, j) - g.height(i - 1, j)));
+  EXPECT_LT(steepest, 0.05f);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HfTerrain, UsageErrorsExitNonZeroAndWriteNothing) {
+  const auto dir = toolDir();
+  const std::string out = (dir / "x.pbrt").string();
+  // Each run loads OpenImageIO's many shared libraries (about a second): a few representative cases.
+  const char* bad[] = {"", "--nx abc -o ", "--preset nosuch -o ", "--sea-fraction 1 -o "};
+  for (const char* args : bad) {
+    EXPECT_NE(runTool(std::string(args) + (std::string(args).empty() ? "" : out)), 0) << args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+  EXPECT_NE(runTool("-o " + (dir / "x.exr").string()), 0);
+  EXPECT_NE(runTool("-o " + (dir / "no" / "such" / "dir.pbrt").string()), 0);
+  std::filesystem::remove_all(dir);
+}

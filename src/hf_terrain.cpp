@@ -1,0 +1,145 @@
+// hf_terrain: writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG or a float TIFF.
+//
+//   hf_terrain --preset sea-l -o sea-l.pbrt
+//   hf_terrain --nx 512 --ny 256 --seed 7 --sea-fraction 0.3 -o islands.png
+#include <hfembree/io.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fbm.h"
+
+namespace {
+
+using hfe::terrain::FbmParams;
+
+struct Preset {
+  const char* name;
+  const char* what;
+  FbmParams params;
+};
+
+FbmParams makeParams(uint32_t side, int octaves, float frequency, float amplitude, float sea) {
+  FbmParams p;
+  p.nx = p.ny = side;
+  p.octaves = octaves;
+  p.baseFrequency = frequency;
+  p.amplitude = amplitude;
+  p.seaFraction = sea;
+  return p;
+}
+
+// sea-l stands in for the CS348B sea-l.pbrt that landsea-big.pbrt includes (Scale 4 4 .04, mirror): the
+// role of sea.pbrt (about 3 waves across, heights of order +-0.5) at 1000x1000, with 6 octaves so that
+// the finest waves still span about 8 samples and the mirror stays smooth.
+const Preset kPresets[] = {
+    {"sea-l", "1000x1000 gently rolling sea, heights -0.5..0.5", makeParams(1000, 6, 4, 0.5f, 0)},
+    {"land", "1000x1000 hills, heights -0.6..0.6 (as land.pbrt's)", makeParams(1000, 8, 3, 0.6f, 0)},
+    {"demo", "512x512 islands, 40% flat sea, heights -1..1", makeParams(512, 8, 3, 1, 0.4f)},
+};
+
+struct Options {
+  FbmParams params;
+  std::string presetName, output;
+};
+
+// Returns false with the exit code in *exitCode when the program must stop (help, or a usage error).
+bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
+  CLI::App app{"Writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG or a float TIFF.", "hf_terrain"};
+  std::string presetHelp = "start from a preset (explicit options override it):";
+  std::vector<std::string> presetNames;
+  for (const Preset& p : kPresets) {
+    presetHelp += std::string("\n  ") + p.name + ": " + p.what;
+    presetNames.emplace_back(p.name);
+  }
+  std::string preset;
+  app.add_option("--preset", preset, presetHelp)->check(CLI::IsMember(presetNames));
+  FbmParams given;
+  CLI::Option* nx = app.add_option("--nx", given.nx, "grid width in samples (default 1000)");
+  CLI::Option* ny = app.add_option("--ny", given.ny, "grid height in samples (default 1000)");
+  CLI::Option* seed = app.add_option("--seed", given.seed, "random seed (unsigned 64-bit)");
+  CLI::Option* octaves = app.add_option("--octaves", given.octaves, "number of noise octaves");
+  CLI::Option* frequency = app.add_option("--frequency", given.baseFrequency, "features of the first octave across the field");
+  CLI::Option* lacunarity = app.add_option("--lacunarity", given.lacunarity, "frequency ratio between octaves");
+  CLI::Option* gain = app.add_option("--gain", given.gain, "amplitude ratio between octaves");
+  CLI::Option* amplitude = app.add_option("--amplitude", given.amplitude, "heights span [-A, A] before the sea");
+  CLI::Option* sea = app.add_option("--sea-fraction", given.seaFraction, "fraction of samples flattened to sea level, in [0, 1)");
+  app.add_option("-o,--output", o->output,
+                 "OUT.pbrt (unit square, pbrt order), OUT.png (16-bit, scale recorded in the file) or OUT.tif "
+                 "(float32); image row 0 is north (+y)")
+      ->required()
+      ->check([](const std::string& path) {
+        std::string ext = std::filesystem::path(path).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        return ext == ".pbrt" || ext == ".png" || ext == ".tif" || ext == ".tiff"
+                   ? std::string()
+                   : "the output must end in .pbrt, .png, .tif or .tiff: " + path;
+      });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    *exitCode = app.exit(e);
+    return false;
+  }
+  for (const Preset& p : kPresets)
+    if (preset == p.name) {
+      o->params = p.params;
+      o->presetName = p.name;
+    }
+  FbmParams& p = o->params;
+  if (*nx) p.nx = given.nx;
+  if (*ny) p.ny = given.ny;
+  if (*seed) p.seed = given.seed;
+  if (*octaves) p.octaves = given.octaves;
+  if (*frequency) p.baseFrequency = given.baseFrequency;
+  if (*lacunarity) p.lacunarity = given.lacunarity;
+  if (*gain) p.gain = given.gain;
+  if (*amplitude) p.amplitude = given.amplitude;
+  if (*sea) p.seaFraction = given.seaFraction;
+  return true;
+}
+
+std::string describe(const Options& o) {
+  const FbmParams& p = o.params;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "hf_terrain%s%s --nx %u --ny %u --seed %llu --octaves %d --frequency %g --lacunarity %g "
+                "--gain %g --amplitude %g --sea-fraction %g",
+                o.presetName.empty() ? "" : " --preset ", o.presetName.c_str(), p.nx, p.ny,
+                static_cast<unsigned long long>(p.seed), p.octaves, double(p.baseFrequency),
+                double(p.lacunarity), double(p.gain), double(p.amplitude), double(p.seaFraction));
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (int code = 0; !parseArgs(argc, argv, &o, &code)) return code;
+  std::string ext = std::filesystem::path(o.output).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  try {
+    hfe::io::HeightGrid grid;
+    grid.nx = o.params.nx;
+    grid.ny = o.params.ny;
+    grid.heights = hfe::terrain::fbm(o.params);
+    grid.placement = hfe::io::unitSquarePlacement(grid.nx, grid.ny);
+    const std::string command = describe(o);
+    if (ext == ".pbrt") hfe::io::writePbrtHeightfield(o.output, grid, "written by: " + command);
+    else if (ext == ".png") hfe::io::writePng16(o.output, grid);
+    else hfe::io::writeFloatTiff(o.output, grid);
+    const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
+    std::fprintf(stderr, "hf_terrain: wrote %s: %ux%u, heights %g..%g (%s)\n", o.output.c_str(), grid.nx, grid.ny,
+                 double(*lo), double(*hi), command.c_str());
+  } catch (const hfe::Error& e) {
+    std::fprintf(stderr, "hf_terrain: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
