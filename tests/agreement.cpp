@@ -1,7 +1,5 @@
 #include "agreement.h"
 
-#include "brute_force.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +11,8 @@
 #include <limits>
 #include <random>
 #include <sstream>
+
+#include "brute_force.h"
 
 namespace hfe::test {
 
@@ -26,7 +26,7 @@ Device::Device() : device_(rtcNewDevice(nullptr)) {
 Device::~Device() { rtcReleaseDevice(device_); }
 void Device::onError(void* self, RTCError code, const char* message) {
   static_cast<Device*>(self)->errors_.push_back("embree error " + std::to_string(int(code)) + ": " +
-                                               (message ? message : ""));
+                                                (message ? message : ""));
 }
 
 namespace {
@@ -105,14 +105,22 @@ ScenePair::~ScenePair() {
 
 const char* pathName(Path path) {
   switch (path) {
-    case Path::Intersect1: return "rtcIntersect1";
-    case Path::Intersect4: return "rtcIntersect4";
-    case Path::Intersect8: return "rtcIntersect8";
-    case Path::Intersect16: return "rtcIntersect16";
-    case Path::Occluded1: return "rtcOccluded1";
-    case Path::Occluded4: return "rtcOccluded4";
-    case Path::Occluded8: return "rtcOccluded8";
-    case Path::Occluded16: return "rtcOccluded16";
+    case Path::Intersect1:
+      return "rtcIntersect1";
+    case Path::Intersect4:
+      return "rtcIntersect4";
+    case Path::Intersect8:
+      return "rtcIntersect8";
+    case Path::Intersect16:
+      return "rtcIntersect16";
+    case Path::Occluded1:
+      return "rtcOccluded1";
+    case Path::Occluded4:
+      return "rtcOccluded4";
+    case Path::Occluded8:
+      return "rtcOccluded8";
+    case Path::Occluded16:
+      return "rtcOccluded16";
   }
   return "?";
 }
@@ -121,10 +129,17 @@ bool isOcclusion(Path path) { return path >= Path::Occluded1; }
 namespace {
 int packetWidth(Path path) {
   switch (path) {
-    case Path::Intersect4: case Path::Occluded4: return 4;
-    case Path::Intersect8: case Path::Occluded8: return 8;
-    case Path::Intersect16: case Path::Occluded16: return 16;
-    default: return 1;
+    case Path::Intersect4:
+    case Path::Occluded4:
+      return 4;
+    case Path::Intersect8:
+    case Path::Occluded8:
+      return 8;
+    case Path::Intersect16:
+    case Path::Occluded16:
+      return 16;
+    default:
+      return 1;
   }
 }
 
@@ -137,20 +152,32 @@ bool laneActive(size_t rayIndex, int width) {
 
 constexpr uint32_t sentinel(int field) { return 0x7FA0BEEFu + uint32_t(field); }
 
-template <int N> struct Packet;
-template <> struct Packet<4> {
+template <int N>
+struct Packet;
+template <>
+struct Packet<4> {
   using RayHit = RTCRayHit4;
   using RayOnly = RTCRay4;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) { rtcIntersect4(v, s, c, r); }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) { rtcOccluded4(v, s, c, r); }
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect4(v, s, c, r);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) {
+    rtcOccluded4(v, s, c, r);
+  }
 };
-template <> struct Packet<8> {
+template <>
+struct Packet<8> {
   using RayHit = RTCRayHit8;
   using RayOnly = RTCRay8;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) { rtcIntersect8(v, s, c, r); }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) { rtcOccluded8(v, s, c, r); }
+  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect8(v, s, c, r);
+  }
+  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) {
+    rtcOccluded8(v, s, c, r);
+  }
 };
-template <> struct Packet<16> {
+template <>
+struct Packet<16> {
   using RayHit = RTCRayHit16;
   using RayOnly = RTCRay16;
   static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
@@ -161,7 +188,8 @@ template <> struct Packet<16> {
   }
 };
 
-template <class RayT> void setRayLane(RayT& r, int k, const Ray& in) {
+template <class RayT>
+void setRayLane(RayT& r, int k, const Ray& in) {
   r.org_x[k] = in.org.x;
   r.org_y[k] = in.org.y;
   r.org_z[k] = in.org.z;
@@ -192,20 +220,23 @@ void setRay(RTCRay& r, const Ray& in) {
 }
 
 // The packet structs are arrays of 4-byte fields of N lanes each: lane k of field f is word f*N + k.
-template <class T, int N> void fillLaneSentinels(T& packet, int k) {
+template <class T, int N>
+void fillLaneSentinels(T& packet, int k) {
   static_assert(sizeof(T) % (4 * N) == 0);
   uint32_t* w = reinterpret_cast<uint32_t*>(&packet);
   for (int f = 0; f < int(sizeof(T) / (4 * N)); ++f) w[f * N + k] = sentinel(f);
 }
-template <class T, int N> bool laneUntouched(const T& packet, int k) {
+template <class T, int N>
+bool laneUntouched(const T& packet, int k) {
   const uint32_t* w = reinterpret_cast<const uint32_t*>(&packet);
   for (int f = 0; f < int(sizeof(T) / (4 * N)); ++f)
     if (w[f * N + k] != sentinel(f)) return false;
   return true;
 }
 
-template <int N> void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion,
-                                   std::vector<TraceResult>& out) {
+template <int N>
+void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion,
+                  std::vector<TraceResult>& out) {
   using P = Packet<N>;
   for (size_t base = 0; base < rays.size(); base += N) {
     alignas(64) int valid[N];
@@ -259,13 +290,26 @@ template <int N> void tracePackets(RTCScene scene, const std::vector<Ray>& rays,
 std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path) {
   std::vector<TraceResult> out(rays.size());
   switch (path) {
-    case Path::Intersect4: tracePackets<4>(scene, rays, false, out); return out;
-    case Path::Intersect8: tracePackets<8>(scene, rays, false, out); return out;
-    case Path::Intersect16: tracePackets<16>(scene, rays, false, out); return out;
-    case Path::Occluded4: tracePackets<4>(scene, rays, true, out); return out;
-    case Path::Occluded8: tracePackets<8>(scene, rays, true, out); return out;
-    case Path::Occluded16: tracePackets<16>(scene, rays, true, out); return out;
-    default: break;
+    case Path::Intersect4:
+      tracePackets<4>(scene, rays, false, out);
+      return out;
+    case Path::Intersect8:
+      tracePackets<8>(scene, rays, false, out);
+      return out;
+    case Path::Intersect16:
+      tracePackets<16>(scene, rays, false, out);
+      return out;
+    case Path::Occluded4:
+      tracePackets<4>(scene, rays, true, out);
+      return out;
+    case Path::Occluded8:
+      tracePackets<8>(scene, rays, true, out);
+      return out;
+    case Path::Occluded16:
+      tracePackets<16>(scene, rays, true, out);
+      return out;
+    default:
+      break;
   }
   for (size_t i = 0; i < rays.size(); ++i) {
     RTCIntersectContext ctx;
@@ -348,9 +392,9 @@ std::string describe(const char* kind, Path path, size_t index, const Ray& r, co
       s << "occluded\n";
       return;
     }
-    s << "geomID " << x.geomID << " instID " << x.instID << " primID " << x.primID << " t " << hex(x.t) << " ("
-      << x.t << ") u " << hex(x.u) << " v " << hex(x.v) << " Ng (" << hex(x.ng[0]) << ", " << hex(x.ng[1])
-      << ", " << hex(x.ng[2]) << ")\n";
+    s << "geomID " << x.geomID << " instID " << x.instID << " primID " << x.primID << " t " << hex(x.t)
+      << " (" << x.t << ") u " << hex(x.u) << " v " << hex(x.v) << " Ng (" << hex(x.ng[0]) << ", "
+      << hex(x.ng[1]) << ", " << hex(x.ng[2]) << ")\n";
   };
   one("expected (triangle BVH)", bvh);
   one("got (DDA)", dda);
@@ -474,8 +518,8 @@ AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& ra
     char line[256];
     for (size_t k = 0; k < near.size() && k < 6; ++k) {
       const auto& c = near[k];
-      std::snprintf(line, sizeof line, "    brute force: geomID %u primID %u t %.9g u %.6g v %.6g (%s)\n", c.geomID,
-                    c.primID, c.h.t, c.h.u, c.h.v, c.marginal ? "marginal" : "robust");
+      std::snprintf(line, sizeof line, "    brute force: geomID %u primID %u t %.9g u %.6g v %.6g (%s)\n",
+                    c.geomID, c.primID, c.h.t, c.h.u, c.h.v, c.marginal ? "marginal" : "robust");
       text += line;
     }
     if (near.empty()) text += "    brute force: no triangle within rounding of the segment\n";
@@ -506,8 +550,8 @@ AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& ra
     const TraceResult &a = dda[i], &b = bvh[i];
     if (!a.active || !b.active) {
       ++s.inactive;
-      if (!a.untouched || !b.untouched) mismatch(s.laneWritten, a.untouched ? "BVH wrote an inactive lane"
-                                                                          : "DDA wrote an inactive lane", i);
+      if (!a.untouched || !b.untouched)
+        mismatch(s.laneWritten, a.untouched ? "BVH wrote an inactive lane" : "DDA wrote an inactive lane", i);
       continue;
     }
     ++s.rays;
@@ -571,9 +615,11 @@ AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& ra
     const double ngScale = kFloatEps * length(e1) * length(e2);
     const double emax = std::max({length(e1), length(e2), length(triA[2] - triA[1])});
     const double ngScaleBvh =
-        ngScale + kFloatEps * emax * (length(triA[0] - ray.org) + oe + std::abs(double(b.t)) * length(ray.dir));
+        ngScale +
+        kFloatEps * emax * (length(triA[0] - ray.org) + oe + std::abs(double(b.t)) * length(ray.dir));
     auto ngDiff = [](const std::array<float, 3>& x, DVec y) {
-      return std::max({std::abs(double(x[0]) - y.x), std::abs(double(x[1]) - y.y), std::abs(double(x[2]) - y.z)});
+      return std::max(
+          {std::abs(double(x[0]) - y.x), std::abs(double(x[1]) - y.y), std::abs(double(x[2]) - y.z)});
     };
     const double dngExact = ngDiff(a.ng, ngRef);
     const double dng = ngDiff(a.ng, {b.ng[0], b.ng[1], b.ng[2]});
@@ -601,14 +647,15 @@ AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& ra
 void report(const std::string& name, const AgreementStats& s) {
   char line[1024];
   std::snprintf(line, sizeof line,
-                "[agreement] %-44s rays %8" PRIu64 " hits %8" PRIu64 " agree %8" PRIu64 " sharedEdge %4" PRIu64
-                " grazing %3" PRIu64 " mismatches %3" PRIu64 " (hitMiss %" PRIu64 " primID %" PRIu64
-                " geom/inst %" PRIu64 " t %" PRIu64 " uv %" PRIu64 " Ng %" PRIu64 " lanes %" PRIu64
-                " unclassified %" PRIu64 ") max|dt|/t %.3g (%.3g ulp-bound) max uv err %.3g (%.3g) "
+                "[agreement] %-44s rays %8" PRIu64 " hits %8" PRIu64 " agree %8" PRIu64
+                " sharedEdge %4" PRIu64 " grazing %3" PRIu64 " mismatches %3" PRIu64 " (hitMiss %" PRIu64
+                " primID %" PRIu64 " geom/inst %" PRIu64 " t %" PRIu64 " uv %" PRIu64 " Ng %" PRIu64
+                " lanes %" PRIu64 " unclassified %" PRIu64
+                ") max|dt|/t %.3g (%.3g ulp-bound) max uv err %.3g (%.3g) "
                 "max Ng rel err %.3g (%.3g; DDA vs exact %.3g)",
                 name.c_str(), s.rays, s.hits, s.agree, s.sharedEdge, s.grazing, s.mismatches(), s.hitMiss,
-                s.primID, s.geomOrInst, s.t, s.uv, s.ng, s.laneWritten, s.unclassified, s.maxRelDt, s.maxDtUlps,
-                s.maxUvErr, s.maxUvUlps, s.maxNgRelErr, s.maxNgUlps, s.maxNgExactUlps);
+                s.primID, s.geomOrInst, s.t, s.uv, s.ng, s.laneWritten, s.unclassified, s.maxRelDt,
+                s.maxDtUlps, s.maxUvErr, s.maxUvUlps, s.maxNgRelErr, s.maxNgUlps, s.maxNgExactUlps);
   std::cout << line << std::endl;
   using ::testing::Test;
   auto num = [](double v) {
@@ -721,7 +768,8 @@ std::vector<Ray> grazingRays(const Heightfield& hf, int count, uint64_t seed) {
     const double phi = r.uniform(0, 2 * M_PI);
     const double elev = r.uniform(1, 3) * M_PI / 180 * (r.coin() ? 1 : -1);
     const DVec d{std::cos(phi) * std::cos(elev), std::sin(phi) * std::cos(elev), std::sin(elev)};
-    const DVec p{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y, b.lo.z + r.uniform() * b.ext.z};
+    const DVec p{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y,
+                 b.lo.z + r.uniform() * b.ext.z};
     rays.push_back(makeRay(p - (1.5 * b.L) * d, d));
   }
   return rays;
@@ -751,8 +799,12 @@ std::vector<Ray> axisParallelRays(const Heightfield& hf, int count, uint64_t see
     o.z = b.hi.z + r.uniform(0.01, 0.5) * b.H;
     Ray ray = makeRay(o - (0.5 * b.L) * DVec{d.x, d.y, 0}, d);
     switch (kind) {
-      case 0: ray.dir.x = signedZero(r); break;
-      case 1: ray.dir.y = signedZero(r); break;
+      case 0:
+        ray.dir.x = signedZero(r);
+        break;
+      case 1:
+        ray.dir.y = signedZero(r);
+        break;
       case 2:  // horizontal, inside the height range
         ray.dir.z = signedZero(r);
         ray.org.z = float(b.lo.z + r.uniform() * b.ext.z);
@@ -849,7 +901,8 @@ std::vector<Ray> insideRays(const Heightfield& hf, int count, uint64_t seed) {
   const Box b = boxOf(hf);
   std::vector<Ray> rays;
   for (int k = 0; k < count; ++k) {
-    const DVec o{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y, b.lo.z + r.uniform() * b.ext.z};
+    const DVec o{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y,
+                 b.lo.z + r.uniform() * b.ext.z};
     rays.push_back(makeRay(o, sphere(r)));
   }
   return rays;
@@ -860,7 +913,8 @@ std::vector<Ray> belowSurfaceRays(const Heightfield& hf, int count, uint64_t see
   const Box b = boxOf(hf);
   std::vector<Ray> rays;
   while (int(rays.size()) < count) {
-    const double x = b.lo.x + r.uniform(0.001, 0.999) * b.ext.x, y = b.lo.y + r.uniform(0.001, 0.999) * b.ext.y;
+    const double x = b.lo.x + r.uniform(0.001, 0.999) * b.ext.x,
+                 y = b.lo.y + r.uniform(0.001, 0.999) * b.ext.y;
     const double z = surfaceHeight(hf, x, y) - r.uniform(0.001, 0.3) * b.H;
     const Vec3 o = toFloat({x, y, z});
     if (!(double(o.z) < surfaceHeight(hf, o.x, o.y))) continue;
@@ -896,8 +950,8 @@ std::vector<Ray> shadowRays(RTCScene bvhScene, const std::vector<Ray>& primary, 
     DVec n = normalize({hits[i].ng[0], hits[i].ng[1], hits[i].ng[2]});
     if (dot(n, d) > 0) n = -1 * n;
     // Off the surface by a little more than float rounding of the hit point.
-    const double offset = 64 * kFloatEps * (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) +
-                                            hits[i].t * length(d));
+    const double offset =
+        64 * kFloatEps * (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) + hits[i].t * length(d));
     const DVec so = p + offset * n;
     rays.push_back(makeRay(so, toDouble(light) - so, 1e-4f, 1 - 1e-4f));
   }

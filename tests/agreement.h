@@ -46,8 +46,8 @@ struct SceneSetup {
   GeometryOptions options;
   bool rejectOddPrimIDs = false;
   bool instanced = false;
-  unsigned instanceID = 0;                  // the instance's geomID in the top scene
-  std::array<float, 12> objectToWorld{};   // 3x4 column-major, as RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR
+  unsigned instanceID = 0;                // the instance's geomID in the top scene
+  std::array<float, 12> objectToWorld{};  // 3x4 column-major, as RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR
 };
 
 // The DDA scene and the triangle scene of one setup, with identical geomIDs.
@@ -69,7 +69,16 @@ class ScenePair {
   std::vector<RTCGeometry> ddaGeoms_, bvhGeoms_;
 };
 
-enum class Path { Intersect1, Intersect4, Intersect8, Intersect16, Occluded1, Occluded4, Occluded8, Occluded16 };
+enum class Path {
+  Intersect1,
+  Intersect4,
+  Intersect8,
+  Intersect16,
+  Occluded1,
+  Occluded4,
+  Occluded8,
+  Occluded16
+};
 const char* pathName(Path path);
 bool isOcclusion(Path path);
 inline constexpr Path kAllPaths[] = {Path::Intersect1, Path::Intersect4, Path::Intersect8, Path::Intersect16,
@@ -83,7 +92,8 @@ struct TraceResult {
   bool hit = false;       // a hit, or occluded
   float t = 0, u = 0, v = 0;
   std::array<float, 3> ng{};
-  unsigned primID = RTC_INVALID_GEOMETRY_ID, geomID = RTC_INVALID_GEOMETRY_ID, instID = RTC_INVALID_GEOMETRY_ID;
+  unsigned primID = RTC_INVALID_GEOMETRY_ID, geomID = RTC_INVALID_GEOMETRY_ID,
+           instID = RTC_INVALID_GEOMETRY_ID;
 };
 std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path);
 
@@ -103,7 +113,9 @@ struct AgreementStats {
   double maxNgExactUlps = 0;
   std::vector<std::string> examples;  // the first few mismatches, with hex floats
 
-  uint64_t mismatches() const { return hitMiss + primID + geomOrInst + t + uv + ng + laneWritten + unclassified; }
+  uint64_t mismatches() const {
+    return hitMiss + primID + geomOrInst + t + uv + ng + laneWritten + unclassified;
+  }
   void add(const AgreementStats& o);
 };
 

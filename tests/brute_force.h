@@ -23,7 +23,9 @@ inline DVec operator+(DVec a, DVec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}
 inline DVec operator-(DVec a, DVec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline DVec operator*(double s, DVec a) { return {s * a.x, s * a.y, s * a.z}; }
 inline double dot(DVec a, DVec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline DVec cross(DVec a, DVec b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+inline DVec cross(DVec a, DVec b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 inline double length(DVec a) { return std::sqrt(dot(a, a)); }
 inline DVec toDouble(const Vec3& v) { return {v.x, v.y, v.z}; }
 
@@ -115,12 +117,14 @@ inline BruteHit bruteForceNearest(const Heightfield& hf, const DRay& ray) {
 // whose x range meets the segment's part inside that row (one cell of padding each way), with the segment
 // first clipped to the heightfield's box. A superset of the triangles the segment meets, so a search
 // over it is as exact as one over all triangles, at the cost of the cells along the ray only.
-inline void forEachCandidate(const Heightfield& hf, const DRay& ray, const std::function<void(unsigned)>& visit) {
+inline void forEachCandidate(const Heightfield& hf, const DRay& ray,
+                             const std::function<void(unsigned)>& visit) {
   const Placement& pl = hf.placement();
   const double dx = pl.dx, dy = pl.dy;
   const double xlo = pl.x0 - dx, xhi = double(pl.x0) + double(hf.nx()) * dx;
   const double ylo = pl.y0 - dy, yhi = double(pl.y0) + double(hf.ny()) * dy;
-  const double zpad = 1e-6 * std::max({1.0, std::abs(double(hf.minHeight())), std::abs(double(hf.maxHeight()))});
+  const double zpad =
+      1e-6 * std::max({1.0, std::abs(double(hf.minHeight())), std::abs(double(hf.maxHeight()))});
   const double zlo = hf.minHeight() - zpad, zhi = hf.maxHeight() + zpad;
   auto clip = [](double o, double d, double lo, double hi, double& t0, double& t1) {
     if (d == 0) return o >= lo && o <= hi;

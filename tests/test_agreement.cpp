@@ -1,12 +1,11 @@
 // The contract: newHeightfieldGeometry (DDA) returns, ray by ray, what newTriangleGeometry (Embree's own
 // BVH over pbrt's split) returns, through every Embree query path. Allowed exceptions (shared edges,
 // grazing within rounding) are classified by the brute force and must be rare.
-#include "agreement.h"
+#include <hfembree/hfembree.h>
 
+#include "agreement.h"
 #include "shared_data.h"
 #include "terrain/fbm.h"
-
-#include <hfembree/hfembree.h>
 #ifdef HFE_HAVE_IO
 #include <hfembree/io.h>
 #endif

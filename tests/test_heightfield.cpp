@@ -1,0 +1,393 @@
+// Heightfield validation, bounds, texture coordinates, shading normals and the memory the geometries hold,
+// each checked against an independent computation (double precision, analytic normals, Embree's hits).
+#include <gtest/gtest.h>
+#include <hfembree/hfembree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <random>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "agreement.h"
+#include "brute_force.h"
+
+namespace hfe::test {
+namespace {
+
+// The message of the hfe::Error that f throws, or a failure if it throws nothing or something else.
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a non-hfe::Error: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
+}
+
+std::vector<float> ramp(uint32_t nx, uint32_t ny, float scale = 1) {
+  std::vector<float> h(size_t(nx) * ny);
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i) h[size_t(j) * nx + i] = scale * (std::sin(0.3f * i) + 0.1f * j);
+  return h;
+}
+
+TEST(HeightfieldValidation, TooFewSamplesNamesTheSide) {
+  const std::vector<float> h(16, 0.0f);
+  std::string m = errorOf([&] { Heightfield(1, 8, h.data()); });
+  EXPECT_NE(m.find("nx"), std::string::npos) << m;
+  EXPECT_NE(m.find('1'), std::string::npos) << m;
+  m = errorOf([&] { Heightfield(8, 1, h.data()); });
+  EXPECT_NE(m.find("ny"), std::string::npos) << m;
+  m = errorOf([&] { Heightfield(0, 0, h.data()); });
+  EXPECT_NE(m.find("nx"), std::string::npos) << m;
+}
+
+TEST(HeightfieldValidation, NullHeights) {
+  const std::string m = errorOf([] { Heightfield(4, 4, nullptr); });
+  EXPECT_FALSE(m.empty());
+  errorOf([] { Heightfield(4, 4, nullptr, Placement{}); });
+}
+
+TEST(HeightfieldValidation, NonFiniteHeightNamesTheSample) {
+  const uint32_t nx = 13, ny = 17;
+  for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity()}) {
+    auto h = ramp(nx, ny);
+    h[size_t(11) * nx + 7] = bad;  // sample (i, j) = (7, 11)
+    const std::string m = errorOf([&] { Heightfield(nx, ny, h.data()); });
+    EXPECT_TRUE(std::regex_search(m, std::regex(R"(\(\s*7\s*,\s*11\s*\))"))) << "message: " << m;
+  }
+}
+
+TEST(HeightfieldValidation, SpacingMustBeFiniteAndPositive) {
+  const auto h = ramp(5, 5);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (float bad : {0.0f, -0.0f, -1.0f, nan, inf, -inf}) {
+    std::string m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, 0, bad, 1}); });
+    EXPECT_NE(m.find("dx"), std::string::npos) << m;
+    m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, 0, 1, bad}); });
+    EXPECT_NE(m.find("dy"), std::string::npos) << m;
+  }
+}
+
+TEST(HeightfieldValidation, NonFinitePlacement) {
+  const auto h = ramp(5, 5);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  std::string m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{nan, 0, 1, 1}); });
+  EXPECT_NE(m.find("x0"), std::string::npos) << m;
+  m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, inf, 1, 1}); });
+  EXPECT_NE(m.find("y0"), std::string::npos) << m;
+  // Finite parameters whose far corner overflows: vertices at infinity would break both geometries.
+  errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, 0, 1e38f, 1}); });
+  errorOf([&] { Heightfield(5, 5, h.data(), Placement{3e38f, 0, 1e38f, 1}); });
+}
+
+// Absurd sizes must be refused before the heights are read: the buffer here holds 16 samples only, so
+// reading it as the claimed size would be caught by AddressSanitizer.
+TEST(HeightfieldValidation, AbsurdSizesAreRefusedBeforeReading) {
+  const std::vector<float> h(16, 0.0f);
+  const uint32_t big = kMaxSide + 1;
+  std::string m = errorOf([&] { Heightfield(big, 2, h.data()); });
+  EXPECT_NE(m.find("nx"), std::string::npos) << m;
+  m = errorOf([&] { Heightfield(2, big, h.data()); });
+  EXPECT_NE(m.find("ny"), std::string::npos) << m;
+  errorOf([&] { Heightfield(UINT32_MAX, UINT32_MAX, h.data()); });
+  // 2^16 x 2^16 wraps to 0 in 32 bits; 2^15 x (2^15 + 1) is just over kMaxSamples.
+  errorOf([&] { Heightfield(1u << 16, 1u << 16, h.data()); });
+  errorOf([&] { Heightfield(1u << 15, (1u << 15) + 1, h.data()); });
+  errorOf([&] { Heightfield(kMaxSide, kMaxSide, h.data()); });
+  static_assert(uint64_t(kMaxSide) * kMaxSide > kMaxSamples);
+}
+
+TEST(Heightfield, CopiesTheSamples) {
+  auto h = ramp(6, 4);
+  const Heightfield hf(6, 4, h.data());
+  const float before = hf.height(2, 3);
+  h[3 * 6 + 2] = 1e9f;
+  EXPECT_EQ(hf.height(2, 3), before);
+  EXPECT_NE(hf.heights(), h.data());
+  EXPECT_EQ(hf.sampleCount(), 24u);
+  EXPECT_EQ(hf.cellCount(), 15u);
+  EXPECT_EQ(hf.triangleCount(), 30u);
+}
+
+TEST(Heightfield, DefaultPlacementIsTheUnitSquare) {
+  const auto h = ramp(9, 5);
+  const Heightfield hf(9, 5, h.data());
+  EXPECT_EQ(hf.placement().x0, 0.0f);
+  EXPECT_EQ(hf.placement().y0, 0.0f);
+  EXPECT_NEAR(hf.placement().dx, 1.0 / 8, 1e-7);
+  EXPECT_NEAR(hf.placement().dy, 1.0 / 4, 1e-7);
+  EXPECT_NEAR(hf.vertex(8, 4).x, 1.0, 1e-6);
+  EXPECT_NEAR(hf.vertex(8, 4).y, 1.0, 1e-6);
+}
+
+TEST(Heightfield, VertexIsTheDocumentedFloatExpression) {
+  const auto h = ramp(40, 30);
+  const Placement p{1e6f, -3.7e5f, 0.37f, 1.9f};
+  const Heightfield hf(40, 30, h.data(), p);
+  for (uint32_t j = 0; j < 30; ++j)
+    for (uint32_t i = 0; i < 40; ++i) {
+      const Vec3 v = hf.vertex(i, j);
+      volatile float xi = float(i) * p.dx, yj = float(j) * p.dy;  // no contraction into an FMA
+      EXPECT_EQ(v.x, p.x0 + xi);
+      EXPECT_EQ(v.y, p.y0 + yj);
+      EXPECT_EQ(v.z, h[size_t(j) * 40 + i]);
+    }
+}
+
+TEST(Heightfield, BoundsAreTheExactBoxOfTheVertices) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> z(-50, 80);
+  for (const Placement& p : {Placement{}, Placement{1e6f, 1e6f, 1, 1}, Placement{-3, 2, 1e-4f, 2e-4f},
+                             Placement{5e5f, -1e5f, 1e4f, 3e4f}}) {
+    const uint32_t nx = 37, ny = 23;
+    std::vector<float> h(nx * ny);
+    for (float& v : h) v = z(rng);
+    const Heightfield hf(nx, ny, h.data(), p);
+    Bounds ref{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    for (uint32_t j = 0; j < ny; ++j)
+      for (uint32_t i = 0; i < nx; ++i) {
+        const Vec3 v = hf.vertex(i, j);
+        ref.lower = {std::min(ref.lower.x, v.x), std::min(ref.lower.y, v.y), std::min(ref.lower.z, v.z)};
+        ref.upper = {std::max(ref.upper.x, v.x), std::max(ref.upper.y, v.y), std::max(ref.upper.z, v.z)};
+      }
+    const Bounds b = hf.bounds();
+    EXPECT_EQ(b.lower.x, ref.lower.x);
+    EXPECT_EQ(b.lower.y, ref.lower.y);
+    EXPECT_EQ(b.lower.z, ref.lower.z);
+    EXPECT_EQ(b.upper.x, ref.upper.x);
+    EXPECT_EQ(b.upper.y, ref.upper.y);
+    EXPECT_EQ(b.upper.z, ref.upper.z);
+    EXPECT_EQ(hf.minHeight(), ref.lower.z);
+    EXPECT_EQ(hf.maxHeight(), ref.upper.z);
+  }
+}
+
+// pbrt's texture coordinates: (i/(nx-1), j/(ny-1)) at the vertices, interpolated with the hit's
+// barycentrics.
+void expectTextureCoords(const Heightfield& hf, unsigned primID, float u, float v) {
+  const auto g = gridCorners(hf, primID);
+  const double w0 = 1.0 - double(u) - v;
+  const double es = (w0 * g[0][0] + double(u) * g[1][0] + double(v) * g[2][0]) / (hf.nx() - 1);
+  const double et = (w0 * g[0][1] + double(u) * g[1][1] + double(v) * g[2][1]) / (hf.ny() - 1);
+  float s = -1, t = -1;
+  hf.textureCoords(primID, u, v, &s, &t);
+  EXPECT_NEAR(s, es, 4e-7 * (1 + std::abs(es))) << "primID " << primID << " u " << u << " v " << v;
+  EXPECT_NEAR(t, et, 4e-7 * (1 + std::abs(et))) << "primID " << primID << " u " << u << " v " << v;
+}
+
+TEST(Heightfield, TextureCoordsInterpolateTheGrid) {
+  const uint32_t nx = 57, ny = 31;
+  const auto h = ramp(nx, ny);
+  const Heightfield hf(nx, ny, h.data(), Placement{3, -2, 0.5f, 0.25f});
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> unit(0, 1);
+  for (int k = 0; k < 20000; ++k) {
+    const unsigned prim = rng() % hf.triangleCount();
+    float u = unit(rng), v = unit(rng);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    expectTextureCoords(hf, prim, u, v);
+  }
+  // The corners of the field.
+  expectTextureCoords(hf, 0, 0, 0);
+  expectTextureCoords(hf, hf.triangleCount() - 2, 0, 1);
+}
+
+// On real hits of the triangle mesh, (s, t) must also equal the hit point's grid position.
+TEST(Heightfield, TextureCoordsOfHitsAreTheGridPosition) {
+  const uint32_t nx = 65, ny = 65;
+  const auto h = ramp(nx, ny, 0.05f);
+  const Heightfield hf(nx, ny, h.data());
+  Device device;
+  SceneSetup setup;
+  setup.heightfields = {&hf};
+  const ScenePair scenes(device.get(), setup);
+  const auto rays = topDownRays(hf, 5000, 3);
+  const auto hits = trace(scenes.bvh(), rays, Path::Intersect1);
+  int n = 0;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    if (!hits[k].hit) continue;
+    ++n;
+    float s, t;
+    hf.textureCoords(hits[k].primID, hits[k].u, hits[k].v, &s, &t);
+    const double x = rays[k].org.x + double(hits[k].t) * rays[k].dir.x;
+    const double y = rays[k].org.y + double(hits[k].t) * rays[k].dir.y;
+    EXPECT_NEAR(s, x, 1e-5);  // unit square: grid position / (n-1) = x
+    EXPECT_NEAR(t, y, 1e-5);
+  }
+  EXPECT_GT(n, 1000);
+  EXPECT_TRUE(device.errors().empty());
+}
+
+Vec3 normalized(double x, double y, double z) {
+  const double l = std::sqrt(x * x + y * y + z * z);
+  return {float(x / l), float(y / l), float(z / l)};
+}
+double angleBetween(const Vec3& a, const Vec3& b) {
+  const double d = double(a.x) * b.x + double(a.y) * b.y + double(a.z) * b.z;
+  const double la = std::sqrt(double(a.x) * a.x + double(a.y) * a.y + double(a.z) * a.z);
+  const double lb = std::sqrt(double(b.x) * b.x + double(b.y) * b.y + double(b.z) * b.z);
+  return std::acos(std::clamp(d / (la * lb), -1.0, 1.0));
+}
+
+TEST(ShadingNormals, PlanarTerrainGivesThePlaneNormal) {
+  const uint32_t nx = 21, ny = 14;
+  const double a = 0.37, b = -1.25, c = 4;
+  const Placement p{-2, 5, 0.3f, 0.7f};
+  std::vector<float> h(nx * ny);
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i)
+      h[j * nx + i] = float(a * (p.x0 + double(i) * p.dx) + b * (p.y0 + double(j) * p.dy) + c);
+  const Heightfield hf(nx, ny, h.data(), p);
+  const ShadingNormals normals(hf);
+  const Vec3 expected = normalized(-a, -b, 1);  // the upward normal of z = a x + b y + c
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> unit(0, 1);
+  for (int k = 0; k < 5000; ++k) {
+    const unsigned prim = rng() % hf.triangleCount();
+    float u = unit(rng), v = unit(rng);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Vec3 n = normals.interpolate(prim, u, v);
+    EXPECT_NEAR(std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z), 1.0, 1e-6);
+    EXPECT_LT(angleBetween(n, expected), 2e-6)
+        << "primID " << prim << " (" << n.x << ", " << n.y << ", " << n.z << ")";
+  }
+}
+
+// The largest angle between the interpolated normal and the analytic normal of z = f(x, y) over [-1, 1]^2,
+// sampled at random points of interior cells (boundary samples have one-sided averages by design).
+template <class F, class G>
+double normalError(uint32_t n, F f, G gradient) {
+  const Placement p{-1, -1, float(2.0 / (n - 1)), float(2.0 / (n - 1))};
+  std::vector<float> h(size_t(n) * n);
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i)
+      h[size_t(j) * n + i] = float(f(p.x0 + double(i) * p.dx, p.y0 + double(j) * p.dy));
+  const Heightfield hf(n, n, h.data(), p);
+  const ShadingNormals normals(hf);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> unit(0, 1);
+  double worst = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const unsigned prim = rng() % hf.triangleCount();
+    const CellTriangle ct = cellOfPrimitive(hf, prim);
+    if (ct.i == 0 || ct.j == 0 || ct.i + 2 == n || ct.j + 2 == n) continue;
+    float u = unit(rng), v = unit(rng);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const auto tri = triangleVertices(hf, prim);
+    const double w0 = 1.0 - double(u) - v;
+    const double x = w0 * tri[0].x + u * tri[1].x + v * tri[2].x;
+    const double y = w0 * tri[0].y + u * tri[1].y + v * tri[2].y;
+    double gx, gy;
+    gradient(x, y, &gx, &gy);
+    worst = std::max(worst, angleBetween(normals.interpolate(prim, u, v), normalized(-gx, -gy, 1)));
+  }
+  return worst;
+}
+
+// On z = c (x^2 + y^2) the averaged vertex slopes are central differences, exact for a quadratic, and the
+// slopes are linear: the interpolated normal is the analytic one up to float rounding.
+TEST(ShadingNormals, ParaboloidMatchesTheAnalyticNormal) {
+  const double c = 0.8;
+  const double err = normalError(
+      65, [&](double x, double y) { return c * (x * x + y * y); },
+      [&](double x, double y, double* gx, double* gy) { *gx = 2 * c * x, *gy = 2 * c * y; });
+  std::cout << "[normals] paraboloid 65^2: max angle error " << err << " rad\n";
+  ::testing::Test::RecordProperty("paraboloid65", std::to_string(err));
+  EXPECT_LT(err, 2e-6);
+}
+
+// On a smooth non-polynomial surface the error is the discretisation's and shrinks with the cell size.
+TEST(ShadingNormals, SmoothSurfaceConverges) {
+  auto f = [](double x, double y) { return 0.4 * std::sin(3 * x) * std::cos(2 * y); };
+  auto g = [](double x, double y, double* gx, double* gy) {
+    *gx = 1.2 * std::cos(3 * x) * std::cos(2 * y);
+    *gy = -0.8 * std::sin(3 * x) * std::sin(2 * y);
+  };
+  const double coarse = normalError(17, f, g), fine = normalError(129, f, g);
+  std::cout << "[normals] sin*cos max angle error: 17^2 " << coarse << " rad, 129^2 " << fine << " rad\n";
+  ::testing::Test::RecordProperty("sincos17", std::to_string(coarse));
+  ::testing::Test::RecordProperty("sincos129", std::to_string(fine));
+  EXPECT_LT(coarse, 0.1);
+  EXPECT_LT(fine, coarse / 16);  // second order in the cell size: 8x finer grid, measured 61x smaller
+}
+
+TEST(ShadingNormals, GeometryLookupMatchesAndIsOptional) {
+  const uint32_t nx = 48, ny = 40;
+  const auto h = ramp(nx, ny);
+  const Heightfield hf(nx, ny, h.data(), Placement{0, 0, 0.5f, 0.5f});
+  Device device;
+  GeometryOptions with;
+  with.shadingNormals = true;
+  RTCGeometry gWith = newHeightfieldGeometry(device.get(), hf, with);
+  RTCGeometry gWithout = newHeightfieldGeometry(device.get(), hf, {});
+  const ShadingNormals normals(hf);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> unit(0, 1);
+  for (int k = 0; k < 2000; ++k) {
+    const unsigned prim = rng() % hf.triangleCount();
+    float u = unit(rng), v = unit(rng);
+    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const Vec3 a = shadingNormal(gWith, prim, u, v), b = normals.interpolate(prim, u, v);
+    EXPECT_NEAR(a.x, b.x, 1e-6);
+    EXPECT_NEAR(a.y, b.y, 1e-6);
+    EXPECT_NEAR(a.z, b.z, 1e-6);
+  }
+  EXPECT_THROW(shadingNormal(gWithout, 0, 0.25f, 0.25f), Error);
+  // Normals cost memory only when asked for; the heights are always held.
+  const size_t bytesWith = heightfieldGeometryBytes(gWith), bytesWithout = heightfieldGeometryBytes(gWithout);
+  std::cout << "[memory] " << nx << "x" << ny << ": " << bytesWithout << " B without normals, " << bytesWith
+            << " B with (ShadingNormals::memoryBytes " << normals.memoryBytes() << ")\n";
+  EXPECT_GT(bytesWith, bytesWithout);
+  EXPECT_GE(bytesWith - bytesWithout, normals.memoryBytes());
+  EXPECT_GE(bytesWithout, hf.sampleCount() * sizeof(float));
+  releaseHeightfieldGeometry(gWith);
+  releaseHeightfieldGeometry(gWithout);
+  EXPECT_TRUE(device.errors().empty());
+}
+
+// The geometry keeps its own reference to the heights: it still traces after the Heightfield is gone.
+TEST(HeightfieldGeometry, OutlivesItsHeightfield) {
+  const uint32_t n = 64;
+  const auto h = ramp(n, n, 0.05f);
+  Device device;
+  auto hf = std::make_unique<Heightfield>(n, n, h.data());
+  const Heightfield copy = *hf;
+  const auto rays = cameraRays(copy, 4000, 8);
+  RTCScene scene = rtcNewScene(device.get());
+  RTCGeometry g = newHeightfieldGeometry(device.get(), *hf, {});
+  rtcAttachGeometry(scene, g);
+  rtcCommitScene(scene);
+  hf.reset();
+  RTCScene ref = rtcNewScene(device.get());
+  RTCGeometry t = newTriangleGeometry(device.get(), copy);
+  rtcAttachGeometry(ref, t);
+  rtcCommitScene(ref);
+  const auto a = trace(scene, rays, Path::Intersect1), b = trace(ref, rays, Path::Intersect1);
+  int hits = 0;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    EXPECT_EQ(a[k].hit, b[k].hit);
+    hits += b[k].hit;
+    if (a[k].hit && b[k].hit) EXPECT_NEAR(a[k].t, b[k].t, 1e-4 * b[k].t);
+  }
+  EXPECT_GT(hits, 1000);
+  rtcReleaseScene(scene);
+  rtcReleaseScene(ref);
+  releaseHeightfieldGeometry(g);
+  rtcReleaseGeometry(t);
+  EXPECT_TRUE(device.errors().empty());
+}
+
+}  // namespace
+}  // namespace hfe::test
