@@ -4,6 +4,7 @@
 //   viewer_offline SCENE.pbrt [-o OUT] [-I DIR]... [--accel dda|bvh] [--spp N] [--threads N]
 //                  [--shading auto|flat|smooth] [--quiet] [--compare-accel]
 #include "render/film.h"
+#include "render/image_metrics.h"
 #include "render/render_scene.h"
 #include "render/scene_parser.h"
 #include "render/tile_renderer.h"
@@ -137,12 +138,7 @@ int main(int argc, char** argv) {
       BuildOptions other = options;
       other.accel = options.accel == Accel::Dda ? Accel::Bvh : Accel::Dda;
       const Timed alt = buildAndRender(scene, other, settings);
-      size_t n = 0;
-      for (size_t i = 0; i < main.result.image.pixels.size(); ++i) {
-        const Rgb a = main.result.image.pixels[i], b = alt.result.image.pixels[i];
-        n += a.r != b.r || a.g != b.g || a.b != b.b;
-      }
-      differing = n;
+      differing = countDifferingPixels(main.result.image, alt.result.image);
     }
     writeImage(out.string(), main.result.image);
 

@@ -10,6 +10,7 @@ find_package(CLI11 CONFIG REQUIRED)
 add_library(hfembree_render STATIC
   camera.cpp
   film.cpp
+  image_metrics.cpp
   integrator.cpp
   lights.cpp
   materials.cpp

@@ -39,6 +39,9 @@ class ParamSet {
   // "texture Kd").
   void markUsed(std::string_view name);
 
+  // The list as parsed, for readers that take it whole (hfe::io's heightfield); mark what they read.
+  const std::vector<pbrt::Param>& params() const { return params_; }
+
   void checkAllUsed() const;
   [[noreturn]] void error(int line, const std::string& message) const;
   [[noreturn]] void error(const std::string& message) const { error(line_, message); }

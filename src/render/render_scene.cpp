@@ -1,10 +1,59 @@
 #include "render_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 namespace hfe::render {
+
+namespace {
+
+struct Vec3d {
+  double x, y, z;
+};
+Vec3d operator-(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3d cross(Vec3d a, Vec3d b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+Vec3d toDouble(hfe::Vec3 v) { return {v.x, v.y, v.z}; }
+
+// The world ray in an affine object space, in double (the ray parameter t is the same in both spaces).
+void objectRay(const Transform& objectToWorld, const Ray& ray, Vec3d* o, Vec3d* d) {
+  const auto& m = objectToWorld.inverseMatrix().m;
+  const double p[3] = {ray.org.x, ray.org.y, ray.org.z}, v[3] = {ray.dir.x, ray.dir.y, ray.dir.z};
+  double r[2][3];
+  for (int i = 0; i < 3; ++i) {
+    r[0][i] = m[i][0] * p[0] + m[i][1] * p[1] + m[i][2] * p[2] + m[i][3];
+    r[1][i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+  }
+  *o = {r[0][0], r[0][1], r[0][2]};
+  *d = {r[1][0], r[1][1], r[1][2]};
+}
+
+// Recomputes a heightfield hit's t and barycentrics from its primID alone (Moller-Trumbore in double),
+// so that shading depends only on which triangle was hit, not on which accelerator reported it: the DDA
+// and Embree's triangle intersector round differently in the last bits.
+void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToWorld, const Ray& ray,
+                          unsigned primID, float* t, float* u, float* v) {
+  const hfe::CellTriangle c = hfe::cellOfPrimitive(hf, primID);
+  const Vec3d a = toDouble(hf.vertex(c.i, c.j));
+  const Vec3d b = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1));
+  const Vec3d e = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1));
+  Vec3d o, d;
+  objectRay(objectToWorld, ray, &o, &d);
+  const Vec3d e1 = b - a, e2 = e - a;
+  const Vec3d pv = cross(d, e2);
+  const double det = dot(e1, pv);
+  if (det == 0 || !std::isfinite(det)) return;
+  const Vec3d tv = o - a, qv = cross(tv, e1);
+  const double bu = dot(tv, pv) / det, bv = dot(d, qv) / det, bt = dot(e2, qv) / det;
+  if (!std::isfinite(bt) || bt <= 0) return;
+  // The accelerator found a hit on this triangle; keep the barycentrics inside it.
+  const double cu = std::clamp(bu, 0.0, 1.0), cv = std::clamp(bv, 0.0, 1.0 - cu);
+  *t = float(bt), *u = float(cu), *v = float(cv);
+}
+
+}  // namespace
 
 struct RenderScene::ShapeData {
   const ShapeDesc* desc = nullptr;
@@ -183,11 +232,13 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
 
   const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
   const ShapeData& d = *shapes_[size_t(shapeOfTopGeometry_[top])];
-  const float t = r.tfar, u = rh.hit.u, v = rh.hit.v;
+  float t = r.tfar, u = rh.hit.u, v = rh.hit.v;
   const unsigned prim = rh.hit.primID;
+  if (d.desc->kind == ShapeKind::Heightfield) refineHeightfieldHit(*d.heightfield, d.objectToWorld, ray, prim, &t, &u, &v);
   ShadingPoint& sp = out->sp;
   sp.p = ray.org + ray.dir * t;
   out->material = d.desc->material;
+  out->shape = shapeOfTopGeometry_[top];
   out->rayEpsilon = 1e-3f * t;
   switch (d.desc->kind) {
     case ShapeKind::Heightfield: {

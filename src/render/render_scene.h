@@ -45,6 +45,7 @@ struct Ray {
 struct SurfaceHit {
   ShadingPoint sp;
   int material = 0;
+  int shape = 0;         // index into SceneDesc::shapes
   float rayEpsilon = 0;  // as pbrt-v2: 1e-3 t for triangles and heightfields, 5e-4 t for quadrics
 };
 

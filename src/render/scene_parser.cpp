@@ -3,6 +3,7 @@
 #include "param_set.h"
 #include "sampler.h"
 
+#include <hfembree/io.h>
 #include <hfembree/pbrt_lexer.h>
 
 #include <cmath>
@@ -514,17 +515,11 @@ class Parser {
     if (type == "heightfield" || type == "heightfield2") {
       s.kind = ShapeKind::Heightfield;
       s.smoothByDefault = type == "heightfield2";
-      const int nu = ps.getInt("nu", -1), nv = ps.getInt("nv", -1);
-      if (nu < 0) ps.error("missing \"integer nu\"");
-      if (nv < 0) ps.error("missing \"integer nv\"");
-      const std::vector<double>* pz = ps.getFloats("Pz");
-      if (!pz) ps.error("missing \"float Pz\"");
-      if (uint64_t(nu) * uint64_t(nv) != pz->size())
-        ps.error(ps.lineOf("Pz"), "nu*nv = " + std::to_string(uint64_t(nu) * uint64_t(nv)) + " but Pz has " +
-                                      std::to_string(pz->size()) + " values");
-      std::vector<float> heights(pz->begin(), pz->end());
+      // hfe::io validates nu, nv and the Pz count and values ("file:line: heightfield ...").
+      const hfe::io::HeightGrid grid = hfe::io::heightGridFromPbrtParams(ps.params(), lex.filename(), line);
+      for (const char* n : {"nu", "nv", "Pz"}) ps.markUsed(n);
       try {
-        s.heightfield = std::make_shared<const hfe::Heightfield>(uint32_t(nu), uint32_t(nv), heights.data());
+        s.heightfield = std::make_shared<const hfe::Heightfield>(hfe::io::makeHeightfield(grid));
       } catch (const hfe::Error& e) {
         ps.error(e.what());
       }

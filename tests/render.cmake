@@ -1,0 +1,11 @@
+# The tracer: scene parser (malformed input and pbrt-v2 conventions), the course scenes against the
+# pbrt-v2 reference renders, and the viewer_offline command line.
+hfe_add_test(test_scene_parser SOURCES test_scene_parser.cpp LIBS hfembree_render)
+hfe_add_test(test_render_scenes SOURCES test_render_scenes.cpp LIBS hfembree_render TBB::tbb)
+if(HFE_SANITIZE)
+  target_compile_definitions(test_render_scenes PRIVATE HFE_RENDER_REDUCED=1)
+endif()
+if(TARGET hf_terrain)
+  target_compile_definitions(test_render_scenes PRIVATE HFE_HF_TERRAIN="$<TARGET_FILE:hf_terrain>")
+  add_dependencies(test_render_scenes hf_terrain)
+endif()
