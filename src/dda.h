@@ -63,6 +63,19 @@ inline AxisWalk axisWalk(float o, float d) {
   return {0, o, 0.0f};
 }
 
+// The cell the walk starts in at t, from the point p = o + t*d: cellIndex(p), then moved back along the
+// ray while the walk's own crossing arithmetic says the ray reaches that cell only after t. Far from the
+// origin p rounds by up to half an ulp of the coordinates (1/32 of a unit cell at 1e6), which can put it
+// one cell ahead; starting a cell early only costs a visit, starting late would skip a cell.
+inline uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t, uint32_t lo, uint32_t hi) {
+  uint32_t k = cellIndex(a, p, lo, hi);
+  if (w.step > 0)
+    while (k > lo && (a.line(k) - w.o) * w.invD > t) --k;
+  else if (w.step < 0)
+    while (k < hi && (a.line(k + 1) - w.o) * w.invD > t) ++k;
+  return k;
+}
+
 // Relative width within which two crossings count as one (the ray passes through a grid vertex).
 constexpr float kCornerTie = 64.0f * std::numeric_limits<float>::epsilon();
 

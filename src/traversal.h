@@ -85,8 +85,8 @@ float walkLevel(const TraversalGrid& g, const RayGeom& r, const AxisWalk& wx, co
       const Axis &cx = g.x[L - 1], &cy = g.y[L - 1];
       const CellRect child{bi * kFanout, std::min(bi * kFanout + kFanout, cx.count) - 1, bj * kFanout,
                            std::min(bj * kFanout + kFanout, cy.count) - 1};
-      const uint32_t ci = cellIndex(cx, r.org.x + b0 * r.dir.x, child.i0, child.i1);
-      const uint32_t cj = cellIndex(cy, r.org.y + b0 * r.dir.y, child.j0, child.j1);
+      const uint32_t ci = startCell(cx, wx, r.org.x + b0 * r.dir.x, b0, child.i0, child.i1);
+      const uint32_t cj = startCell(cy, wy, r.org.y + b0 * r.dir.y, b0, child.j0, child.j1);
       return walkLevel<L - 1>(g, r, wx, wy, rz, child, ci, cj, b0, tCur, visitCell);
     };
     return walkCells(g.x[L], g.y[L], wx, wy, rect, i, j, t0, tMax, visitBlock);
@@ -132,7 +132,7 @@ void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar,
 
   const float px = r.org.x + tEnter * r.dir.x, py = r.org.y + tEnter * r.dir.y;
   const CellRect all{0, ax.count - 1, 0, ay.count - 1};
-  const uint32_t i = cellIndex(ax, px, all.i0, all.i1), j = cellIndex(ay, py, all.j0, all.j1);
+  const uint32_t i = startCell(ax, wx, px, tEnter, all.i0, all.i1), j = startCell(ay, wy, py, tEnter, all.j0, all.j1);
   constexpr int top = kLevels - 1;
   uint32_t topScale = 1;
   for (int l = 0; l < top; ++l) topScale *= kFanout;
