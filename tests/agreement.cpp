@@ -29,13 +29,13 @@ void Device::onError(void* self, RTCError code, const char* message) {
                                                 (message ? message : ""));
 }
 
-namespace {
-// Deterministic filter, on both kinds of geometry: rejects odd primIDs, so that the closest accepted hit is
-// often behind a rejected one.
+// Deterministic, so that the closest accepted hit is often behind a rejected one.
 void rejectOddFilter(const RTCFilterFunctionNArguments* args) {
   for (unsigned k = 0; k < args->N; ++k)
     if (args->valid[k] != 0 && (RTCHitN_primID(args->hit, args->N, k) & 1u)) args->valid[k] = 0;
 }
+
+namespace {
 void setRejectOdd(RTCGeometry g) {
   rtcSetGeometryIntersectFilterFunction(g, rejectOddFilter);
   rtcSetGeometryOccludedFilterFunction(g, rejectOddFilter);
@@ -50,15 +50,17 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   bvhScene_ = rtcNewScene(device);
   // Embree's default traversal loses box hits far from the origin (x0 = 1e6 misses interior hits): the
   // oracle must be the exact one.
-  rtcSetSceneFlags(ddaScene_, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneFlags(bvhScene_, RTC_SCENE_FLAG_ROBUST);
+  const RTCSceneFlags flags = RTCSceneFlags(
+      RTC_SCENE_FLAG_ROBUST | (setup_.filterInContext ? RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION : 0));
+  rtcSetSceneFlags(ddaScene_, flags);
+  rtcSetSceneFlags(bvhScene_, flags);
   for (size_t k = 0; k < setup_.heightfields.size(); ++k) {
     const Heightfield& hf = *setup_.heightfields[k];
     RTCGeometry g = newHeightfieldGeometry(device, hf, setup_.options);
     ddaGeoms_.push_back(g);
     RTCGeometry t = newTriangleGeometry(device, hf);
     bvhGeoms_.push_back(t);
-    if (setup_.rejectOddPrimIDs) {
+    if (setup_.rejectOddPrimIDs && !setup_.filterInContext) {
       setRejectOdd(g);
       setRejectOdd(t);
     }
@@ -74,7 +76,7 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   }
   auto top = [&](RTCScene child) {
     RTCScene s = rtcNewScene(device);
-    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(s, flags);
     RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(inst, child);
     rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, setup_.objectToWorld.data());
@@ -235,7 +237,7 @@ bool laneUntouched(const T& packet, int k) {
 }
 
 template <int N>
-void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion,
+void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion, RTCFilterFunctionN filter,
                   std::vector<TraceResult>& out) {
   using P = Packet<N>;
   for (size_t base = 0; base < rays.size(); base += N) {
@@ -258,6 +260,7 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion,
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    ctx.filter = filter;
     if (occlusion)
       P::occluded(valid, scene, &ctx, &r);
     else
@@ -287,26 +290,27 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion,
 }
 }  // namespace
 
-std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path) {
+std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path,
+                               RTCFilterFunctionN filter) {
   std::vector<TraceResult> out(rays.size());
   switch (path) {
     case Path::Intersect4:
-      tracePackets<4>(scene, rays, false, out);
+      tracePackets<4>(scene, rays, false, filter, out);
       return out;
     case Path::Intersect8:
-      tracePackets<8>(scene, rays, false, out);
+      tracePackets<8>(scene, rays, false, filter, out);
       return out;
     case Path::Intersect16:
-      tracePackets<16>(scene, rays, false, out);
+      tracePackets<16>(scene, rays, false, filter, out);
       return out;
     case Path::Occluded4:
-      tracePackets<4>(scene, rays, true, out);
+      tracePackets<4>(scene, rays, true, filter, out);
       return out;
     case Path::Occluded8:
-      tracePackets<8>(scene, rays, true, out);
+      tracePackets<8>(scene, rays, true, filter, out);
       return out;
     case Path::Occluded16:
-      tracePackets<16>(scene, rays, true, out);
+      tracePackets<16>(scene, rays, true, filter, out);
       return out;
     default:
       break;
@@ -314,6 +318,7 @@ std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Pat
   for (size_t i = 0; i < rays.size(); ++i) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    ctx.filter = filter;
     RTCRayHit rh;
     std::memset(&rh, 0, sizeof(rh));
     setRay(rh.ray, rays[i]);
@@ -502,8 +507,9 @@ class Classifier {
 }  // namespace
 
 AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& rays, Path path) {
-  const std::vector<TraceResult> dda = trace(scenes.dda(), rays, path);
-  const std::vector<TraceResult> bvh = trace(scenes.bvh(), rays, path);
+  const RTCFilterFunctionN filter = scenes.setup().filterInContext ? rejectOddFilter : nullptr;
+  const std::vector<TraceResult> dda = trace(scenes.dda(), rays, path, filter);
+  const std::vector<TraceResult> bvh = trace(scenes.bvh(), rays, path, filter);
   const Classifier cls(scenes.setup());
   AgreementStats s;
   int budget = classificationBudget(rays.size());

@@ -45,6 +45,9 @@ struct SceneSetup {
   std::vector<unsigned> geomIDs;  // empty: 0, 1, 2, ...
   GeometryOptions options;
   bool rejectOddPrimIDs = false;
+  // Pass the reject-odd filter in the intersect context (RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) instead
+  // of on the geometries.
+  bool filterInContext = false;
   bool instanced = false;
   unsigned instanceID = 0;                // the instance's geomID in the top scene
   std::array<float, 12> objectToWorld{};  // 3x4 column-major, as RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR
@@ -95,7 +98,10 @@ struct TraceResult {
   unsigned primID = RTC_INVALID_GEOMETRY_ID, geomID = RTC_INVALID_GEOMETRY_ID,
            instID = RTC_INVALID_GEOMETRY_ID;
 };
-std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path);
+std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path,
+                               RTCFilterFunctionN contextFilter = nullptr);
+// The filter of SceneSetup::rejectOddPrimIDs: rejects every hit with an odd primID.
+void rejectOddFilter(const RTCFilterFunctionNArguments* args);
 
 struct AgreementStats {
   uint64_t rays = 0;  // active rays compared

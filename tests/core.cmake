@@ -14,6 +14,6 @@ endif()
 
 hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs})
 target_compile_definitions(test_agreement PRIVATE ${hfe_agreement_defs})
-target_include_directories(test_agreement PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreement hfembree embree TBB::tbb)
+hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})

@@ -4,8 +4,8 @@
 #include <hfembree/hfembree.h>
 
 #include "agreement.h"
+#include "fbm.h"
 #include "shared_data.h"
-#include "terrain/fbm.h"
 #ifdef HFE_HAVE_IO
 #include <hfembree/io.h>
 #endif
@@ -229,6 +229,30 @@ TEST_F(Agreement, FilterRejectingOddPrimIDs) {
   }
   // The filter must have turned many nearest hits into later ones, or the case proves nothing.
   EXPECT_GT(rejectedFirst, 5000u);
+}
+
+TEST_F(Agreement, FilterInTheIntersectContext) {
+  const uint32_t n = 160;
+  const auto h = fbmHeights(n, n, 21, 15, 0.3f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.heightfields = {&hf};
+  setup.rejectOddPrimIDs = true;
+  setup.filterInContext = true;
+  const ScenePair scenes(device_.get(), setup);
+  Tally tally("contextfilter");
+  for (const RaySet& set : raySets(hf, 8000, 850))
+    if (set.generic)
+      for (Path p : kAllPaths) tally.run(scenes, set, p);
+}
+
+TEST_F(Agreement, BlockLevelsOffAgrees) {
+  const uint32_t n = 600;
+  const auto h = fbmHeights(n, n, 22, 80, 0.4f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  SceneSetup setup;
+  setup.options.blockLevels = false;
+  checkTerrain("noblocks", device_.get(), hf, 8000, 950, setup);
 }
 
 TEST_F(Agreement, CellBoundsOffAgrees) {

@@ -1,0 +1,249 @@
+// The DDA geometry as an Embree citizen: traversal counters, options that must not change results, masks,
+// enabling and detaching, and concurrent tracing. Results are compared with the triangle mesh or with
+// the same geometry built otherwise.
+#include <gtest/gtest.h>
+#include <hfembree/hfembree.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <vector>
+
+#include "agreement.h"
+#include "fbm.h"
+
+namespace hfe::test {
+namespace {
+
+std::vector<float> terrainHeights(uint32_t n, uint64_t seed) {
+  terrain::FbmParams p;
+  p.nx = p.ny = n;
+  p.seed = seed;
+  p.amplitude = 12;
+  p.seaFraction = 0.3f;
+  return terrain::fbm(p);
+}
+
+// One DDA geometry in one scene, released in the documented order.
+struct DdaScene {
+  DdaScene(RTCDevice device, const Heightfield& hf, const GeometryOptions& options)
+      : scene(rtcNewScene(device)), geometry(newHeightfieldGeometry(device, hf, options)) {
+    rtcAttachGeometry(scene, geometry);
+    rtcCommitScene(scene);
+  }
+  ~DdaScene() {
+    rtcReleaseScene(scene);
+    releaseHeightfieldGeometry(geometry);
+  }
+  RTCScene scene;
+  RTCGeometry geometry;
+};
+
+bool sameBits(const TraceResult& a, const TraceResult& b) {
+  return a.hit == b.hit && std::memcmp(&a.t, &b.t, sizeof a.t) == 0 &&
+         std::memcmp(&a.u, &b.u, sizeof a.u) == 0 && std::memcmp(&a.v, &b.v, sizeof a.v) == 0 &&
+         std::memcmp(a.ng.data(), b.ng.data(), sizeof a.ng) == 0 && a.primID == b.primID &&
+         a.geomID == b.geomID;
+}
+
+std::vector<Ray> mixedRays(const Heightfield& hf, int n) {
+  std::vector<Ray> rays = cameraRays(hf, n, 1);
+  for (const auto& more : {grazingRays(hf, n / 2, 2), randomRays(hf, n / 2, 3), insideRays(hf, n / 4, 4),
+                           belowSurfaceRays(hf, n / 4, 5), segmentRays(hf, n / 4, 6)})
+    rays.insert(rays.end(), more.begin(), more.end());
+  return rays;
+}
+
+class EmbreeApi : public ::testing::Test {
+ protected:
+  void TearDown() override {
+    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
+  }
+  Device device_;
+};
+
+TEST_F(EmbreeApi, TraversalStatsCountWhenOn) {
+  const uint32_t n = 256;
+  const auto h = terrainHeights(n, 31);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  GeometryOptions options;
+  options.collectStats = true;
+  DdaScene dda(device_.get(), hf, options);
+  EXPECT_EQ(traversalStats(dda.geometry).rays, 0u);
+
+  // Straight down from above the box onto its interior: every ray overlaps the box and is counted once.
+  std::vector<Ray> down = verticalRays(hf, 3000, 7);
+  const Bounds b = hf.bounds();
+  std::vector<Ray> inside;
+  for (const Ray& r : down)
+    if (r.dir.z < 0 && r.org.x > b.lower.x && r.org.x < b.upper.x && r.org.y > b.lower.y &&
+        r.org.y < b.upper.y)
+      inside.push_back(r);
+  ASSERT_GT(inside.size(), 1000u);
+  trace(dda.scene, inside, Path::Intersect1);
+  TraversalStats s = traversalStats(dda.geometry);
+  EXPECT_EQ(s.rays, inside.size());
+  // A vertical ray's walk is the one cell below its origin.
+  EXPECT_GE(s.cellsVisited, inside.size());
+  EXPECT_LE(s.cellsVisited, 2 * inside.size());
+  EXPECT_LE(s.cellsPassed, s.cellsVisited);
+  EXPECT_GT(s.triangleTests, 0u);
+
+  resetTraversalStats(dda.geometry);
+  s = traversalStats(dda.geometry);
+  EXPECT_EQ(s.rays, 0u);
+  EXPECT_EQ(s.cellsVisited, 0u);
+  EXPECT_EQ(s.cellsPassed, 0u);
+  EXPECT_EQ(s.triangleTests, 0u);
+
+  // A ray set with misses and long walks, through every path.
+  const auto rays = mixedRays(hf, 8000);
+  for (Path p : kAllPaths) {
+    resetTraversalStats(dda.geometry);
+    trace(dda.scene, rays, p);
+    s = traversalStats(dda.geometry);
+    std::cout << "[stats] " << pathName(p) << ": rays " << s.rays << " cellsVisited " << s.cellsVisited
+              << " cellsPassed " << s.cellsPassed << " triangleTests " << s.triangleTests << "\n";
+    EXPECT_GT(s.rays, 0u) << pathName(p);
+    EXPECT_LE(s.rays, rays.size()) << pathName(p);
+    EXPECT_GE(s.cellsVisited, s.rays / 2) << pathName(p);
+    EXPECT_LE(s.cellsPassed, s.cellsVisited) << pathName(p);
+    EXPECT_GT(s.triangleTests, 0u) << pathName(p);
+    // With cell bounds on, only cells whose range passed test their two triangles.
+    EXPECT_LE(s.triangleTests, 2 * s.cellsPassed) << pathName(p);
+  }
+}
+
+TEST_F(EmbreeApi, TraversalStatsStayZeroWhenOff) {
+  const uint32_t n = 128;
+  const auto h = terrainHeights(n, 32);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  DdaScene dda(device_.get(), hf, {});
+  const auto rays = mixedRays(hf, 4000);
+  for (Path p : kAllPaths) trace(dda.scene, rays, p);
+  const TraversalStats s = traversalStats(dda.geometry);
+  EXPECT_EQ(s.rays, 0u);
+  EXPECT_EQ(s.cellsVisited, 0u);
+  EXPECT_EQ(s.cellsPassed, 0u);
+  EXPECT_EQ(s.triangleTests, 0u);
+}
+
+// Counters are atomic: the same rays traced from several threads add up to the serial counts.
+TEST_F(EmbreeApi, TraversalStatsAreExactUnderConcurrency) {
+  const uint32_t n = 200;
+  const auto h = terrainHeights(n, 33);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  GeometryOptions options;
+  options.collectStats = true;
+  DdaScene dda(device_.get(), hf, options);
+  const auto rays = mixedRays(hf, 8000);
+  const auto serialHits = trace(dda.scene, rays, Path::Intersect1);
+  const TraversalStats serial = traversalStats(dda.geometry);
+  resetTraversalStats(dda.geometry);
+  std::vector<TraceResult> parallelHits(rays.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    const std::vector<Ray> chunk(rays.begin() + r.begin(), rays.begin() + r.end());
+    const auto hits = trace(dda.scene, chunk, Path::Intersect1);
+    std::copy(hits.begin(), hits.end(), parallelHits.begin() + r.begin());
+  });
+  const TraversalStats parallel = traversalStats(dda.geometry);
+  EXPECT_EQ(parallel.rays, serial.rays);
+  EXPECT_EQ(parallel.cellsVisited, serial.cellsVisited);
+  EXPECT_EQ(parallel.cellsPassed, serial.cellsPassed);
+  EXPECT_EQ(parallel.triangleTests, serial.triangleTests);
+  size_t differ = 0;
+  for (size_t k = 0; k < rays.size(); ++k) differ += !sameBits(serialHits[k], parallelHits[k]);
+  EXPECT_EQ(differ, 0u);
+}
+
+// cellBounds and blockLevels only skip work that cannot hit: every hit is bit for bit the same, and the
+// counters show the work they skip.
+TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
+  const uint32_t n = 400;
+  const auto h = terrainHeights(n, 34);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const auto rays = mixedRays(hf, 12000);
+  GeometryOptions full;
+  full.collectStats = true;
+  GeometryOptions noCellBounds = full, noBlocks = full, neither = full;
+  noCellBounds.cellBounds = false;
+  noBlocks.blockLevels = false;
+  neither.cellBounds = neither.blockLevels = false;
+  DdaScene ref(device_.get(), hf, full);
+  std::vector<std::vector<TraceResult>> refHits;
+  for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
+  const TraversalStats refStats = traversalStats(ref.geometry);
+  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither}) {
+    DdaScene other(device_.get(), hf, *o);
+    size_t differ = 0;
+    for (size_t k = 0; k < std::size(kAllPaths); ++k) {
+      const auto hits = trace(other.scene, rays, kAllPaths[k]);
+      for (size_t i = 0; i < rays.size(); ++i) differ += !sameBits(hits[i], refHits[k][i]);
+    }
+    const TraversalStats s = traversalStats(other.geometry);
+    std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels
+              << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
+              << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
+    EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels;
+    EXPECT_EQ(s.rays, refStats.rays);
+    EXPECT_GE(s.triangleTests, refStats.triangleTests);
+    if (!o->cellBounds) EXPECT_GT(s.triangleTests, refStats.triangleTests);
+    if (!o->blockLevels) EXPECT_GT(s.cellsVisited, refStats.cellsVisited);
+  }
+}
+
+// Geometry masks, disabling and detaching behave as for any Embree geometry.
+TEST_F(EmbreeApi, MaskDisableAndDetach) {
+  const uint32_t n = 96;
+  const auto h = terrainHeights(n, 35);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const auto rays = cameraRays(hf, 3000, 9);
+  DdaScene dda(device_.get(), hf, {});
+  auto countHits = [&](RTCScene scene, unsigned mask) {
+    int hits = 0;
+    for (const Ray& r : rays) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh{};
+      rh.ray = {r.org.x, r.org.y, r.org.z, r.tnear, r.dir.x, r.dir.y, r.dir.z, 0, r.tfar, mask, 0, 0};
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    }
+    return hits;
+  };
+  const int all = countHits(dda.scene, ~0u);
+  ASSERT_GT(all, 1000);
+  if (rtcGetDeviceProperty(device_.get(), RTC_DEVICE_PROPERTY_RAY_MASK_SUPPORTED)) {
+    rtcSetGeometryMask(dda.geometry, 0x2);
+    rtcCommitGeometry(dda.geometry);
+    rtcCommitScene(dda.scene);
+    EXPECT_EQ(countHits(dda.scene, 0x1), 0);
+    EXPECT_EQ(countHits(dda.scene, 0x2), all);
+    rtcSetGeometryMask(dda.geometry, ~0u);
+    rtcCommitGeometry(dda.geometry);
+  }
+  rtcDisableGeometry(dda.geometry);
+  rtcCommitScene(dda.scene);
+  EXPECT_EQ(countHits(dda.scene, ~0u), 0);
+  rtcEnableGeometry(dda.geometry);
+  rtcCommitScene(dda.scene);
+  EXPECT_EQ(countHits(dda.scene, ~0u), all);
+
+  // Detached and committed, a geometry may be released while its former scene lives on.
+  RTCScene scene = rtcNewScene(device_.get());
+  RTCGeometry g = newHeightfieldGeometry(device_.get(), hf, {});
+  const unsigned id = rtcAttachGeometry(scene, g);
+  rtcCommitScene(scene);
+  EXPECT_EQ(countHits(scene, ~0u), all);
+  rtcDetachGeometry(scene, id);
+  rtcCommitScene(scene);
+  releaseHeightfieldGeometry(g);
+  EXPECT_EQ(countHits(scene, ~0u), 0);
+  rtcReleaseScene(scene);
+}
+
+}  // namespace
+}  // namespace hfe::test
