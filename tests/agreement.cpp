@@ -804,6 +804,8 @@ std::vector<Ray> axisParallelRays(const Heightfield& hf, int count, uint64_t see
     if (d.z > 0 && r.uniform() < 0.8) d.z = -d.z;
     o.z = b.hi.z + r.uniform(0.01, 0.5) * b.H;
     Ray ray = makeRay(o - (0.5 * b.L) * DVec{d.x, d.y, 0}, d);
+    // Horizontal rays: heights through the box and a little beyond, never exactly in a flat field's plane.
+    auto horizontalZ = [&] { return float(b.lo.z - 0.1 * b.H + r.uniform() * (b.ext.z + 0.2 * b.H)); };
     switch (kind) {
       case 0:
         ray.dir.x = signedZero(r);
@@ -813,17 +815,17 @@ std::vector<Ray> axisParallelRays(const Heightfield& hf, int count, uint64_t see
         break;
       case 2:  // horizontal, inside the height range
         ray.dir.z = signedZero(r);
-        ray.org.z = float(b.lo.z + r.uniform() * b.ext.z);
+        ray.org.z = horizontalZ();
         break;
       case 3:  // along x only, horizontal
         ray.dir.y = signedZero(r);
         ray.dir.z = signedZero(r);
-        ray.org.z = float(b.lo.z + r.uniform() * b.ext.z);
+        ray.org.z = horizontalZ();
         break;
       default:  // along y only, horizontal
         ray.dir.x = signedZero(r);
         ray.dir.z = signedZero(r);
-        ray.org.z = float(b.lo.z + r.uniform() * b.ext.z);
+        ray.org.z = horizontalZ();
         break;
     }
     if (ray.dir.x == 0 && ray.dir.y == 0 && ray.dir.z == 0) ray.dir.z = -1;
@@ -907,8 +909,9 @@ std::vector<Ray> insideRays(const Heightfield& hf, int count, uint64_t seed) {
   const Box b = boxOf(hf);
   std::vector<Ray> rays;
   for (int k = 0; k < count; ++k) {
-    const DVec o{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y,
-                 b.lo.z + r.uniform() * b.ext.z};
+    DVec o{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y, b.lo.z + r.uniform() * b.ext.z};
+    // A flat field's box has no inside: take a slab around its plane instead of starting on the surface.
+    if (b.ext.z == 0) o.z += r.uniform(-0.1, 0.1) * b.H;
     rays.push_back(makeRay(o, sphere(r)));
   }
   return rays;

@@ -17,3 +17,4 @@ target_compile_definitions(test_agreement PRIVATE ${hfe_agreement_defs})
 
 hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreement hfembree embree TBB::tbb)
 hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})
+hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
