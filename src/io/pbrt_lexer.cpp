@@ -4,8 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace hfe::pbrt {
 
@@ -45,12 +45,16 @@ Lexer::Lexer(std::string text, std::string filename)
     : text_(std::make_unique<const std::string>(std::move(text))), filename_(std::move(filename)) {}
 
 Lexer Lexer::fromFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path + ": cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read error");
-  return Lexer(std::move(buffer).str(), path);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(path + ": cannot read file");
+  std::string text(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), size)) throw Error(path + ": read error");
+  return Lexer(std::move(text), path);
 }
 
 std::string Lexer::location(int line) const { return filename_ + ":" + std::to_string(line); }
