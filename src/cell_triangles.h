@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dda.h"
+
 namespace hfe::detail {
 
 struct V3 {
@@ -28,7 +30,7 @@ struct TriangleHit {
 };
 
 // p(t) = v0 + u*(v1-v0) + v*(v2-v0); Ng = cross(v1-v0, v2-v0), unnormalised, as Embree reports it.
-inline bool intersectTriangle(const RayGeom& ray, V3 v0, V3 v1, V3 v2, float tnear, float tfar, TriangleHit& hit) {
+HFE_INLINE bool intersectTriangle(const RayGeom& ray, V3 v0, V3 v1, V3 v2, float tnear, float tfar, TriangleHit& hit) {
   const V3 e1 = v0 - v1, e2 = v2 - v0;
   const V3 Ng = cross(e2, e1);
   const V3 C = v0 - ray.org;
@@ -52,7 +54,7 @@ struct CellCorners {
 };
 
 // Triangle k=0 is (p00, p10, p11), k=1 is (p00, p11, p01): pbrt's split.
-inline bool intersectCellTriangle(const RayGeom& ray, const CellCorners& c, int k, float tnear, float tfar,
+HFE_INLINE bool intersectCellTriangle(const RayGeom& ray, const CellCorners& c, int k, float tnear, float tfar,
                                   TriangleHit& hit) {
   return k == 0 ? intersectTriangle(ray, c.p00, c.p10, c.p11, tnear, tfar, hit)
                 : intersectTriangle(ray, c.p00, c.p11, c.p01, tnear, tfar, hit);

@@ -13,34 +13,39 @@
 #include <cstdint>
 #include <limits>
 
+// The walk's small helpers must inline into its loop; GCC's heuristics leave some of them out of line.
+#define HFE_INLINE inline __attribute__((always_inline))
+
 namespace hfe::detail {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // min and max as single instructions: std::fmin/fmax are library calls with NaN rules we do not need
 // (a NaN in a ray fails the box clip or every triangle test, so the walk still ends).
-inline float minf(float a, float b) { return a < b ? a : b; }
-inline float maxf(float a, float b) { return a > b ? a : b; }
+HFE_INLINE float minf(float a, float b) { return a < b ? a : b; }
+HFE_INLINE float maxf(float a, float b) { return a > b ? a : b; }
 
-// One axis of the grid at some level: `count` cells (or blocks) of `stride` grid cells each; the last one
-// may be shorter. Line k sits at x0 + min(k*stride, cells)*dx.
+// One axis of the grid at some level: `count` cells (or blocks of `stride` grid cells), line k at
+// x0 + (k*stride)*dx. The last block may reach past the grid's edge; its lines there are virtual: the walk
+// never goes past the box's exit t, and a block's children are only the real ones.
 struct Axis {
   float x0, dx;
   uint32_t count;   // cells (or blocks) along this axis
   uint32_t stride;  // grid cells per cell of this level
-  uint32_t cells;   // grid cells along this axis
-  float line(uint32_t k) const { return x0 + float(std::min(k * stride, cells)) * dx; }
+  float invWidth;   // 1 / (stride*dx), for the first guess of cellIndex
+  // Signed conversion: one instruction, where unsigned-to-float takes several. k*stride < 2^25.
+  HFE_INLINE float line(uint32_t k) const { return x0 + float(int32_t(k * stride)) * dx; }
 };
 
-inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1, samples - 1}; }
+inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1, 1.0f / dx}; }
 inline Axis blockAxis(const Axis& cells, uint32_t block) {
-  return {cells.x0, cells.dx, (cells.cells + block - 1) / block, block, cells.cells};
+  return {cells.x0, cells.dx, (cells.count + block - 1) / block, block, 1.0f / (float(block) * cells.dx)};
 }
 
 // The index along one axis of the cell that contains coordinate p, clamped to [lo, hi], consistent with
 // line(): line(k) <= p < line(k+1) unless clamped.
-inline uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
-  const float g = (p - a.x0) / (a.dx * float(a.stride));
+HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
+  const float g = (p - a.x0) * a.invWidth;
   uint32_t k = !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
   while (k < hi && a.line(k + 1) <= p) ++k;
   while (k > lo && a.line(k) > p) --k;
@@ -51,7 +56,7 @@ inline uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
 struct AxisWalk {
   int step;  // +1, -1 or 0
   float o, invD;
-  float nextT(const Axis& a, uint32_t k) const {
+  HFE_INLINE float nextT(const Axis& a, uint32_t k) const {
     if (step == 0) return kInf;
     return (a.line(step > 0 ? k + 1 : k) - o) * invD;
   }
@@ -67,7 +72,7 @@ inline AxisWalk axisWalk(float o, float d) {
 // ray while the walk's own crossing arithmetic says the ray reaches that cell only after t. Far from the
 // origin p rounds by up to half an ulp of the coordinates (1/32 of a unit cell at 1e6), which can put it
 // one cell ahead; starting a cell early only costs a visit, starting late would skip a cell.
-inline uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t, uint32_t lo, uint32_t hi) {
+HFE_INLINE uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t, uint32_t lo, uint32_t hi) {
   uint32_t k = cellIndex(a, p, lo, hi);
   if (w.step > 0)
     while (k > lo && (a.line(k) - w.o) * w.invD > t) --k;

@@ -101,7 +101,7 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
       copyHit(c, hit, N, i);
       return h.t;
     };
-    detail::traverse<kCellBounds, kLevels>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }
@@ -132,7 +132,7 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
       tfar = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    detail::traverse<kCellBounds, kLevels>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }

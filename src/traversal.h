@@ -33,7 +33,7 @@ struct TraversalCounters {
 // triangle tests, while being tight could lose a hit that rounding puts just outside a cell's range.
 constexpr float kRangePad = 1024.0f * std::numeric_limits<float>::epsilon();
 
-inline CellCorners cellCorners(const TraversalGrid& g, uint32_t i, uint32_t j) {
+HFE_INLINE CellCorners cellCorners(const TraversalGrid& g, uint32_t i, uint32_t j) {
   const uint32_t nx = g.x[0].count + 1;
   const float* h = g.heights + size_t(j) * nx + i;
   const float x0 = g.x[0].line(i), x1 = g.x[0].line(i + 1), y0 = g.y[0].line(j), y1 = g.y[0].line(j + 1);
@@ -65,7 +65,7 @@ inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, flo
 // Whether the ray's z over [t0, t1], widened by pad, overlaps range = {min, max}.
 struct RayHeights {
   float oz, dz, pad;
-  bool overlaps(const float* range, float t0, float t1) const {
+  HFE_INLINE bool overlaps(const float* range, float t0, float t1) const {
     const float za = oz + t0 * dz, zb = oz + t1 * dz;
     return !(minf(za, zb) - pad > range[1] || maxf(za, zb) + pad < range[0]);
   }
@@ -96,12 +96,12 @@ float walkLevel(const TraversalGrid& g, const RayGeom& r, const AxisWalk& wx, co
 // Traces one ray through kLevels levels. onHit(hit, primID, tMax) is called for each candidate hit closer
 // than the current tMax, nearest first within a cell, and returns the new tMax: the hit's t if accepted,
 // -inf to end the walk (occlusion), or tMax unchanged if a filter rejected it.
-template <bool kCellBounds, int kLevels, class OnHit>
+template <bool kCellBounds, int kLevels, bool kStats, class OnHit>
 void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, TraversalCounters& counters,
               OnHit&& onHit) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
-  ++counters.rays;
+  if constexpr (kStats) ++counters.rays;
   const AxisWalk wx = axisWalk(r.org.x, r.dir.x), wy = axisWalk(r.org.y, r.dir.y);
   // One padding for the whole segment: z(t) rounds relative to |oz| + |t*dz|, largest at its far end.
   const RayHeights rz{r.org.z, r.dir.z,
@@ -110,12 +110,12 @@ void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar,
   const Axis &ax = g.x[0], &ay = g.y[0];
 
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
-    ++counters.cellsVisited;
+    if constexpr (kStats) ++counters.cellsVisited;
     if (kCellBounds && !rz.overlaps(g.ranges[0] + 2 * (size_t(j) * ax.count + i), t0, t1)) return tCur;
-    ++counters.cellsPassed;
+    if constexpr (kStats) ++counters.cellsPassed;
     const CellCorners c = cellCorners(g, i, j);
     TriangleHit h0, h1;
-    counters.triangleTests += 2;
+    if constexpr (kStats) counters.triangleTests += 2;
     const bool hit0 = intersectCellTriangle(r, c, 0, tnear, tCur, h0);
     const bool hit1 = intersectCellTriangle(r, c, 1, tnear, tCur, h1);
     if (!hit0 && !hit1) return tCur;
