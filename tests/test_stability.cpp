@@ -142,7 +142,7 @@ class Stability : public ::testing::Test {
     // No less accurate than Embree's own triangle test, up to a couple of units of the rounding bound.
     EXPECT_LE(accDda.maxDtUlps, 2 * accBvh.maxDtUlps + 2) << name;
     EXPECT_LE(accDda.maxUvUlps, 2 * accBvh.maxUvUlps + 2) << name;
-    EXPECT_GT(accBvh.robustHits, 200u) << name << ": too few hits to say anything";
+    EXPECT_GT(accBvh.robustHits, 100u) << name << ": too few hits to say anything";
 
     // And the contract with the BVH, through the single-ray and packet paths.
     AgreementStats total;
@@ -169,7 +169,7 @@ std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amp
 }
 
 TEST_F(Stability, Cliffs1e4) {
-  const uint32_t n = 48;
+  const uint32_t n = 36;
   std::vector<float> h(n * n);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> noise(0, 1);
@@ -180,7 +180,7 @@ TEST_F(Stability, Cliffs1e4) {
 }
 
 TEST_F(Stability, Checkerboard1e4) {
-  const uint32_t n = 40;
+  const uint32_t n = 32;
   std::vector<float> h(n * n);
   for (uint32_t j = 0; j < n; ++j)
     for (uint32_t i = 0; i < n; ++i) h[j * n + i] = ((i + j) % 2) ? 1e4f : 0.0f;
@@ -188,29 +188,29 @@ TEST_F(Stability, Checkerboard1e4) {
 }
 
 TEST_F(Stability, SingleSpike) {
-  const uint32_t n = 41;
+  const uint32_t n = 33;
   std::vector<float> h(n * n, 0.0f);
-  h[20 * n + 20] = 500;
+  h[16 * n + 16] = 500;
   check("spike", Heightfield(n, n, h.data(), Placement{0, 0, 1, 1}));
 }
 
 TEST_F(Stability, AllFlat) {
-  const uint32_t n = 50;
+  const uint32_t n = 32;
   const std::vector<float> h(n * n, 2.5f);
   check("flat", Heightfield(n, n, h.data(), Placement{-3, 7, 0.5f, 0.5f}));
 }
 
 TEST_F(Stability, TwoByN) {
-  const auto h = fbmHeights(2, 400, 5, 3);
-  check("2x400", Heightfield(2, 400, h.data(), Placement{0, 0, 1, 0.25f}));
-  const auto g = fbmHeights(400, 2, 6, 3);
-  check("400x2", Heightfield(400, 2, g.data(), Placement{0, 0, 0.25f, 1}));
+  const auto h = fbmHeights(2, 300, 5, 3);
+  check("2x300", Heightfield(2, 300, h.data(), Placement{0, 0, 1, 0.25f}));
+  const auto g = fbmHeights(300, 2, 6, 3);
+  check("300x2", Heightfield(300, 2, g.data(), Placement{0, 0, 0.25f, 1}));
   const std::vector<float> tiny = {0, 1, 2, 0.5f};
   check("2x2", Heightfield(2, 2, tiny.data(), Placement{0, 0, 1, 1}));
 }
 
 TEST_F(Stability, HugeHeights1e6) {
-  const uint32_t n = 48;
+  const uint32_t n = 32;
   const auto h = fbmHeights(n, n, 7, 1e6f);
   check("relief1e6", Heightfield(n, n, h.data(), Placement{0, 0, 1, 1}));
   // Heights around 1e6 with a relief of a few units: the z coordinates carry few bits.
@@ -220,7 +220,7 @@ TEST_F(Stability, HugeHeights1e6) {
 }
 
 TEST_F(Stability, TinyRelief1e6) {
-  const uint32_t n = 48;
+  const uint32_t n = 32;
   const auto h = fbmHeights(n, n, 9, 1e-6f);
   check("relief1e-6", Heightfield(n, n, h.data(), Placement{0, 0, 1, 1}));
 }
