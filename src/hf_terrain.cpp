@@ -25,23 +25,25 @@ struct Preset {
   FbmParams params;
 };
 
-FbmParams makeParams(uint32_t side, int octaves, float frequency, float amplitude, float sea) {
+FbmParams makeParams(uint32_t side, int octaves, float frequency, float gain, float amplitude, float sea) {
   FbmParams p;
   p.nx = p.ny = side;
   p.octaves = octaves;
   p.baseFrequency = frequency;
+  p.gain = gain;
   p.amplitude = amplitude;
   p.seaFraction = sea;
   return p;
 }
 
 // sea-l stands in for the CS348B sea-l.pbrt that landsea-big.pbrt includes (Scale 4 4 .04, mirror): the
-// role of sea.pbrt (about 3 waves across, heights of order +-0.5) at 1000x1000, with 6 octaves so that
-// the finest waves still span about 8 samples and the mirror stays smooth.
+// role of sea.pbrt (about 3 waves across, heights of order +-0.5) at 1000x1000. Few octaves with a low
+// gain keep the slopes of the fine waves small, so the mirror reflects the land calmly, as in the
+// reference render of landsea-big.
 const Preset kPresets[] = {
-    {"sea-l", "1000x1000 gently rolling sea, heights -0.5..0.5", makeParams(1000, 6, 4, 0.5f, 0)},
-    {"land", "1000x1000 hills, heights -0.6..0.6 (as land.pbrt's)", makeParams(1000, 8, 3, 0.6f, 0)},
-    {"demo", "512x512 islands, 40% flat sea, heights -1..1", makeParams(512, 8, 3, 1, 0.4f)},
+    {"sea-l", "1000x1000 gently rolling sea, heights -0.5..0.5", makeParams(1000, 4, 3, 0.35f, 0.5f, 0)},
+    {"land", "1000x1000 hills, heights -0.6..0.6 (as land.pbrt's)", makeParams(1000, 8, 3, 0.5f, 0.6f, 0)},
+    {"demo", "512x512 islands, 40% flat sea, peaks up to 1", makeParams(512, 8, 3, 0.5f, 1, 0.4f)},
 };
 
 struct Options {
