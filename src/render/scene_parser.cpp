@@ -43,6 +43,22 @@ std::string describe(const pbrt::Token& t) {
   }
 }
 
+// The directive's parameter list; the lexer's errors ("file:line: what") get the directive's name inserted
+// after the location, as every other error of a directive has it.
+ParamSet readParams(pbrt::Lexer& lex, int line, const std::string& directive) {
+  try {
+    return ParamSet(pbrt::parseParams(lex), lex, line, directive);
+  } catch (const Error& e) {
+    const std::string msg = e.what(), prefix = lex.filename() + ":";
+    if (msg.compare(0, prefix.size(), prefix) == 0) {
+      const size_t colon = msg.find(": ", prefix.size());
+      if (colon != std::string::npos)
+        throw Error(msg.substr(0, colon + 2) + directive + ": " + msg.substr(colon + 2));
+    }
+    throw;
+  }
+}
+
 class Parser {
  public:
   Parser(const fs::path& file, std::vector<fs::path> searchDirs)
@@ -184,7 +200,7 @@ class Parser {
       requirePhase(lex, line, name, false);
       const std::string type(lex.expectString());
       static const std::set<std::string> kKnown = {"bvh", "kdtree", "grid"};
-      ParamSet ps(pbrt::parseParams(lex), lex, line, "Accelerator " + inQuotes(type));
+      ParamSet ps = readParams(lex, line, "Accelerator " + inQuotes(type));
       if (!kKnown.count(type)) ps.error("unknown accelerator");
       ps.checkAllUsed();
     } else if (name == "Texture") {
@@ -193,12 +209,12 @@ class Parser {
     } else if (name == "Material") {
       requirePhase(lex, line, name, true);
       const std::string type(lex.expectString());
-      ParamSet ps(pbrt::parseParams(lex), lex, line, "Material " + inQuotes(type));
+      ParamSet ps = readParams(lex, line, "Material " + inQuotes(type));
       gs_.material = material(type, ps);
     } else if (name == "MakeNamedMaterial") {
       requirePhase(lex, line, name, true);
       const std::string matName(lex.expectString());
-      ParamSet ps(pbrt::parseParams(lex), lex, line, "MakeNamedMaterial " + inQuotes(matName));
+      ParamSet ps = readParams(lex, line, "MakeNamedMaterial " + inQuotes(matName));
       const std::string type = ps.getString("type", "");
       if (type.empty()) ps.error("missing \"string type\"");
       gs_.namedMaterials[matName] = material(type, ps);
@@ -248,7 +264,7 @@ class Parser {
 
   void film(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "Film " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "Film " + inQuotes(type));
     if (type != "image") ps.error("unsupported film (only \"image\")");
     FilmDesc& f = scene_.film;
     f.filename = ps.getString("filename", f.filename);
@@ -266,7 +282,7 @@ class Parser {
 
   void sampler(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "Sampler " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "Sampler " + inQuotes(type));
     SamplerDesc& s = scene_.sampler;
     s.name = type;
     int count = 0;
@@ -300,7 +316,7 @@ class Parser {
 
   void camera(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "Camera " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "Camera " + inQuotes(type));
     if (type != "perspective") ps.error("unsupported camera (only \"perspective\")");
     if (!ctm_.invertible()) ps.error("the camera transform is singular");
     CameraDesc& c = scene_.camera;
@@ -331,7 +347,7 @@ class Parser {
 
   void pixelFilter(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "PixelFilter " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "PixelFilter " + inQuotes(type));
     if (type != "box") ps.error("unsupported filter (only \"box\")");
     if (ps.getFloat("xwidth", 0.5f) != 0.5f || ps.getFloat("ywidth", 0.5f) != 0.5f)
       ps.error("only the default box width 0.5 is supported");
@@ -340,7 +356,7 @@ class Parser {
 
   void surfaceIntegrator(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "SurfaceIntegrator " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "SurfaceIntegrator " + inQuotes(type));
     // For point, spot and distant lights, whitted and directlighting compute the same image.
     if (type != "directlighting" && type != "whitted")
       ps.error("unsupported integrator (only \"directlighting\" and \"whitted\")");
@@ -376,7 +392,7 @@ class Parser {
     const std::string texName(lex.expectString());
     const std::string type(lex.expectString());
     const std::string cls(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "Texture " + inQuotes(texName));
+    ParamSet ps = readParams(lex, line, "Texture " + inQuotes(texName));
     TextureDesc t;
     t.location = {lex.filename(), line};
     t.name = texName;
@@ -454,7 +470,7 @@ class Parser {
 
   void light(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "LightSource " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "LightSource " + inQuotes(type));
     LightDesc l;
     const Rgb sc = ps.getRgb("scale", Rgb(1));
     if (type == "point") {
@@ -496,7 +512,7 @@ class Parser {
 
   void shape(pbrt::Lexer& lex, int line, const fs::path&) {
     const std::string type(lex.expectString());
-    ParamSet ps(pbrt::parseParams(lex), lex, line, "Shape " + inQuotes(type));
+    ParamSet ps = readParams(lex, line, "Shape " + inQuotes(type));
     ShapeDesc s;
     s.location = {lex.filename(), line};
     s.typeName = type;

@@ -1,0 +1,117 @@
+// viewer_offline as a user runs it: malformed scenes exit non-zero with file:line and write no image;
+// good scenes write the image named by -o (or the Film filename inside a -o folder) and print the summary.
+#include "render/film.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "shared_data.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path tempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir =
+      fs::temp_directory_path() / ("hfe_test_render_cli_" + std::to_string(::getpid()) + "_" + info->name());
+  fs::create_directories(dir);
+  return dir;
+}
+
+fs::path writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct ToolRun {
+  int status;
+  std::string out, err;
+};
+
+ToolRun viewer(const fs::path& dir, const std::string& args) {
+  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + HFE_VIEWER_OFFLINE + "' " + args +
+                          " > '" + (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readText(dir / "stdout.txt"), readText(dir / "stderr.txt")};
+}
+
+const char* kSphereScene =
+    "Film \"image\" \"string filename\" \"film.png\" \"integer xresolution\" [32] \"integer yresolution\" [24]\n"
+    "Sampler \"stratified\" \"integer xsamples\" 1 \"integer ysamples\" 1\n"
+    "LookAt 0 0 -5  0 0 0  0 1 0\nCamera \"perspective\" \"float fov\" 30\nWorldBegin\n"
+    "LightSource \"point\" \"point from\" [0 0 -5] \"color I\" [30 30 30]\n"
+    "Material \"plastic\" \"color Kd\" [.5 .3 .2] \"color Ks\" [.4 .4 .4] \"float roughness\" .05\n"
+    "Shape \"sphere\"\nWorldEnd\n";
+
+TEST(ViewerOffline, MalformedSceneExitsNonZeroWithFileLineAndWritesNothing) {
+  const fs::path dir = tempDir();
+  writeText(dir / "bad.pbrt", "Film \"image\"\nCamera \"perspective\"\nWorldBegin\nShape \"sphere\" \"float radius\" \"big\"\nWorldEnd\n");
+  const ToolRun r = viewer(dir, "bad.pbrt -o out.png --quiet");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("bad.pbrt:4: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Shape \"sphere\""), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+  EXPECT_FALSE(fs::exists(dir / "pbrt.exr"));
+}
+
+TEST(ViewerOffline, UnsupportedOutputFormatWritesNothing) {
+  const fs::path dir = tempDir();
+  writeText(dir / "s.pbrt", kSphereScene);
+  const ToolRun r = viewer(dir, "s.pbrt -o out.jpg --quiet");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("out.jpg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.jpg"));
+}
+
+TEST(ViewerOffline, BadOptionsAreRejected) {
+  const fs::path dir = tempDir();
+  writeText(dir / "s.pbrt", kSphereScene);
+  EXPECT_NE(viewer(dir, "s.pbrt --accel kdtree").status, 0);
+  EXPECT_NE(viewer(dir, "s.pbrt --spp 0").status, 0);
+  EXPECT_NE(viewer(dir, "s.pbrt --shading phong").status, 0);
+  EXPECT_NE(viewer(dir, "nosuchscene.pbrt").status, 0);
+  EXPECT_FALSE(fs::exists(dir / "film.png"));
+}
+
+TEST(ViewerOffline, WritesTheFilmFileIntoAnOutputFolderAndPrintsTheSummary) {
+  const fs::path dir = tempDir();
+  writeText(dir / "s.pbrt", kSphereScene);
+  fs::create_directories(dir / "out");
+  const ToolRun r = viewer(dir, "s.pbrt -o out --quiet --threads 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const hfe::render::Image img = hfe::render::readImage((dir / "out" / "film.png").string());
+  EXPECT_EQ(img.width, 32);
+  EXPECT_EQ(img.height, 24);
+  // The sphere fills the centre and is lit; the corners are background.
+  EXPECT_GT(img.at(16, 12).r, 0.1f);
+  EXPECT_EQ(img.at(0, 0).r, 0.0f);
+  for (const char* word : {"parse", "build", "render", "rays/s", "peak", "heightfields"})
+    EXPECT_NE(r.out.find(word), std::string::npos) << word << " missing from:\n" << r.out;
+  EXPECT_EQ(r.err, "");  // no progress bar when stderr is not a terminal
+}
+
+TEST(ViewerOffline, CompareAccelOnTheCourseTestScene) {
+  HFE_REQUIRE_SHARED(scene, "scenes/cs348b/hftest.pbrt");
+  const fs::path dir = tempDir();
+  const ToolRun r = viewer(dir, "'" + scene.string() + "' -o hf.exr --compare-accel --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("dda vs bvh: 0 of 65536 pixels differ"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "hf.exr"));
+}
+
+}  // namespace
