@@ -207,6 +207,9 @@ TEST(IoRaster, Int16VoidsFollowThePolicy) {
   constant.voidFill = -7;
   const HeightGrid c = hfe::io::loadImageHeightfield(path, constant);
   EXPECT_EQ(std::count(c.heights.begin(), c.heights.end(), -7.0f), 9);
+  constant.voidFill = NAN;
+  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(path, constant); }).find("void fill height must be finite"),
+            std::string::npos);
   RasterOptions interp;
   interp.voids = VoidPolicy::Interpolate;
   const HeightGrid g = hfe::io::loadImageHeightfield(path, interp);

@@ -77,6 +77,8 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
     for (size_t k = 0; k < raster.isVoid.size(); ++k)
       if (raster.isVoid[k] && voids++ == 0) firstVoid = k;
   }
+  if (voids && options.voids == VoidPolicy::Constant && !std::isfinite(options.voidFill))
+    throw Error(path + ": the void fill height must be finite");
   if (voids && options.voids == VoidPolicy::Error)
     throw Error(path + ": " + std::to_string(voids) + " void (no-data) samples, the first at " +
                 sampleName(uint32_t(firstVoid % nx), uint32_t(firstVoid / nx), ny) +
