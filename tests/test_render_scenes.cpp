@@ -16,7 +16,10 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -114,6 +117,111 @@ INSTANTIATE_TEST_SUITE_P(Cs348b, CourseScene,
                            for (char& ch : n) if (ch == '-') ch = '_';
                            return n;
                          });
+
+// landsea-big includes sea-l.pbrt, which no public copy has: hf_terrain --preset sea-l makes a stand-in
+// of the same role, so only the land can be compared. The mask keeps the pixels whose every sample's
+// camera ray first hits land.pbrt at a point more than 1.25 sea units (Scale .04: 0.05 scene units)
+// off the sea's z = 0 plane on the camera's side (the course's camera is on the sea frame's -z side),
+// 2.5 times the +-0.5 amplitude sea-l has: no sea of that amplitude can cover
+// such a point, nor shadow it (the light sits at the camera, so the shadow ray retraces the camera ray),
+// and land is matte, so the sea's own shape is not seen in it.
+TEST(CourseScenes, LandseaBigLandMatchesTheReference) {
+#ifndef HFE_HF_TERRAIN
+  GTEST_SKIP() << "hf_terrain is not built";
+#else
+  HFE_REQUIRE_SHARED(file, "scenes/cs348b/landsea-big.pbrt");
+  HFE_REQUIRE_SHARED(refFile, "scenes/cs348b/reference-renders/landsea-big.exr");
+  const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_big_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string("'") + HFE_HF_TERRAIN + "' --preset sea-l -o '" + (dir / "sea-l.pbrt").string() +
+                          "' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const SceneDesc scene = parseScene(file, {dir});
+  ASSERT_EQ(scene.shapes.size(), 3u);
+  const int land = 1, sea = 2;
+  ASSERT_NE(scene.shapes[land].location.file.find("land.pbrt"), std::string::npos);
+  ASSERT_EQ(scene.shapes[sea].heightfield->nx(), 1000u);
+  const Image reference = readImage(refFile.string());
+
+  // The mask, from the same camera samples as the render.
+  const int w = scene.film.xResolution, h = scene.film.yResolution;
+  std::vector<uint8_t> mask(size_t(w) * size_t(h), 0);
+  {
+    const RenderScene rs(scene, {});
+    const Camera camera(scene.camera, w, h);
+    const Transform worldToSea = scene.shapes[sea].objectToWorld.inverse();
+    const float cameraSide = worldToSea.point(scene.camera.cameraToWorld.point({0, 0, 0})).z > 0 ? 1.0f : -1.0f;
+    int sx = scene.sampler.xSamples, sy = scene.sampler.ySamples;
+    if (kSpp > 0) stratify(kSpp, &sx, &sy);
+    const PixelSampler sampler(sx, sy, true);
+    std::vector<PixelSample> samples;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        sampler.pixelSamples(uint64_t(y) * uint64_t(w) + uint64_t(x), &samples);
+        bool all = true;
+        for (const PixelSample& s : samples) {
+          Ray ray;
+          camera.generateRay(float(x) + s.x, float(y) + s.y, &ray.org, &ray.dir);
+          ray.tFar = std::numeric_limits<float>::infinity();
+          SurfaceHit hit;
+          all = all && rs.intersect(ray, &hit) && hit.shape == land && cameraSide * worldToSea.point(hit.sp.p).z > 1.25f;
+        }
+        mask[size_t(y) * size_t(w) + size_t(x)] = all;
+      }
+  }
+  const size_t landPixels = size_t(std::count(mask.begin(), mask.end(), uint8_t(1)));
+  std::cout << "[ metric ] landsea-big: " << landPixels << " land pixels in the mask\n";
+  ASSERT_GT(landPixels, mask.size() / 10);  // a real comparison, not an empty one
+  Image maskImage{w, h, std::vector<Rgb>(mask.size())};
+  for (size_t i = 0; i < mask.size(); ++i) maskImage.pixels[i] = Rgb(mask[i] ? 1.0f : 0.0f);
+  keep(maskImage, "landsea-big-mask.png");
+
+  const Image dda = render(scene, Accel::Dda);
+  const Image bvh = render(scene, Accel::Bvh);
+  keep(dda, "landsea-big-dda.exr");
+  keep(bvh, "landsea-big-bvh.exr");
+  // Measured at 4 spp over the mask: 44.6 dB, 0.45 % off (dda and bvh); whole image 27.3 dB, 3.9 % off,
+  // printed for information only.
+  const Thresholds t = kReduced ? Thresholds{36, 0.03} : Thresholds{42, 0.01};
+  expectClose(dda, reference, t, "landsea-big dda, land", mask);
+  expectClose(bvh, reference, t, "landsea-big bvh, land", mask);
+  const ImageDifference whole = compareImages(dda, reference);
+  std::cout << "[ metric ] landsea-big dda, whole image (sea differs): PSNR " << whole.psnr << " dB, off>0.05 "
+            << 100 * whole.fractionOff << " %\n";
+  const size_t differing = countDifferingPixels(dda, bvh);
+  std::cout << "[ metric ] landsea-big: dda vs bvh " << differing << " differing pixels\n";
+  EXPECT_LE(differing, 30u);
+  fs::remove_all(dir);
+#endif
+}
+
+// heightfield2 is the smooth-shaded heightfield: with --shading flat it must render exactly as the
+// faceted "heightfield" scene; with auto (smooth) it differs on the heightfield only, the same for dda
+// and bvh.
+TEST(CourseScenes, Heightfield2IsTheSmoothHeightfield) {
+  HFE_REQUIRE_SHARED(file, "scenes/cs348b/hftest.pbrt");
+  HFE_REQUIRE_SHARED(file2, "scenes/cs348b/heightfields2_input/hftest.pbrt");
+  const SceneDesc faceted = parseScene(file);
+  const SceneDesc smooth = parseScene(file2);
+  ASSERT_TRUE(smooth.shapes.at(0).smoothByDefault);
+  const Image flatRef = render(faceted, Accel::Dda);
+  EXPECT_EQ(countDifferingPixels(render(smooth, Accel::Dda, ShadingMode::Flat), flatRef), 0u);
+  EXPECT_EQ(countDifferingPixels(render(faceted, Accel::Dda, ShadingMode::Flat), flatRef), 0u);
+  const Image smoothDda = render(smooth, Accel::Dda);
+  const Image smoothBvh = render(smooth, Accel::Bvh);
+  keep(smoothDda, "hftest_2-dda.exr");
+  EXPECT_LE(countDifferingPixels(smoothDda, smoothBvh), 2u);
+  EXPECT_EQ(countDifferingPixels(render(faceted, Accel::Dda, ShadingMode::Smooth), smoothDda), 0u);
+  // Smooth normals change the shading over the heightfield (about a third of this view) and nothing else.
+  size_t changed = 0, changedOffSurface = 0;
+  for (size_t i = 0; i < flatRef.pixels.size(); ++i) {
+    const bool differs = std::fabs(flatRef.pixels[i].r - smoothDda.pixels[i].r) > 1e-3f;
+    changed += differs;
+    changedOffSurface += differs && flatRef.pixels[i].r == 0;
+  }
+  EXPECT_GT(changed, flatRef.pixels.size() / 5);
+  EXPECT_EQ(changedOffSurface, 0u);
+}
 
 TEST(CourseScenes, SameImageForOneAndTwoThreads) {
   HFE_REQUIRE_SHARED(file, "scenes/cs348b/landsea-0.pbrt");
