@@ -20,6 +20,7 @@ endif()
 
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+include(cmake/OpenImageIO.cmake)
 
 add_subdirectory(src)
 

@@ -1,21 +1,5 @@
 # hfembree_io: file formats around the core (pbrt scene syntax and heightfields, images, SRTM, raw).
-find_package(OpenImageIO REQUIRED)
-# Debian 12's OpenImageIO config lists /usr/include/opencv4 even without OpenCV installed, which CMake
-# rejects at generate time: keep only the include folders that exist.
-foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
-  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
-  if(dirs)
-    set(kept)
-    foreach(d IN LISTS dirs)
-      if(EXISTS "${d}")
-        list(APPEND kept "${d}")
-      endif()
-    endforeach()
-    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${kept}")
-  endif()
-endforeach()
-# Visible, so repaired, in every folder after this one (render, bench, tests).
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_GLOBAL TRUE)
+# OpenImageIO::OpenImageIO comes from the top level (cmake/OpenImageIO.cmake).
 add_library(hfembree_io
   pbrt_lexer.cpp
   height_grid.cpp

@@ -1,9 +1,5 @@
 # hfembree_render: the offline tracer's parts (scene parser, camera, textures, materials, lights,
 # integrator, film, tile renderer), and the viewer_offline command line on top of them.
-# src/io has found OpenImageIO (and made its target global after repairing Debian's include dirs).
-if(NOT TARGET OpenImageIO::OpenImageIO)
-  find_package(OpenImageIO REQUIRED)
-endif()
 # CLI11 (Debian libcli11-dev, header-only) parses viewer_offline's options.
 find_package(CLI11 CONFIG REQUIRED)
 
