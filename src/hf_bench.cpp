@@ -26,14 +26,19 @@ const char* kUsage = R"(usage: hf_bench [options]
   --csv FILE           every record as CSV
   --terrain FILE       measure this file instead of the default terrains (repeatable)
   --fbm N              measure an N x N fBm terrain instead of the default terrains (repeatable)
-  --scene FILE         with --report: also render this pbrt scene in the render-error part
+  --scene FILE         also measure this pbrt scene's camera rays on its largest heightfield (repeatable;
+                       with --report it is rendered in the render-error part too)
+  -I DIR               folder for the scenes' includes (landsea-big needs a sea-l.pbrt: hf_terrain makes it)
   --methods A,B,...    subset of: dda, dda-nocellbounds, dda-flat, bvh, bvh-compact, bvh-robust, bvh-high, grid
-  --ray-sets A,B,...   subset of: camera, topdown, grazing, random, shadow
-  --rays N             rays per set (default 65536)
+  --ray-sets A,B,...   subset of: camera, topdown, grazing, random, shadow, scene
+  --rays N             rays per set (default 65536; --quick 4096; --report 32768)
   --repeats N          timed repeats per figure, at least 5 for the median (default 5)
   --threads A,B,...    thread counts (default 1 and all cores)
   --seed N             ray and terrain seed (default 1)
   --shared DIR         the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)
+  --sweep-max N        --report: largest fBm side of the size sweep (default 8192)
+  --reference-spp N    --report: spp of the bvh reference renders (default 256)
+  --max-spp N          --report: largest spp measured, from 1 doubling (default 64)
   --memory-limit GIB   refuse Embree allocations past this (default: 80% of physical memory)
 )";
 
@@ -74,10 +79,14 @@ int main(int argc, char** argv) {
     bool quick = false;
     std::string jsonPath, csvPath, reportDir, sharedOption, scenePath;
     std::vector<TerrainSpec> terrains;
+    std::vector<std::string> scenes;
+    std::vector<fs::path> includeDirs;
     RunConfig config;
     config.threads.clear();
     config.memoryLimit = physicalMemory() / 10 * 8;
     bool raysGiven = false;
+    uint32_t sweepMax = 8192;
+    int referenceSpp = 256, maxSpp = 64;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       const auto value = [&]() -> std::string {
@@ -90,7 +99,8 @@ int main(int argc, char** argv) {
       else if (a == "--csv") csvPath = value();
       else if (a == "--terrain") terrains.push_back(fileTerrain(value()));
       else if (a == "--fbm") terrains.push_back(fbmTerrain(uint32_t(parseCount(a, value(), 2, 32768))));
-      else if (a == "--scene") scenePath = value();
+      else if (a == "--scene") scenes.push_back(value());
+      else if (a == "-I") includeDirs.push_back(value());
       else if (a == "--methods") {
         config.methods.clear();
         for (const auto& m : splitList(value())) config.methods.push_back(parseMethod(m));
@@ -98,7 +108,7 @@ int main(int argc, char** argv) {
         config.raySets = splitList(value());
         for (const auto& s : config.raySets)
           if (std::find(allRaySets().begin(), allRaySets().end(), s) == allRaySets().end())
-            throw hfe::Error("unknown ray set '" + s + "' (camera, topdown, grazing, random, shadow)");
+            throw hfe::Error("unknown ray set '" + s + "' (camera, topdown, grazing, random, shadow, scene)");
       } else if (a == "--rays") {
         config.rays = size_t(parseCount(a, value(), 1, 1 << 26));
         raysGiven = true;
@@ -107,6 +117,9 @@ int main(int argc, char** argv) {
         for (const auto& t : splitList(value())) config.threads.push_back(int(parseCount(a, t, 1, 1024)));
       } else if (a == "--seed") config.seed = uint64_t(parseCount(a, value(), 0, 1L << 62));
       else if (a == "--shared") sharedOption = value();
+      else if (a == "--sweep-max") sweepMax = uint32_t(parseCount(a, value(), 64, 32768));
+      else if (a == "--reference-spp") referenceSpp = int(parseCount(a, value(), 1, 4096));
+      else if (a == "--max-spp") maxSpp = int(parseCount(a, value(), 1, 4096));
       else if (a == "--memory-limit") config.memoryLimit = parseCount(a, value(), 1, 1 << 20) << 30;
       else if (a == "--help" || a == "-h") {
         std::cout << kUsage;
@@ -117,8 +130,13 @@ int main(int argc, char** argv) {
     const int cores = std::max(1, int(std::thread::hardware_concurrency()));
     if (config.threads.empty()) config.threads = cores > 1 ? std::vector<int>{1, cores} : std::vector<int>{1};
     const fs::path shared = sharedDir(sharedOption);
+    const bool report = !reportDir.empty();
+    if (report && !scenes.empty()) scenePath = scenes.front();
+    if (report && scenes.size() > 1) throw hfe::Error("--report takes one --scene");
+    if (!report)
+      for (const auto& s : scenes) terrains.push_back(sceneTerrain(s, includeDirs));
     if (terrains.empty()) terrains = quick ? quickTerrains(shared) : defaultTerrains(shared);
-    if (quick && !raysGiven) config.rays = 4096;
+    if (!raysGiven) config.rays = quick ? 4096 : report ? 32768 : config.rays;
     config.terrains = terrains;
     config.log = [](const std::string& s) { std::cerr << s << std::endl; };
 
@@ -128,8 +146,9 @@ int main(int argc, char** argv) {
     {
       MemoryMonitor monitor(device);
       const Machine machine = describeMachine(device);
-      if (!reportDir.empty()) {
-        ReportConfig rc{reportDir, shared, scenePath, command, machine, config};
+      if (report) {
+        ReportConfig rc{reportDir, shared, scenePath, command, machine, config, HF_TERRAIN_EXE,
+                        sweepMax, referenceSpp, maxSpp};
         writeReport(rc, device, monitor);
       } else {
         const std::vector<Record> records = runBenchmark(config, device, monitor);

@@ -20,7 +20,8 @@ Timing summarize(std::vector<double> mrays) {
   return {median, mrays.front(), mrays.back()};
 }
 
-std::vector<RaySet> makeRaySets(const RunConfig& config, const Heightfield& hf, RTCScene reference) {
+std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain, RTCScene reference) {
+  const Heightfield& hf = *terrain.hf;
   std::vector<RaySet> sets;
   const auto wanted = [&](const char* name) {
     return std::find(config.raySets.begin(), config.raySets.end(), name) != config.raySets.end();
@@ -38,6 +39,8 @@ std::vector<RaySet> makeRaySets(const RunConfig& config, const Heightfield& hf, 
   if (wanted("topdown")) sets.push_back(topdownRays(hf, config.rays, seed + 1));
   if (wanted("grazing")) sets.push_back(grazingRays(hf, config.rays, seed + 2));
   if (wanted("random")) sets.push_back(randomRays(hf, config.rays, seed + 3));
+  for (const RaySet& own : terrain.ownRays)
+    if (wanted(own.name.c_str())) sets.push_back(own);
   // Keep the order of allRaySets() whatever order they were made in.
   std::stable_sort(sets.begin(), sets.end(), [](const RaySet& a, const RaySet& b) {
     const auto& all = allRaySets();
@@ -136,7 +139,7 @@ void fillRatios(std::vector<Record>* records, size_t first) {
 }  // namespace
 
 const std::vector<std::string>& allRaySets() {
-  static const std::vector<std::string> sets{"camera", "topdown", "grazing", "random", "shadow"};
+  static const std::vector<std::string> sets{"camera", "topdown", "grazing", "random", "shadow", "scene"};
   return sets;
 }
 
@@ -148,7 +151,7 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, Memo
   std::vector<Record> records;
   for (const TerrainSpec& spec : config.terrains) {
     const auto start = std::chrono::steady_clock::now();
-    const Terrain terrain = loadTerrain(spec);
+    const Terrain terrain = loadTerrain(spec, config.rays, config.seed);
     const Heightfield& hf = *terrain.hf;
     config.log("terrain " + terrain.name + ": " + terrain.description);
     if (descriptions)
@@ -167,7 +170,7 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, Memo
         for (Method m : config.methods) failedRecords(terrain, m, {}, config, e.what(), &records);
         continue;
       }
-      sets = makeRaySets(config, hf, bvh->scene());
+      sets = makeRaySets(config, terrain, bvh->scene());
       reference.resize(sets.size());
       for (size_t s = 0; s < sets.size(); ++s) traceRays(bvh->scene(), sets[s], config.threads.back(), &reference[s]);
       if (std::find(config.methods.begin(), config.methods.end(), Method::Bvh) != config.methods.end()) {

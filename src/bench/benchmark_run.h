@@ -12,7 +12,7 @@
 
 namespace hfe::bench {
 
-// The ray sets by name, in the order they are measured.
+// The ray sets by name, in the order they are measured; "scene" exists only for scene terrains.
 const std::vector<std::string>& allRaySets();
 
 struct RunConfig {

@@ -48,6 +48,11 @@ Machine describeMachine(RTCDevice device) {
   const ssize_t v = rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_VERSION);
   m.embreeVersion = std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100);
   if (m.embreeVersion != RTC_VERSION_STRING) m.embreeVersion += " (headers " RTC_VERSION_STRING ")";
+  if (std::ifstream load("/proc/loadavg"); load) {
+    std::string one, five, fifteen;
+    load >> one >> five >> fifteen;
+    m.loadAverage = one + " " + five + " " + fifteen;
+  }
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

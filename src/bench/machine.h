@@ -14,6 +14,8 @@ struct Machine {
   std::string compiler;
   std::string embreeVersion;  // the library's at run time (and the header's, if they differ)
   std::string date;           // UTC, ISO 8601
+  std::string loadAverage;    // /proc/loadavg's 1, 5 and 15 minute figures when described: other work
+                              // on the machine slows every figure down
 };
 
 Machine describeMachine(RTCDevice device);

@@ -106,7 +106,7 @@ void writeJson(const std::string& path, const Machine& machine, const std::strin
   j["machine"] = {{"cpu_model", machine.cpuModel}, {"cores", machine.cores},
                   {"memory", machine.memory},      {"os", machine.os},
                   {"compiler", machine.compiler},  {"embree_version", machine.embreeVersion},
-                  {"date", machine.date}};
+                  {"date", machine.date},          {"load_average", machine.loadAverage}};
   j["command"] = command;
   j["records"] = nlohmann::ordered_json::array();
   for (const Record& r : records) j["records"].push_back(toJson(r));

@@ -1,5 +1,5 @@
-// Render error against render time: each scene rendered by the tracer (the viewer_offline executable,
-// run as a subprocess) with each accel at 1..64 spp, compared with a high-spp bvh reference.
+// Render error against render time: each scene rendered by the tracer (hfembree_render, in process)
+// with each accel at 1..64 spp, compared with a high-spp bvh render of the same scene.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -9,33 +9,45 @@
 namespace hfe::bench {
 
 struct RenderErrorConfig {
-  std::filesystem::path shared;     // for scenes/cs348b
-  std::string extraScene;           // --scene: rendered too
-  std::filesystem::path workDir;    // renders go here
-  std::filesystem::path renderer;   // viewer_offline; empty: looked for next to hf_bench's build
-  std::vector<std::string> accels{"dda", "bvh"};
+  std::filesystem::path shared;      // for scenes/cs348b
+  std::string extraScene;            // --scene: rendered too
+  std::filesystem::path workDir;     // generated includes (landsea-big's sea-l.pbrt) go here
+  std::filesystem::path seaGenerator;  // hf_terrain, which makes the sea-l stand-in
   std::vector<int> spp{1, 2, 4, 8, 16, 32, 64};
-  int referenceSpp = 1024;
+  int referenceSpp = 256;
+  int threads = 0;  // 0: all cores
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };
 
 struct RenderPoint {
   std::string scene, accel;
   int spp = 0;
-  double seconds = 0;  // wall time of the whole render process
+  double buildSeconds = 0, renderSeconds = 0;
   double rmse = 0, relMse = 0;
+  double seconds() const { return buildSeconds + renderSeconds; }
 };
 
 struct RenderErrorResult {
   std::vector<std::string> scenes, accels;
   std::vector<RenderPoint> points;
-  std::string note;  // how it was measured, or why it was not
+  std::string note;  // how it was measured, and any scene that could not be
 };
 
 RenderErrorResult measureRenderError(const RenderErrorConfig& config);
 
-// RMSE and relMSE (mean of (a-b)^2 / (b^2 + 0.01) over pixels and RGB) of image a against reference b,
-// both read with OpenImageIO in linear RGB. Throws hfe::Error if either cannot be read or sizes differ.
-void imageError(const std::string& image, const std::string& reference, double* rmse, double* relMse);
+// Makes dir/sea-l.pbrt, the stand-in for landsea-big's missing 1000^2 sea, with `hf_terrain --preset
+// sea-l` unless it exists; returns its folder for the scene parser's includes. Throws hfe::Error on failure.
+std::filesystem::path ensureSeaStandIn(const std::filesystem::path& dir, const std::filesystem::path& generator);
+
+// RMSE and relMSE over pixels and RGB of a against reference b (same size, else hfe::Error); relMSE is
+// the mean of (a-b)^2 / (b^2 + 0.01), pbrt's and the denoising literature's relative error.
+struct ImageError {
+  double rmse, relMse;
+};
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;  // 3 floats a pixel
+};
+ImageError imageError(const RgbImage& a, const RgbImage& b);
 
 }  // namespace hfe::bench

@@ -94,10 +94,21 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   fs::create_directories(dir);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
-  // 1. The main run.
+  // 1. The main run, with landsea-big's own camera rays over its 1000^2 sea (the original report's case).
   config.run.log("== main run");
+  RunConfig mainRun = config.run;
+  const fs::path landseaBig = config.shared / "scenes" / "cs348b" / "landsea-big.pbrt";
+  std::string sceneNote;
+  try {
+    if (fs::exists(landseaBig))
+      mainRun.terrains.push_back(sceneTerrain(landseaBig.string(), {ensureSeaStandIn(dir / "data", config.seaGenerator)}));
+  } catch (const Error& e) {
+    sceneNote = e.what();
+  }
+  if (!config.scene.empty())
+    mainRun.terrains.push_back(sceneTerrain(config.scene, {fs::path(config.scene).parent_path(), dir / "data"}));
   std::vector<std::string> descriptions;
-  std::vector<Record> records = runBenchmark(config.run, device, monitor, &descriptions);
+  std::vector<Record> records = runBenchmark(mainRun, device, monitor, &descriptions);
   const double mainSeconds = elapsed();
 
   // 2. The size sweep.
@@ -108,6 +119,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   std::set<std::string> mainTerrains;
   for (const Record& r : records) mainTerrains.insert(r.terrain);
   for (uint32_t side : kSweepSides) {
+    if (side > config.sweepMax) continue;
     const std::string name = "fbm" + std::to_string(side);
     if (mainTerrains.count(name)) {
       for (const Record& r : records)
@@ -144,8 +156,12 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   RenderErrorConfig rec;
   rec.shared = config.shared;
   rec.extraScene = config.scene;
-  rec.workDir = dir / "renders";
+  rec.workDir = dir / "data";
+  rec.seaGenerator = config.seaGenerator;
   rec.log = config.run.log;
+  rec.referenceSpp = config.referenceSpp;
+  rec.spp.clear();
+  for (int spp = 1; spp <= config.maxSpp; spp *= 2) rec.spp.push_back(spp);
   const RenderErrorResult render = measureRenderError(rec);
   const double renderSeconds = elapsed() - mainSeconds - sweepSeconds;
 
@@ -208,12 +224,12 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
     std::vector<Plot> panels;
     for (const std::string& scene : render.scenes) {
       for (const bool rel : {false, true}) {
-        Plot p{scene + (rel ? ": relMSE" : ": RMSE") + " against render time", "seconds (2 threads)",
+        Plot p{scene + (rel ? ": relMSE" : ": RMSE") + " against render time", "seconds, build + render",
                rel ? "relMSE vs reference" : "RMSE vs reference", true, true, true, {}};
         for (const std::string& accel : render.accels) {
           Series s{accel, {}};
           for (const RenderPoint& pt : render.points)
-            if (pt.scene == scene && pt.accel == accel) s.points.push_back({pt.seconds, rel ? pt.relMse : pt.rmse});
+            if (pt.scene == scene && pt.accel == accel) s.points.push_back({pt.seconds(), rel ? pt.relMse : pt.rmse});
           p.series.push_back(s);
         }
         panels.push_back(p);
@@ -227,7 +243,9 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   const Machine& mc = config.machine;
   md << "# hf_bench report\n\n"
      << "**Machine:** " << mc.cpuModel << ", " << mc.cores << " cores, " << mc.memory << ", " << mc.os << "; "
-     << mc.compiler << "; Embree " << mc.embreeVersion << ". **Date:** " << mc.date << ".\n\n"
+     << mc.compiler << "; Embree " << mc.embreeVersion << ". **Date:** " << mc.date << ". Load average "
+     << "(1, 5, 15 min) at the start " << mc.loadAverage << ", at the end " << describeMachine(device).loadAverage
+     << ": other work on the machine slows the figures down.\n\n"
      << "**Command:** `" << config.command << "` (regenerate everything, this file included, with "
      << "`scripts/bench-report.sh`). Wall time " << fmt("%.0f", elapsed()) << " s: main run " << fmt("%.0f", mainSeconds)
      << " s, size sweep " << fmt("%.0f", sweepSeconds) << " s, renders " << fmt("%.0f", renderSeconds) << " s.\n\n"
@@ -293,10 +311,10 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   if (render.points.empty()) md << render.note << "\n\n";
   else {
     md << "![render error against render time](render_error_vs_time.png)\n\n" << render.note << "\n\n"
-       << "| scene | accel | spp | seconds | RMSE | relMSE |\n|---|---|---|---|---|---|\n";
+       << "| scene | accel | spp | build s | render s | RMSE | relMSE |\n|---|---|---|---|---|---|---|\n";
     for (const RenderPoint& p : render.points)
-      md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.seconds) << " | "
-         << fmt("%.3e", p.rmse) << " | " << fmt("%.3e", p.relMse) << " |\n";
+      md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.buildSeconds) << " | "
+         << fmt("%.3f", p.renderSeconds) << " | " << fmt("%.3e", p.rmse) << " | " << fmt("%.3e", p.relMse) << " |\n";
   }
 
   md << "\n## Throughput by terrain\n\nMrays/s, median [min, max] ×bvh.\n\n";
@@ -361,6 +379,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       }
 
   md << "\n## Terrains\n\n";
+  if (!sceneNote.empty()) md << "landsea-big's camera rays were not measured: " << sceneNote << "\n\n";
   md << "Every terrain lies on the unit square (its longer side spans [0, 1]).\n\n";
   for (const std::string& d : descriptions) md << "- " << d << "\n";
   md << "- fbm64 … fbm512 and fbm8192 (size sweep only): fBm as above at those sizes.\n";

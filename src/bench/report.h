@@ -18,6 +18,9 @@ struct ReportConfig {
   std::string command;  // as typed, written into the report
   Machine machine;
   RunConfig run;        // the main run (terrains, ray sets, methods, threads, repeats)
+  std::filesystem::path seaGenerator;  // hf_terrain, for landsea-big's sea-l stand-in
+  uint32_t sweepMax = 8192;            // largest fBm side of the size sweep
+  int referenceSpp = 256, maxSpp = 64;  // render-error part: reference and largest measured spp
 };
 
 // Runs the main benchmark, the size sweep and the render-error part, then writes DIR/report.md,

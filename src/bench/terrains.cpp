@@ -1,6 +1,7 @@
 #include "terrains.h"
 
 #include "fbm.h"
+#include "scene_rays.h"
 #include "terrain_files.h"
 
 #include <filesystem>
@@ -43,7 +44,21 @@ std::vector<TerrainSpec> quickTerrains(const std::filesystem::path& shared) {
   return specs;
 }
 
-Terrain loadTerrain(const TerrainSpec& spec) {
+TerrainSpec sceneTerrain(const std::string& scene, const std::vector<std::filesystem::path>& searchDirs) {
+  TerrainSpec s;
+  s.name = std::filesystem::path(scene).stem().string();
+  s.scene = scene;
+  s.searchDirs = searchDirs;
+  return s;
+}
+
+Terrain loadTerrain(const TerrainSpec& spec, size_t rays, uint64_t seed) {
+  if (!spec.scene.empty()) {
+    SceneTerrain st = sceneCameraRays(spec.scene, spec.searchDirs, rays, seed);
+    st.terrain.name = spec.name;
+    st.terrain.ownRays.push_back(std::move(st.camera));
+    return std::move(st.terrain);
+  }
   Terrain t;
   t.name = spec.name;
   if (spec.path.empty()) {
