@@ -408,7 +408,9 @@ std::string describe(const char* kind, Path path, size_t index, const Ray& r, co
 
 class Classifier {
  public:
-  explicit Classifier(const SceneSetup& setup) : setup_(setup) {
+  explicit Classifier(const SceneSetup& setup) : setup_(setup), geomIDs_(setup.geomIDs) {
+    if (geomIDs_.empty())
+      for (unsigned k = 0; k < setup.heightfields.size(); ++k) geomIDs_.push_back(k);
     if (!setup.instanced) return;
     // The inverse of the affine object-to-world map, in double.
     const auto& m = setup.objectToWorld;
@@ -449,8 +451,8 @@ class Classifier {
   }
 
   const Heightfield* heightfield(unsigned geomID) const {
-    for (size_t k = 0; k < setup_.geomIDs.size(); ++k)
-      if (setup_.geomIDs[k] == geomID) return setup_.heightfields[k];
+    for (size_t k = 0; k < geomIDs_.size(); ++k)
+      if (geomIDs_[k] == geomID) return setup_.heightfields[k];
     return nullptr;
   }
   bool instOk(unsigned instID) const {
@@ -475,7 +477,7 @@ class Classifier {
         const double tb = kToleranceUlps * h.baryRounding, tt = kToleranceUlps * h.tRounding;
         if (h.minBary() < -tb || h.t < ray.tnear - tt || h.t > ray.tfar + tt) return;
         const bool marginal = h.minBary() <= tb || h.t <= ray.tnear + tt || h.t >= ray.tfar - tt;
-        out.push_back({setup_.geomIDs[k], p, h, marginal});
+        out.push_back({geomIDs_[k], p, h, marginal});
       });
     }
     return out;
@@ -502,15 +504,20 @@ class Classifier {
 
  private:
   const SceneSetup& setup_;
+  std::vector<unsigned> geomIDs_;
   double inv_[3][3] = {}, invT_[3] = {};
 };
 }  // namespace
 
 AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& rays, Path path) {
   const RTCFilterFunctionN filter = scenes.setup().filterInContext ? rejectOddFilter : nullptr;
-  const std::vector<TraceResult> dda = trace(scenes.dda(), rays, path, filter);
-  const std::vector<TraceResult> bvh = trace(scenes.bvh(), rays, path, filter);
-  const Classifier cls(scenes.setup());
+  return compareResults(scenes.setup(), rays, path, trace(scenes.dda(), rays, path, filter),
+                        trace(scenes.bvh(), rays, path, filter));
+}
+
+AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& rays, Path path,
+                              const std::vector<TraceResult>& dda, const std::vector<TraceResult>& bvh) {
+  const Classifier cls(setup);
   AgreementStats s;
   int budget = classificationBudget(rays.size());
   auto mismatch = [&](uint64_t& counter, const char* kind, size_t i) {

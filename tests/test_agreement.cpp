@@ -4,6 +4,7 @@
 #include <hfembree/hfembree.h>
 
 #include "agreement.h"
+#include "brute_force.h"
 #include "fbm.h"
 #include "shared_data.h"
 #ifdef HFE_HAVE_IO
@@ -19,9 +20,9 @@
 namespace hfe::test {
 namespace {
 
-// Outside the ray sets aimed at vertices and grid lines, shared-edge and grazing cases must stay below
-// this fraction of the rays.
-constexpr double kRare = 1e-4;
+// Outside the ray sets aimed at vertices and grid lines, shared-edge and grazing cases must each stay
+// below this fraction of the rays. Measured: at most 1.6e-5 (far1e6 shared edges, 4 of 245586 rays).
+constexpr double kRare = 5e-5;
 
 struct RaySet {
   std::string name;
@@ -272,6 +273,39 @@ TEST_F(Agreement, ShadingNormalsAndStatsOnAgree) {
   setup.options.shadingNormals = true;
   setup.options.collectStats = true;
   checkTerrain("normals+stats", device_.get(), hf, 8000, 1000, setup);
+}
+
+// The harness itself must see a wrong surface: the DDA of a field against the BVH of the same field with
+// one sample raised by a tenth of a cell is a mismatch on the rays that hit near that sample, and only there.
+TEST_F(Agreement, HarnessDetectsAWrongSurface) {
+  const uint32_t n = 64;
+  const auto h = fbmHeights(n, n, 23, 6, 0.0f);
+  auto raised = h;
+  raised[30 * n + 20] += 0.1f;
+  const Heightfield a(n, n, h.data(), Placement{0, 0, 1, 1}), b(n, n, raised.data(), Placement{0, 0, 1, 1});
+  SceneSetup sa, sb;
+  sa.heightfields = {&a};
+  sb.heightfields = {&b};
+  const ScenePair pa(device_.get(), sa), pb(device_.get(), sb);
+  // Straight down around sample (20, 30) and across the whole field.
+  std::vector<Ray> rays = topDownRays(a, 4000, 5);
+  for (int k = 0; k < 2000; ++k)
+    rays.push_back({{19.0f + 0.001f * k, 29.3f + 0.0007f * k, 50}, {0.0f, 0.0f, -1}, 0, INFINITY});
+  // Segments ending halfway between the two surfaces near the raised sample: occluded for one only.
+  for (int k = 0; k < 400; ++k) {
+    const float x = 19.7f + 0.0015f * k, y = 29.8f + 0.001f * k;
+    const double za = surfaceHeight(a, x, y), zb = surfaceHeight(b, x, y);
+    rays.push_back({{x, y, 50}, {0.0f, 0.0f, -1}, 0, float(50 - 0.5 * (za + zb))});
+  }
+  for (Path p : {Path::Intersect1, Path::Intersect16, Path::Occluded1}) {
+    const AgreementStats wrong =
+        compareResults(sb, rays, p, trace(pa.dda(), rays, p), trace(pb.bvh(), rays, p));
+    const AgreementStats right =
+        compareResults(sb, rays, p, trace(pb.dda(), rays, p), trace(pb.bvh(), rays, p));
+    report(std::string("mutant.") + pathName(p), wrong);
+    EXPECT_GT(wrong.mismatches(), isOcclusion(p) ? 100u : 500u) << pathName(p);
+    EXPECT_EQ(right.mismatches(), 0u) << pathName(p);
+  }
 }
 
 #ifdef HFE_HAVE_IO
