@@ -31,9 +31,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-std::string mib(double bytes) {
+std::string formatBytes(double bytes) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f MiB", bytes / (1024.0 * 1024.0));
+  if (bytes < 1024.0 * 1024.0)
+    std::snprintf(buf, sizeof buf, "%.1f KiB", bytes / 1024.0);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f MiB", bytes / (1024.0 * 1024.0));
   return buf;
 }
 
@@ -156,10 +159,10 @@ int main(int argc, char** argv) {
     std::printf("rays     %llu, %.2f M rays/s\n", (unsigned long long)main.result.rays,
                 main.result.rays / std::max(main.renderSeconds, 1e-9) * 1e-6);
     std::printf("memory   peak %s; heightfields %s (hfembree %s, normals %s, Embree %s)\n",
-                mib(double(usage.ru_maxrss) * 1024).c_str(),
-                mib(double(s.hfeBytes + s.normalsBytes) + double(s.embreeHeightfieldBytes)).c_str(),
-                mib(double(s.hfeBytes)).c_str(), mib(double(s.normalsBytes)).c_str(),
-                mib(double(s.embreeHeightfieldBytes)).c_str());
+                formatBytes(double(usage.ru_maxrss) * 1024).c_str(),
+                formatBytes(double(s.hfeBytes + s.normalsBytes) + double(s.embreeHeightfieldBytes)).c_str(),
+                formatBytes(double(s.hfeBytes)).c_str(), formatBytes(double(s.normalsBytes)).c_str(),
+                formatBytes(double(s.embreeHeightfieldBytes)).c_str());
     if (differing)
       std::printf("compare  dda vs bvh: %zu of %zu pixels differ\n", *differing, main.result.image.pixels.size());
     std::printf("wrote    %s\n", out.string().c_str());

@@ -490,7 +490,8 @@ class Parser {
       coordinateSystem(dir, &du, &dv);
       Matrix4 dirToZ = Matrix4::identity();
       for (int c = 0; c < 3; ++c) dirToZ.m[0][c] = du[c], dirToZ.m[1][c] = dv[c], dirToZ.m[2][c] = dir[c];
-      const Transform lightToWorld = ctm_ * translate(from) * Transform(dirToZ, dirToZ.transposed());
+      // dirToZ is a rotation taking dir to +z; the light's frame is its inverse (pbrt-v2's spot).
+      const Transform lightToWorld = ctm_ * translate(from) * Transform(dirToZ.transposed(), dirToZ);
       if (!lightToWorld.invertible()) ps.error("the light transform is singular");
       l.position = lightToWorld.point({0, 0, 0});
       l.worldToLight = lightToWorld.inverse();
