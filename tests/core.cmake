@@ -4,16 +4,10 @@ add_library(hfe_test_agreement STATIC agreement.cpp)
 target_link_libraries(hfe_test_agreement PUBLIC hfembree embree GTest::gtest)
 target_include_directories(hfe_test_agreement PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-set(hfe_core_test_libs hfe_test_agreement hfembree hfe_terrain embree TBB::tbb)
-# The pbrt and PNG inputs need the loaders; without hfembree_io those cases are not built.
-set(hfe_agreement_defs "")
-if(TARGET hfembree_io)
-  list(APPEND hfe_core_test_libs hfembree_io)
-  set(hfe_agreement_defs HFE_HAVE_IO)
-endif()
+# hfembree_io loads the pbrt and PNG terrains (hf4x4, land, Puget Sound).
+set(hfe_core_test_libs hfe_test_agreement hfembree hfembree_io hfe_terrain embree TBB::tbb)
 
 hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs})
-target_compile_definitions(test_agreement PRIVATE ${hfe_agreement_defs})
 
 hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreement hfembree embree TBB::tbb)
 hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})

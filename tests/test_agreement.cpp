@@ -1,21 +1,18 @@
 // The contract: newHeightfieldGeometry (DDA) returns, ray by ray, what newTriangleGeometry (Embree's own
 // BVH over pbrt's split) returns, through every Embree query path. Allowed exceptions (shared edges,
 // grazing within rounding) are classified by the brute force and must be rare.
+#include <gtest/gtest.h>
 #include <hfembree/hfembree.h>
+#include <hfembree/io.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
 
 #include "agreement.h"
 #include "brute_force.h"
 #include "fbm.h"
 #include "shared_data.h"
-#ifdef HFE_HAVE_IO
-#include <hfembree/io.h>
-#endif
-
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <memory>
-#include <vector>
 
 namespace hfe::test {
 namespace {
@@ -308,7 +305,6 @@ TEST_F(Agreement, HarnessDetectsAWrongSurface) {
   }
 }
 
-#ifdef HFE_HAVE_IO
 TEST_F(Agreement, Pbrt4x4) {
   HFE_REQUIRE_SHARED(path, "scenes/cs348b/hf4x4.pbrt");
   const Heightfield hf = io::makeHeightfield(io::loadPbrtHeightfield(path.string()));
@@ -330,7 +326,6 @@ TEST_F(Agreement, PugetSound1k) {
   const Heightfield hf = io::makeHeightfield(io::loadImageHeightfield(path.string(), options));
   checkTerrain("ps1k", device_.get(), hf, 24000, 1300);
 }
-#endif
 
 }  // namespace
 }  // namespace hfe::test
