@@ -275,6 +275,7 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion, 
       }
       if (occlusion) {
         res.hit = r.tfar[k] == -std::numeric_limits<float>::infinity();
+        res.t = r.tfar[k];
         continue;
       }
       res.hit = rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
@@ -326,6 +327,7 @@ std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Pat
     if (path == Path::Occluded1) {
       rtcOccluded1(scene, &ctx, &rh.ray);
       res.hit = rh.ray.tfar == -std::numeric_limits<float>::infinity();
+      res.t = rh.ray.tfar;
       continue;
     }
     rh.hit.geomID = rh.hit.primID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -570,14 +572,17 @@ AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& r
     ++s.rays;
     s.hits += b.hit;
     if (isOcclusion(path)) {
-      if (a.hit == b.hit)
+      // Not occluded: tfar must come back as it went in.
+      if (!a.hit && std::memcmp(&a.t, &rays[i].tfar, sizeof(float)) != 0)
+        mismatch(s.t, "unoccluded ray changed tfar", i);
+      else if (a.hit == b.hit)
         ++s.agree;
       else
         classify(i, s.hitMiss, "occlusion differs");
       continue;
     }
     if (!a.hit && !b.hit) {
-      if (std::memcmp(&a.t, &b.t, sizeof(float)) == 0)
+      if (std::memcmp(&a.t, &rays[i].tfar, sizeof(float)) == 0)
         ++s.agree;
       else
         mismatch(s.t, "miss changed tfar", i);
