@@ -55,7 +55,7 @@ class ProgressBar {
   void operator()(int done, int total) {
     const int percent = int(100LL * done / total);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (percent == last_) return;
+    if (percent <= last_) return;  // tiles finish out of order across threads
     last_ = percent;
     const int width = 40, filled = width * percent / 100;
     std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(size_t(filled), '#').c_str(),

@@ -19,7 +19,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -221,6 +223,49 @@ TEST(CourseScenes, Heightfield2IsTheSmoothHeightfield) {
   }
   EXPECT_GT(changed, flatRef.pixels.size() / 5);
   EXPECT_EQ(changedOffSurface, 0u);
+}
+
+// The trianglemesh path (world-space Embree mesh, barycentric uv) against the heightfield path: texture.pbrt
+// with land.pbrt written out as the same triangles (pbrt's split and uv) must render the same image up to
+// rounding at silhouettes.
+TEST(CourseScenes, TriangleMeshOfTheLandRendersAsTheHeightfield) {
+  HFE_REQUIRE_SHARED(file, "scenes/cs348b/texture.pbrt");
+  const SceneDesc scene = parseScene(file);
+  const hfe::Heightfield& hf = *scene.shapes.at(0).heightfield;
+  std::ostringstream mesh;
+  mesh << "Shape \"trianglemesh\" \"integer indices\" [";
+  for (uint32_t j = 0; j + 1 < hf.ny(); ++j)
+    for (uint32_t i = 0; i + 1 < hf.nx(); ++i) {
+      const uint32_t v = j * hf.nx() + i;
+      mesh << v << ' ' << v + 1 << ' ' << v + 1 + hf.nx() << ' ' << v << ' ' << v + 1 + hf.nx() << ' ' << v + hf.nx() << '\n';
+    }
+  mesh << "] \"point P\" [";
+  mesh.precision(9);
+  for (uint32_t j = 0; j < hf.ny(); ++j)
+    for (uint32_t i = 0; i < hf.nx(); ++i) {
+      const hfe::Vec3 p = hf.vertex(i, j);
+      mesh << p.x << ' ' << p.y << ' ' << p.z << '\n';
+    }
+  mesh << "] \"float uv\" [";
+  for (uint32_t j = 0; j < hf.ny(); ++j)
+    for (uint32_t i = 0; i < hf.nx(); ++i) mesh << float(i) / float(hf.nx() - 1) << ' ' << float(j) / float(hf.ny() - 1) << '\n';
+  mesh << "]\n";
+  const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_mesh_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "land.pbrt") << mesh.str();
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::ofstream(dir / "texture.pbrt") << text.str();
+  const SceneDesc meshScene = parseScene(dir / "texture.pbrt", {file.parent_path()});
+  ASSERT_EQ(meshScene.shapes.at(0).kind, ShapeKind::TriangleMesh);
+  const Image a = render(scene, Accel::Dda), b = render(meshScene, Accel::Dda);
+  const ImageDifference d = compareImages(a, b);
+  std::cout << "[ metric ] texture, heightfield vs trianglemesh: PSNR " << d.psnr << " dB, off>0.05 "
+            << 100 * d.fractionOff << " %\n";
+  EXPECT_GT(d.psnr, 70);  // measured 78.7 dB, 1 pixel off
+  EXPECT_LT(d.fractionOff, 1e-4);
+  fs::remove_all(dir);
 }
 
 TEST(CourseScenes, SameImageForOneAndTwoThreads) {
