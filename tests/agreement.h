@@ -127,7 +127,7 @@ struct AgreementStats {
 
 // Tolerances, in units of the per-ray float rounding bounds above. The bounds are first-order estimates
 // of Moeller-Trumbore's error in float; the factor covers the constant they leave out. Measured over all
-// agreement cases: t within 3, u/v within 1.7, Ng within 1.8 of these units.
+// agreement cases: t within 3, u/v within 2.9, Ng within 1.8 of these units.
 constexpr double kToleranceUlps = 16;
 
 AgreementStats compareScenes(const ScenePair& scenes, const std::vector<Ray>& rays, Path path);
