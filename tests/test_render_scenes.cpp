@@ -104,16 +104,18 @@ TEST_P(CourseScene, DdaAndBvhMatchTheReference) {
   EXPECT_LE(differing, c.maxAccelDiff);
 }
 
-// Thresholds from the measured values (Release, 4 spp: hftest 51.9 dB / 0.19 %, landsea-0 36.5 / 1.04,
-// landsea-1 47.1 / 0.27, landsea-2 51.0 / 0.14, texture 41.6 / 0.95; dda and bvh alike) less about 3 dB,
-// and about twice the fraction off. The remaining differences are sampling noise at edges (pbrt's
-// bestcandidate pattern versus our jitter) and pbrt's EWA texture filtering versus bilinear lookups.
+// Thresholds from the measured values less about 3 dB and about twice the fraction off. Release, 4 spp:
+// hftest 51.9 dB / 0.19 %, landsea-0 36.5 / 1.04, landsea-1 47.1 / 0.27, landsea-2 51.0 / 0.14, texture
+// 41.6 / 0.95 (dda and bvh alike). Sanitizer build, 1 spp: hftest 45.6 / 0.49, landsea-0 31.0 / 2.61,
+// landsea-1 40.4 / 1.04, landsea-2 44.5 / 0.38, texture 34.7 / 4.98. What remains is sampling noise at
+// edges (pbrt's bestcandidate pattern versus our jitter) and pbrt's EWA texture filtering versus
+// bilinear lookups (the grid lines of texture.pbrt, the sun of the sky map).
 INSTANTIATE_TEST_SUITE_P(Cs348b, CourseScene,
-                         ::testing::Values(SceneCase{"hftest", {48, 0.005}, {40, 0.02}, 2},
+                         ::testing::Values(SceneCase{"hftest", {48, 0.005}, {42, 0.01}, 2},
                                            SceneCase{"landsea-0", {33.5, 0.02}, {28, 0.05}, 10},
-                                           SceneCase{"landsea-1", {44, 0.006}, {36, 0.03}, 10},
-                                           SceneCase{"landsea-2", {48, 0.004}, {40, 0.02}, 10},
-                                           SceneCase{"texture", {38.5, 0.02}, {32, 0.05}, 10}),
+                                           SceneCase{"landsea-1", {44, 0.006}, {37, 0.02}, 10},
+                                           SceneCase{"landsea-2", {48, 0.004}, {41, 0.008}, 10},
+                                           SceneCase{"texture", {38.5, 0.02}, {31.5, 0.09}, 10}),
                          [](const auto& info) {
                            std::string n = info.param.name;
                            for (char& ch : n) if (ch == '-') ch = '_';
@@ -182,9 +184,9 @@ TEST(CourseScenes, LandseaBigLandMatchesTheReference) {
   const Image bvh = render(scene, Accel::Bvh);
   keep(dda, "landsea-big-dda.exr");
   keep(bvh, "landsea-big-bvh.exr");
-  // Measured at 4 spp over the mask: 44.6 dB, 0.45 % off (dda and bvh); whole image 27.3 dB, 3.9 % off,
-  // printed for information only.
-  const Thresholds t = kReduced ? Thresholds{36, 0.03} : Thresholds{42, 0.01};
+  // Measured over the mask: 44.6 dB, 0.45 % off at 4 spp; 37.1 dB, 2.4 % at 1 spp (sanitizer build); dda
+  // and bvh alike. The whole image (27.3 dB, 3.9 % off at 4 spp) is printed for information only.
+  const Thresholds t = kReduced ? Thresholds{34, 0.045} : Thresholds{42, 0.01};
   expectClose(dda, reference, t, "landsea-big dda, land", mask);
   expectClose(bvh, reference, t, "landsea-big bvh, land", mask);
   const ImageDifference whole = compareImages(dda, reference);
