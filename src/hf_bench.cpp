@@ -31,7 +31,7 @@ const char* kUsage = R"(usage: hf_bench [options]
   -I DIR               folder for the scenes' includes (landsea-big needs a sea-l.pbrt: hf_terrain makes it)
   --methods A,B,...    subset of: dda, dda-nocellbounds, dda-flat, bvh, bvh-compact, bvh-robust, bvh-high, grid
   --ray-sets A,B,...   subset of: camera, topdown, grazing, random, shadow, scene
-  --rays N             rays per set (default 65536; --quick 4096; --report 32768)
+  --rays N             rays per set (default 65536; --quick 4096)
   --repeats N          timed repeats per figure, at least 5 for the median (default 5)
   --threads A,B,...    thread counts (default 1 and all cores)
   --seed N             ray and terrain seed (default 1)
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
     if (!report)
       for (const auto& s : scenes) terrains.push_back(sceneTerrain(s, includeDirs));
     if (terrains.empty()) terrains = quick ? quickTerrains(shared) : defaultTerrains(shared);
-    if (!raysGiven) config.rays = quick ? 4096 : report ? 32768 : config.rays;
+    if (!raysGiven && quick) config.rays = 4096;
     config.terrains = terrains;
     config.log = [](const std::string& s) { std::cerr << s << std::endl; };
 

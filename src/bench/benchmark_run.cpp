@@ -49,37 +49,55 @@ std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain,
   return sets;
 }
 
-// Times one built method on every ray set and thread count, and compares its hits with the reference's.
-void measure(const RunConfig& config, const Terrain& terrain, const BuiltMethod& built,
+// Times every built method on every ray set and thread count, and compares its hits with the
+// reference's. The repeats are interleaved (round r times every method once) so that other work on the
+// machine, which comes and goes, falls on all methods alike; the ratio to bvh is the median over the
+// rounds of the ratio within a round.
+void measure(const RunConfig& config, const Terrain& terrain, const std::vector<const BuiltMethod*>& built,
              const std::vector<RaySet>& sets, const std::vector<std::vector<Hit>>& reference,
              std::vector<Record>* out) {
   const Heightfield& hf = *terrain.hf;
   std::vector<Hit> hits;
+  int bvh = -1;
+  for (size_t m = 0; m < built.size(); ++m)
+    if (built[m]->method() == Method::Bvh) bvh = int(m);
   for (size_t s = 0; s < sets.size(); ++s) {
     // The untimed first pass warms the caches and gives the hits the accuracy is judged on.
-    traceRays(built.scene(), sets[s], config.threads.back(), &hits);
-    built.toPbrtPrimIDs(&hits);
-    const Accuracy accuracy = compareHits(hf, sets[s], hits, reference[s]);
+    std::vector<Accuracy> accuracy;
+    for (const BuiltMethod* b : built) {
+      traceRays(b->scene(), sets[s], config.threads.back(), &hits);
+      b->toPbrtPrimIDs(&hits);
+      accuracy.push_back(compareHits(hf, sets[s], hits, reference[s]));
+    }
+    const double rays = double(sets[s].rays.size());
     for (int threads : config.threads) {
-      std::vector<double> mrays;
-      for (int r = 0; r < config.repeats; ++r)
-        mrays.push_back(double(sets[s].rays.size()) / traceRays(built.scene(), sets[s], threads, &hits) * 1e-6);
-      const Timing t = summarize(mrays);
-      Record rec;
-      rec.terrain = terrain.name;
-      rec.nx = hf.nx(), rec.ny = hf.ny();
-      rec.raySet = sets[s].name;
-      rec.rays = sets[s].rays.size();
-      rec.method = methodName(built.method());
-      rec.threads = threads;
-      rec.repeats = config.repeats;
-      rec.mraysMedian = t.median, rec.mraysMin = t.min, rec.mraysMax = t.max;
-      rec.buildSeconds = built.buildSeconds();
-      rec.embreeBytes = built.embreeBytes();
-      rec.embreePeakBytes = built.embreePeakBytes();
-      rec.libraryBytes = built.libraryBytes();
-      rec.accuracy = accuracy;
-      out->push_back(rec);
+      std::vector<std::vector<double>> mrays(built.size()), ratio(built.size());
+      for (int r = 0; r < config.repeats; ++r) {
+        for (size_t m = 0; m < built.size(); ++m)
+          mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits) * 1e-6);
+        if (bvh >= 0)
+          for (size_t m = 0; m < built.size(); ++m) ratio[m].push_back(mrays[m].back() / mrays[size_t(bvh)].back());
+      }
+      for (size_t m = 0; m < built.size(); ++m) {
+        const BuiltMethod& b = *built[m];
+        const Timing t = summarize(mrays[m]);
+        Record rec;
+        rec.terrain = terrain.name;
+        rec.nx = hf.nx(), rec.ny = hf.ny();
+        rec.raySet = sets[s].name;
+        rec.rays = sets[s].rays.size();
+        rec.method = methodName(b.method());
+        rec.threads = threads;
+        rec.repeats = config.repeats;
+        rec.mraysMedian = t.median, rec.mraysMin = t.min, rec.mraysMax = t.max;
+        if (bvh >= 0) rec.ratioToBvh = summarize(ratio[m]).median;
+        rec.buildSeconds = b.buildSeconds();
+        rec.embreeBytes = b.embreeBytes();
+        rec.embreePeakBytes = b.embreePeakBytes();
+        rec.libraryBytes = b.libraryBytes();
+        rec.accuracy = accuracy[m];
+        out->push_back(rec);
+      }
     }
   }
 }
@@ -97,7 +115,7 @@ void addStats(RTCDevice device, MemoryMonitor& monitor, const Terrain& terrain, 
     const double per = st.rays ? 1.0 / double(st.rays) : 0.0;
     for (size_t n = first; n < records->size(); ++n) {
       Record& r = (*records)[n];
-      if (r.raySet != set.name) continue;
+      if (r.raySet != set.name || r.method != methodName(method) || !r.error.empty()) continue;
       r.hasStats = true;
       r.boxRays = set.rays.empty() ? 0 : double(st.rays) / double(set.rays.size());
       r.cellsVisited = double(st.cellsVisited) * per;
@@ -123,19 +141,6 @@ void failedRecords(const Terrain& terrain, Method method, const std::vector<RayS
     }
 }
 
-void fillRatios(std::vector<Record>* records, size_t first) {
-  std::map<std::pair<std::string, int>, double> bvh;
-  for (size_t n = first; n < records->size(); ++n) {
-    const Record& r = (*records)[n];
-    if (r.method == "bvh" && r.error.empty()) bvh[{r.raySet, r.threads}] = r.mraysMedian;
-  }
-  for (size_t n = first; n < records->size(); ++n) {
-    Record& r = (*records)[n];
-    const auto it = bvh.find({r.raySet, r.threads});
-    if (r.error.empty() && it != bvh.end() && it->second > 0) r.ratioToBvh = r.mraysMedian / it->second;
-  }
-}
-
 }  // namespace
 
 const std::vector<std::string>& allRaySets() {
@@ -157,42 +162,47 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, Memo
     if (descriptions)
       descriptions->push_back(terrain.name + " (" + std::to_string(hf.nx()) + "×" + std::to_string(hf.ny()) +
                               "): " + terrain.description);
-    const size_t first = records.size();
     // The reference: its hits are what every method is compared with, and it makes the shadow rays.
+    // Every method stays built until the terrain is done, for the interleaved repeats.
+    std::vector<std::unique_ptr<BuiltMethod>> owned;
     std::vector<RaySet> sets;
     std::vector<std::vector<Hit>> reference;
-    {
-      std::unique_ptr<BuiltMethod> bvh;
-      try {
-        bvh = std::make_unique<BuiltMethod>(device, monitor, hf, Method::Bvh);
-      } catch (const Error& e) {
-        config.log(std::string("  reference bvh failed, terrain skipped: ") + e.what());
-        for (Method m : config.methods) failedRecords(terrain, m, {}, config, e.what(), &records);
+    try {
+      owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, config.reference));
+    } catch (const Error& e) {
+      config.log("  reference " + methodName(config.reference) + " failed, terrain skipped: " + e.what());
+      for (Method m : config.methods) failedRecords(terrain, m, {}, config, e.what(), &records);
+      continue;
+    }
+    config.log("  " + methodName(config.reference) + ": built in " + std::to_string(owned[0]->buildSeconds()) + " s");
+    sets = makeRaySets(config, terrain, owned[0]->scene());
+    reference.resize(sets.size());
+    for (size_t s = 0; s < sets.size(); ++s) traceRays(owned[0]->scene(), sets[s], config.threads.back(), &reference[s]);
+    std::vector<const BuiltMethod*> built;
+    for (Method method : config.methods) {
+      if (method == config.reference) {
+        built.push_back(owned[0].get());
         continue;
       }
-      sets = makeRaySets(config, terrain, bvh->scene());
-      reference.resize(sets.size());
-      for (size_t s = 0; s < sets.size(); ++s) traceRays(bvh->scene(), sets[s], config.threads.back(), &reference[s]);
-      if (std::find(config.methods.begin(), config.methods.end(), Method::Bvh) != config.methods.end()) {
-        config.log("  bvh: built in " + std::to_string(bvh->buildSeconds()) + " s");
-        measure(config, terrain, *bvh, sets, reference, &records);
-      }
-    }
-    for (Method method : config.methods) {
-      if (method == Method::Bvh) continue;
-      const size_t before = records.size();
       try {
-        const BuiltMethod built(device, monitor, hf, method);
-        config.log("  " + methodName(method) + ": built in " + std::to_string(built.buildSeconds()) + " s");
-        measure(config, terrain, built, sets, reference, &records);
+        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, method));
+        built.push_back(owned.back().get());
+        config.log("  " + methodName(method) + ": built in " + std::to_string(owned.back()->buildSeconds()) + " s");
       } catch (const Error& e) {
         config.log("  " + methodName(method) + ": " + e.what());
         failedRecords(terrain, method, sets, config, e.what(), &records);
-        continue;
       }
-      if (config.ddaStats && isDda(method)) addStats(device, monitor, terrain, method, sets, &records, before);
     }
-    fillRatios(&records, first);
+    const size_t measured = records.size();
+    measure(config, terrain, built, sets, reference, &records);
+    owned.clear();  // before the statistics builds, which need memory of their own
+    if (config.ddaStats)
+      for (Method method : config.methods)
+        if (isDda(method)) try {
+            addStats(device, monitor, terrain, method, sets, &records, measured);
+          } catch (const Error& e) {
+            config.log("  " + methodName(method) + " statistics: " + e.what());
+          }
     config.log("  " + terrain.name + " done in " +
                std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()) +
                " s");

@@ -26,11 +26,13 @@ struct RunConfig {
   bool ddaStats = true;
   // Embree bytes one method may hold; a build past it is recorded as not fitting. 0: no limit.
   int64_t memoryLimit = 0;
+  // The method every other is compared with; bvh unless it does not fit (the size sweep's 8192^2).
+  Method reference = Method::Bvh;
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };
 
 // One record per terrain x ray set x method x thread count; methods that failed to build get one
-// record per ray set and thread count with the error. bvh is always built first, as the reference.
+// record per ray set and thread count with the error. The reference is always built first.
 // descriptions, if given, receives each terrain's name and description (where it came from, its scale).
 std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, MemoryMonitor& monitor,
                                  std::vector<std::string>* descriptions = nullptr);

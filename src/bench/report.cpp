@@ -94,6 +94,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   fs::create_directories(dir);
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
+  // Generated inputs (the 1000^2 sea-l stand-in, 10 MB of text) stay out of the report's folder.
+  const fs::path scratch = fs::temp_directory_path() / "hf_bench_report";
   // 1. The main run, with landsea-big's own camera rays over its 1000^2 sea (the original report's case).
   config.run.log("== main run");
   RunConfig mainRun = config.run;
@@ -101,12 +103,12 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   std::string sceneNote;
   try {
     if (fs::exists(landseaBig))
-      mainRun.terrains.push_back(sceneTerrain(landseaBig.string(), {ensureSeaStandIn(dir / "data", config.seaGenerator)}));
+      mainRun.terrains.push_back(sceneTerrain(landseaBig.string(), {ensureSeaStandIn(scratch, config.seaGenerator)}));
   } catch (const Error& e) {
     sceneNote = e.what();
   }
   if (!config.scene.empty())
-    mainRun.terrains.push_back(sceneTerrain(config.scene, {fs::path(config.scene).parent_path(), dir / "data"}));
+    mainRun.terrains.push_back(sceneTerrain(config.scene, {fs::path(config.scene).parent_path(), scratch}));
   std::vector<std::string> descriptions;
   std::vector<Record> records = runBenchmark(mainRun, device, monitor, &descriptions);
   const double mainSeconds = elapsed();
@@ -135,12 +137,17 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
     rc.ddaStats = false;
     rc.methods.clear();
     for (Method m : sweepMethods) {
+      if (side > 4096 && m == Method::BvhCompact) {
+        notFit.push_back("bvh-compact at " + std::to_string(side) + "²: not run, to keep the report under 30 minutes");
+        continue;
+      }
       const std::string why = side > 4096 ? predictFit(records, m, side, config.run.memoryLimit) : "";
       if (why.empty()) rc.methods.push_back(m);
       else notFit.push_back(methodName(m) + " at " + std::to_string(side) + "²: " + why);
     }
-    if (std::find(rc.methods.begin(), rc.methods.end(), Method::Bvh) == rc.methods.end()) {
-      notFit.push_back("the whole " + std::to_string(side) + "² size: bvh, the reference, does not fit");
+    if (std::find(rc.methods.begin(), rc.methods.end(), Method::Bvh) == rc.methods.end()) rc.reference = Method::Grid;
+    if (std::find(rc.methods.begin(), rc.methods.end(), rc.reference) == rc.methods.end()) {
+      notFit.push_back("the whole " + std::to_string(side) + "² size: neither bvh nor grid fits");
       continue;
     }
     for (const Record& r : runBenchmark(rc, device, monitor)) {
@@ -156,7 +163,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   RenderErrorConfig rec;
   rec.shared = config.shared;
   rec.extraScene = config.scene;
-  rec.workDir = dir / "data";
+  rec.workDir = scratch;
   rec.seaGenerator = config.seaGenerator;
   rec.log = config.run.log;
   rec.referenceSpp = config.referenceSpp;
@@ -292,7 +299,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
      << "fBm terrains, 1 thread. ";
   if (notFit.empty()) md << "Every method fitted at every size.\n\n";
   else {
-    md << "Did not fit or failed:\n\n";
+    md << "Did not fit, failed or not run:\n\n";
     for (const auto& n : notFit) md << "- " << n << "\n";
     md << "\n";
   }
