@@ -114,4 +114,24 @@ TEST(ViewerOffline, CompareAccelOnTheCourseTestScene) {
   EXPECT_TRUE(fs::exists(dir / "hf.exr"));
 }
 
+// The README's first command, on the project's own demo scene and the terrain the build generated.
+TEST(ViewerOffline, RendersTheDemoScene) {
+  const fs::path data = fs::path(HFE_BINARY_DIR) / "data";
+  if (!fs::exists(data / "demo-land.pbrt")) GTEST_SKIP() << "no generated demo terrain in " << data;
+  const fs::path dir = tempDir();
+  const fs::path scene = fs::path(HFE_SOURCE_DIR) / "data" / "demo.pbrt";
+  const ToolRun r = viewer(dir, "'" + scene.string() + "' -I '" + data.string() + "' -o demo.png --spp 1 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const hfe::render::Image img = hfe::render::readImage((dir / "demo.png").string());
+  ASSERT_EQ(img.width, 640);
+  ASSERT_EQ(img.height, 400);
+  // Sky (bluish) at the top, lit land or water (not black) along the bottom row.
+  const hfe::render::Rgb sky = img.at(320, 5);
+  EXPECT_GT(sky.b, sky.r);
+  EXPECT_GT(sky.b, 0.3f);
+  int dark = 0;
+  for (int x = 0; x < img.width; ++x) dark += img.at(x, img.height - 1).r + img.at(x, img.height - 1).b < 0.02f;
+  EXPECT_LT(dark, img.width / 10);
+}
+
 }  // namespace
