@@ -229,7 +229,7 @@ class Parser {
       light(lex, line);
     } else if (name == "Shape") {
       requirePhase(lex, line, name, true);
-      shape(lex, line, file);
+      shape(lex, line);
     } else {
       static const std::set<std::string> kPbrtDirectives = {
           "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",
@@ -511,7 +511,7 @@ class Parser {
     scene_.lights.push_back(l);
   }
 
-  void shape(pbrt::Lexer& lex, int line, const fs::path&) {
+  void shape(pbrt::Lexer& lex, int line) {
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "Shape " + inQuotes(type));
     ShapeDesc s;
