@@ -74,36 +74,48 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
   d->triangleTests.fetch_add(c.triangleTests, std::memory_order_relaxed);
 }
 
-// Embree's filters read the candidate's distance from the ray's tfar: it is set to the candidate's t for
-// the call and restored if the candidate is rejected.
+// Offers a candidate hit of lane i to the filters (geometry and context) through filterCall, which is
+// rtcFilterIntersection or rtcFilterOcclusion bound to the callback's arguments. Embree's filters read the
+// candidate's distance from the ray's tfar: it is set to the candidate's t for the call and restored if
+// the candidate is rejected. On acceptance the candidate, as the filters left it, is in `candidate`.
+template <class FilterCall>
+bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectContext* context, RTCRayN* ray,
+                       unsigned N, unsigned i, unsigned geomID, const detail::TriangleHit& h, unsigned primID,
+                       HitPacket& candidate) {
+  RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
+  writeHit(c, N, i, h, primID, geomID, context);
+  int valid[kMaxPacket] = {};
+  valid[i] = -1;
+  const RTCFilterFunctionNArguments filter{valid, userPtr, context, ray, c, N};
+  float& tfar = RTCRayN_tfar(ray, N, i);
+  const float saved = tfar;
+  tfar = h.t;
+  filterCall(&filter);
+  if (valid[i] != 0) return true;
+  tfar = saved;
+  return false;
+}
+
 template <bool kCellBounds, int kLevels, bool kStats>
 void intersectN(const RTCIntersectFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+  auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterIntersection(args, f); };
   detail::TraversalCounters counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
-    float& tfar = RTCRayN_tfar(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
       HitPacket candidate;
-      RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
-      writeHit(c, N, i, h, primID, args->geomID, args->context);
-      int valid[kMaxPacket] = {};
-      valid[i] = -1;
-      const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, c, N};
-      const float saved = tfar;
-      tfar = h.t;
-      rtcFilterIntersection(args, &filter);
-      if (valid[i] == 0) {
-        tfar = saved;
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, h, primID,
+                             candidate))
         return tCur;
-      }
-      copyHit(c, hit, N, i);
+      copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
     };
-    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i),
+                                                   RTCRayN_tfar(ray, N, i), counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }
@@ -113,28 +125,20 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* ray = args->ray;
+  auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterOcclusion(args, f); };
   detail::TraversalCounters counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
-    float& tfar = RTCRayN_tfar(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
       HitPacket candidate;
-      RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
-      writeHit(c, N, i, h, primID, args->geomID, args->context);
-      int valid[kMaxPacket] = {};
-      valid[i] = -1;
-      const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, c, N};
-      const float saved = tfar;
-      tfar = h.t;
-      rtcFilterOcclusion(args, &filter);
-      if (valid[i] == 0) {
-        tfar = saved;
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, h, primID,
+                             candidate))
         return tCur;
-      }
-      tfar = -detail::kInf;  // Embree's mark of an occluded ray
+      RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i), tfar, counters, onHit);
+    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i),
+                                                   RTCRayN_tfar(ray, N, i), counters, onHit);
   }
   addCounters<kStats>(d, counters);
 }
