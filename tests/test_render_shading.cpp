@@ -9,6 +9,7 @@
 #include "render/scene_parser.h"
 #include "render/textures.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -116,6 +117,25 @@ TEST(Textures, ImagemapTopRowIsTZeroBilinearAndRepeat) {
   EXPECT_NEAR(set.evaluate(t, 1.25f, -0.75f).r, 0.1f, 1e-6);  // repeat
   // At u = 0 the lookup blends column 0 with column 1 wrapped around from the left edge.
   EXPECT_NEAR(set.evaluate(t, 0.0f, 0.25f).r, 0.15f, 1e-6);
+}
+
+TEST(Textures, OneChannelImageAsFloatAndColorTextures) {
+  const fs::path dir = tempDir();
+  const float grey[4] = {0.1f, 0.2f, 0.3f, 0.4f};
+  auto out = OIIO::ImageOutput::create((dir / "g.exr").string());
+  ASSERT_TRUE(out && out->open((dir / "g.exr").string(), OIIO::ImageSpec(2, 2, 1, OIIO::TypeDesc::FLOAT)));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, grey) && out->close());
+  std::ofstream(dir / "s.pbrt") << "Camera \"perspective\"\nWorldBegin\n"
+                                   "Texture \"f\" \"float\" \"imagemap\" \"string filename\" \"g.exr\" \"float scale\" 2\n"
+                                   "Texture \"c\" \"color\" \"imagemap\" \"string filename\" \"g.exr\" \"bool gamma\" \"true\"\n"
+                                   "WorldEnd\n";
+  const SceneDesc s = parseScene(dir / "s.pbrt");
+  const TextureSet set(s.textures);
+  EXPECT_NEAR(set.evaluate({0, {}}, 0.75f, 0.75f).r, 2 * 0.4f, 1e-6);  // scale
+  const Rgb c = set.evaluate({1, {}}, 0.75f, 0.25f);                  // grey replicated, gamma 2.2
+  EXPECT_NEAR(c.r, std::pow(0.2f, 2.2f), 1e-6);
+  EXPECT_EQ(c.r, c.g);
+  EXPECT_EQ(c.g, c.b);
 }
 
 TEST(Textures, CheckerboardAlternatesOnTheScaledGrid) {

@@ -94,17 +94,18 @@ std::unique_ptr<Texture> loadImage(const TextureDesc& d, size_t* bytes) {
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   if (w < 1 || h < 1 || nc < 1 || int64_t(w) * h > (int64_t(1) << 28))
     fail(d, "image " + d.path + " has an unusable size");
-  std::vector<float> data(size_t(w) * size_t(h) * size_t(nc));
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, data.data()))
-    fail(d, "cannot read image " + d.path + ": " + in->geterror());
+  // Straight into the texels: RGB of a colour image, or its one channel replicated.
   std::vector<Rgb> texels(size_t(w) * size_t(h));
-  for (size_t i = 0; i < texels.size(); ++i) {
-    const float* px = &data[i * size_t(nc)];
-    Rgb c = nc >= 3 ? Rgb(px[0], px[1], px[2]) : Rgb(px[0]);
+  const int channels = nc >= 3 ? 3 : 1;
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, texels.data(),
+                      channels == 3 ? OIIO::AutoStride : OIIO::stride_t(sizeof(Rgb))))
+    fail(d, "cannot read image " + d.path + ": " + in->geterror());
+  for (Rgb& c : texels) {
+    if (channels == 1) c = Rgb(c.r);
     if (d.gamma) c = {std::pow(c.r, 2.2f), std::pow(c.g, 2.2f), std::pow(c.b, 2.2f)};
     c = c * d.scale;
     // A float texture holds the image's luminance, as pbrt-v2 converts it.
-    texels[i] = d.isFloat ? Rgb(c.luminance()) : c;
+    if (d.isFloat) c = Rgb(c.luminance());
   }
   *bytes += texels.size() * sizeof(Rgb);
   return std::make_unique<ImageTexture>(UvMapping{d.su, d.sv, d.du, d.dv}, d.wrap, w, h, std::move(texels));
