@@ -221,12 +221,13 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.y[0] = detail::cellAxis(p.y0, p.dy, ny);
   grid.ranges[0] = d->ranges[0].get();
   size_t rangeBytes = 2 * cells * sizeof(float);
-  // A block level pays only while it has more than one block along a side: one block is the box clip.
+  // A block level pays only while it has more than two blocks along a side (measured: a third level of
+  // 2x2 blocks over 1000^2 cost 3-8 % on camera and grazing rays, one of 8x8 over 4096^2 saved 5-15 %).
   int levels = 1;
   for (uint32_t scale = detail::kFanout; options.blockLevels && levels < detail::kMaxLevels;
        scale *= detail::kFanout, ++levels) {
     const detail::Axis bx = detail::blockAxis(grid.x[0], scale), by = detail::blockAxis(grid.y[0], scale);
-    if (bx.count <= 1 && by.count <= 1) break;
+    if (bx.count <= 2 && by.count <= 2) break;
     d->ranges[levels] = blockRanges(grid.ranges[levels - 1], grid.x[levels - 1], grid.y[levels - 1], bx, by);
     grid.x[levels] = bx;
     grid.y[levels] = by;

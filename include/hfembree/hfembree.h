@@ -99,7 +99,7 @@ struct GeometryOptions {
   bool cellBounds = true;
   // A min-max hierarchy: levels of 8x8, 64x64 and 512x512-cell blocks, each with its height range, walked
   // coarse to fine so long and grazing rays skip whole blocks. A level is built only where it has more
-  // than one block along a side. Off only to measure what it earns (hf_bench's dda-flat).
+  // than two blocks along a side. Off only to measure what it earns (hf_bench's dda-flat).
   bool blockLevels = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
