@@ -55,7 +55,8 @@ void renderPlots(const std::filesystem::path& dir, const std::string& name, cons
     script << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.xlabel) << "\nset ylabel "
            << quoted(p.ylabel) << "\n"
            << (p.logX ? "set logscale x\n" : "unset logscale x\n") << (p.logY ? "set logscale y\n" : "unset logscale y\n")
-           << "set format y " << (p.logY ? "'10^{%L}'" : "'%g'") << "\n";
+           << "set format y " << (p.logY ? "'10^{%L}'" : "'%g'") << "\n"
+           << (p.keyOutside ? "set key outside right top\n" : "set key inside left top\n");
     script << "plot ";
     for (size_t s = 0; s < p.series.size(); ++s, ++block)
       script << (s ? ", " : "") << quoted(dat.string()) << " index " << block << " using 1:2 with "

@@ -191,6 +191,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       p.xlabel = "ns per ray";
       p.ylabel = shadow ? "occluded/visible disagreements (fraction, floor 1e-7)" : "99.9th pct |dt|/t vs bvh (floor 1e-9)";
       p.lines = false;
+      p.keyOutside = true;
       for (const auto& m : methods) {
         Series s{m, {}};
         for (const auto& t : terrains)
@@ -207,7 +208,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   {
     std::vector<Plot> panels;
     for (const std::string& set : kSweepSets) {
-      Plot p{set + " rays: ns per ray against size (1 thread)", "samples per side N", "ns per ray", true, true, true, {}};
+      Plot p{set + " rays: ns per ray against size (1 thread)", "samples per side N", "ns per ray", true, true, true, false, {}};
       for (Method m : sweepMethods) {
         Series s{methodName(m), {}};
         for (const Record& r : sweep)
@@ -216,7 +217,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       }
       panels.push_back(p);
     }
-    Plot mem{"memory per height sample", "samples per side N", "bytes per sample", true, true, true, {}};
+    Plot mem{"memory per height sample", "samples per side N", "bytes per sample", true, true, true, false, {}};
     for (Method m : sweepMethods) {
       Series s{methodName(m), {}};
       for (const Record& r : sweep)
@@ -232,7 +233,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
     for (const std::string& scene : render.scenes) {
       for (const bool rel : {false, true}) {
         Plot p{scene + (rel ? ": relMSE" : ": RMSE") + " against render time", "seconds, build + render",
-               rel ? "relMSE vs reference" : "RMSE vs reference", true, true, true, {}};
+               rel ? "relMSE vs reference" : "RMSE vs reference", true, true, true, false, {}};
         for (const std::string& accel : render.accels) {
           Series s{accel, {}};
           for (const RenderPoint& pt : render.points)
@@ -262,6 +263,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
      << "×bvh = ratio to bvh's median in the same run. Embree builds on all cores.\n\n";
 
   md << "## Headline: dda against bvh and grid\n\n"
+     << "dda/bvh is the median over the interleaved rounds of the ratio within a round; dda/grid is the "
+        "quotient of the two methods' ratios to bvh. Bytes per height sample as held after the build.\n\n"
      << "| terrain | rays | thr | dda Mrays/s | bvh | grid | dda/bvh | dda/grid | B/sample dda | bvh | grid |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& t : {std::string("fbm1000"), std::string("fbm4096")})
@@ -272,7 +275,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
         if (!d || !b || !g) continue;
         md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
            << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | "
-           << fmt("%.2f", d->mraysMedian / b->mraysMedian) << " | " << fmt("%.2f", d->mraysMedian / g->mraysMedian)
+           << fmt("%.2f", d->ratioToBvh) << " | " << fmt("%.2f", d->ratioToBvh / g->ratioToBvh)
            << " | " << fmt("%.1f", d->bytesPerSample()) << " | " << fmt("%.1f", b->bytesPerSample()) << " | "
            << fmt("%.1f", g->bytesPerSample()) << " |\n";
       }
@@ -283,9 +286,9 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       const Record *b = find(records, r.terrain, r.raySet, "bvh", r.threads),
                    *g = find(records, r.terrain, r.raySet, "grid", r.threads);
       std::string against;
-      if (b && r.mraysMedian < b->mraysMedian) against += "bvh ×" + fmt("%.2f", r.mraysMedian / b->mraysMedian);
-      if (g && r.mraysMedian < g->mraysMedian)
-        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.mraysMedian / g->mraysMedian);
+      if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt("%.2f", r.ratioToBvh);
+      if (g && r.ratioToBvh < g->ratioToBvh)
+        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.ratioToBvh / g->ratioToBvh);
       if (against.empty()) continue;
       md << "- " << r.terrain << ", " << r.raySet << " rays, " << r.threads << " thread(s): " << against << "\n";
       ++losses;
@@ -371,9 +374,11 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       }
 
   md << "\n## DDA statistics per ray\n\nAveraged over the rays whose segment overlapped the field's box (box "
-        "rays, as a fraction of the set). The original report measured 9.75 cells visited and 1.01 triangle "
-        "tests per box-hitting ray on landsea-big (pbrt camera rays over the 1000² sea and the 64² land); the "
-        "closest here are the camera rays on fbm1000.\n\n"
+        "rays, as a fraction of the set). Triangle tests count each triangle, two per cell tested. The original "
+        "report measured, on landsea-big, 9.75 cells visited and 1.01 entries into the two-triangle test per "
+        "box-hitting ray, with a flat DDA (no blocks) and cell bounds: compare its cells with dda-flat's "
+        "cells visited and its entries with cells passed, on the landsea-big scene rays (the scene's own "
+        "camera over the 1000² sea stand-in; the original counted the 64² land's rays too).\n\n"
      << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests |\n|---|---|---|---|---|---|---|\n";
   for (const std::string& t : terrains)
     for (const std::string& s : config.run.raySets)
