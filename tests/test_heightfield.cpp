@@ -15,24 +15,10 @@
 
 #include "agreement.h"
 #include "brute_force.h"
+#include "error_message.h"
 
 namespace hfe::test {
 namespace {
-
-// The message of the hfe::Error that f throws, or a failure if it throws nothing or something else.
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-hfe::Error: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "did not throw";
-  return "";
-}
 
 std::vector<float> ramp(uint32_t nx, uint32_t ny, float scale = 1) {
   std::vector<float> h(size_t(nx) * ny);

@@ -12,10 +12,13 @@
 #include <fstream>
 #include <random>
 
+#include "error_message.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 using hfe::io::RasterOptions;
 using hfe::io::VoidPolicy;
+using hfe::test::errorOf;
 
 namespace {
 
@@ -37,15 +40,6 @@ HeightGrid randomGrid(uint32_t nx, uint32_t ny, float lo, float hi, unsigned see
   return g;
 }
 
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // Writes a one-channel image of the given type with OpenImageIO, rows as given (row 0 first).
 template <typename T>

@@ -12,8 +12,10 @@
 #include <sstream>
 
 #include "shared_data.h"
+#include "error_message.h"
 
 using namespace hfe::pbrt;
+using hfe::test::errorOf;
 
 namespace {
 
@@ -23,16 +25,6 @@ std::vector<Token> tokens(Lexer& lex) {
   return out;
 }
 
-// The message of the hfe::Error that f throws ("" if it throws none).
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::vector<Param> paramsOf(const std::string& text) {
   Lexer lex(text, "t.pbrt");
