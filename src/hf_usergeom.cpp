@@ -27,7 +27,9 @@ struct GeometryData {
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;
+  int blockLevels = 0;
   std::atomic<uint64_t> rays{0}, cellsVisited{0}, cellsPassed{0}, triangleTests{0};
+  std::atomic<uint64_t> blocksVisited[detail::kMaxLevels] = {};  // [L], L >= 1
 };
 
 // Embree's packets are at most 16 wide; a hit packet of that width for the filter callbacks.
@@ -72,6 +74,7 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
   d->cellsVisited.fetch_add(c.cellsVisited, std::memory_order_relaxed);
   d->cellsPassed.fetch_add(c.cellsPassed, std::memory_order_relaxed);
   d->triangleTests.fetch_add(c.triangleTests, std::memory_order_relaxed);
+  for (int l = 1; l < detail::kMaxLevels; ++l) d->blocksVisited[l].fetch_add(c.blocksVisited[l], std::memory_order_relaxed);
 }
 
 // Offers a candidate hit of lane i to the filters (geometry and context) through filterCall, which is
@@ -141,6 +144,33 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
                                                    RTCRayN_tfar(ray, N, i), counters, onHit);
   }
   addCounters<kStats>(d, counters);
+}
+
+// hf_bench's floor: the box clip every walk starts with, and nothing else. The empty asm keeps the
+// compiler from dropping a clip whose result is otherwise unused.
+inline void keepResult(bool in, float t0, float t1) { asm volatile("" : : "r"(in), "x"(t0), "x"(t1)); }
+
+void clipOnlyIntersectN(const RTCIntersectFunctionNArguments* args) {
+  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    float t0 = 0, t1 = 0;
+    const bool in = detail::clipToBox(d->grid, rayOf(ray, args->N, i), RTCRayN_tnear(ray, args->N, i),
+                                      RTCRayN_tfar(ray, args->N, i), t0, t1);
+    keepResult(in, t0, t1);
+  }
+}
+
+void clipOnlyOccludedN(const RTCOccludedFunctionNArguments* args) {
+  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    float t0 = 0, t1 = 0;
+    const bool in = detail::clipToBox(d->grid, rayOf(args->ray, args->N, i), RTCRayN_tnear(args->ray, args->N, i),
+                                      RTCRayN_tfar(args->ray, args->N, i), t0, t1);
+    keepResult(in, t0, t1);
+  }
 }
 
 // The box Embree culls with, widened by a few ulps of its coordinates: Embree's default (non-robust) box
@@ -247,7 +277,11 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   rtcSetGeometryUserPrimitiveCount(g, 1);
   rtcSetGeometryUserData(g, d.get());
   rtcSetGeometryBoundsFunction(g, boundsOf, nullptr);
-  if (options.cellBounds)
+  d->blockLevels = levels - 1;
+  if (options.clipOnly) {
+    rtcSetGeometryIntersectFunction(g, clipOnlyIntersectN);
+    rtcSetGeometryOccludedFunction(g, clipOnlyOccludedN);
+  } else if (options.cellBounds)
     setCallbacks<true, detail::kMaxLevels>(g, levels, options.collectStats);
   else
     setCallbacks<false, detail::kMaxLevels>(g, levels, options.collectStats);
@@ -273,12 +307,19 @@ size_t heightfieldGeometryBytes(RTCGeometry geometry) { return dataOf(geometry)-
 
 TraversalStats traversalStats(RTCGeometry geometry) {
   const GeometryData* d = dataOf(geometry);
-  return {d->rays.load(), d->cellsVisited.load(), d->cellsPassed.load(), d->triangleTests.load()};
+  TraversalStats s;
+  s.rays = d->rays.load(), s.cellsVisited = d->cellsVisited.load(), s.cellsPassed = d->cellsPassed.load();
+  s.triangleTests = d->triangleTests.load();
+  s.blockLevels = d->blockLevels;
+  for (int l = 1; l <= d->blockLevels && l <= TraversalStats::kMaxBlockLevels; ++l)
+    s.blocksVisited[l - 1] = d->blocksVisited[l].load();
+  return s;
 }
 
 void resetTraversalStats(RTCGeometry geometry) {
   GeometryData* d = dataOf(geometry);
   d->rays = 0, d->cellsVisited = 0, d->cellsPassed = 0, d->triangleTests = 0;
+  for (auto& b : d->blocksVisited) b = 0;
 }
 
 }  // namespace hfe

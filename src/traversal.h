@@ -27,6 +27,7 @@ struct TraversalGrid {
 
 struct TraversalCounters {
   uint64_t rays = 0, cellsVisited = 0, cellsPassed = 0, triangleTests = 0;
+  uint64_t blocksVisited[kMaxLevels] = {};  // [L]: blocks of level L tested (L >= 1)
 };
 
 // Relative padding for the height-range and box tests: they only cull, so being generous costs a few
@@ -73,21 +74,22 @@ struct RayHeights {
 
 // The walk at level L over `rect` from (i, j): a block whose height range the ray's overlaps is entered,
 // walking its children at level L-1 from where the ray enters it; level 0 visits cells.
-template <int L, class VisitCell>
+template <int L, bool kStats, class VisitCell>
 float walkLevel(const TraversalGrid& g, const RayGeom& r, const AxisWalk& wx, const AxisWalk& wy,
                 const RayHeights& rz, const CellRect& rect, uint32_t i, uint32_t j, float t0, float tMax,
-                VisitCell& visitCell) {
+                TraversalCounters& counters, VisitCell& visitCell) {
   if constexpr (L == 0) {
     return walkCells(g.x[0], g.y[0], wx, wy, rect, i, j, t0, tMax, visitCell);
   } else {
     auto visitBlock = [&](uint32_t bi, uint32_t bj, float b0, float b1, float tCur) -> float {
+      if constexpr (kStats) ++counters.blocksVisited[L];
       if (!rz.overlaps(g.ranges[L] + 2 * (size_t(bj) * g.x[L].count + bi), b0, b1)) return tCur;
       const Axis &cx = g.x[L - 1], &cy = g.y[L - 1];
       const CellRect child{bi * kFanout, std::min(bi * kFanout + kFanout, cx.count) - 1, bj * kFanout,
                            std::min(bj * kFanout + kFanout, cy.count) - 1};
       const uint32_t ci = startCell(cx, wx, r.org.x + b0 * r.dir.x, b0, child.i0, child.i1);
       const uint32_t cj = startCell(cy, wy, r.org.y + b0 * r.dir.y, b0, child.j0, child.j1);
-      return walkLevel<L - 1>(g, r, wx, wy, rz, child, ci, cj, b0, tCur, visitCell);
+      return walkLevel<L - 1, kStats>(g, r, wx, wy, rz, child, ci, cj, b0, tCur, counters, visitCell);
     };
     return walkCells(g.x[L], g.y[L], wx, wy, rect, i, j, t0, tMax, visitBlock);
   }
@@ -137,8 +139,8 @@ void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar,
   uint32_t topScale = 1;
   for (int l = 0; l < top; ++l) topScale *= kFanout;
   const CellRect topRect{0, g.x[top].count - 1, 0, g.y[top].count - 1};
-  float tMax = walkLevel<top>(g, r, wx, wy, rz, topRect, i / topScale, j / topScale, tEnter, minf(tfar, tExit),
-                              visitCell);
+  float tMax = walkLevel<top, kStats>(g, r, wx, wy, rz, topRect, i / topScale, j / topScale, tEnter,
+                                      minf(tfar, tExit), counters, visitCell);
 
   // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
   // it, and rounding decides which one's triangles report the hit: walk the other column (row) as well.

@@ -104,6 +104,9 @@ struct GeometryOptions {
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;
+  // Callbacks that clip each ray to the heightfield's box and return without walking or hitting: the
+  // cost of Embree's user-geometry path alone, the floor any user geometry pays (hf_bench's floor).
+  bool clipOnly = false;
 };
 
 // A committed Embree user geometry that traces hf with the 2D-DDA. It holds its own reference to the
@@ -128,10 +131,15 @@ Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v);
 size_t heightfieldGeometryBytes(RTCGeometry geometry);
 
 struct TraversalStats {
+  static constexpr int kMaxBlockLevels = 12;
   uint64_t rays = 0;           // rays whose segment overlapped the heightfield's box
   uint64_t cellsVisited = 0;   // cells the walk entered
   uint64_t cellsPassed = 0;    // cells whose height range overlapped the ray
   uint64_t triangleTests = 0;  // ray-triangle tests run
+  // blocksVisited[l-1]: blocks of hierarchy level l (l = 1 is the finest blocks) whose range the walk
+  // tested; blockLevels of them exist for this geometry.
+  uint64_t blocksVisited[kMaxBlockLevels] = {};
+  int blockLevels = 0;
 };
 // Counters of a geometry built with collectStats on (all zero otherwise); reset sets them to zero.
 TraversalStats traversalStats(RTCGeometry geometry);
