@@ -73,6 +73,12 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
   zmax_ = hi;
 }
 
+// The one place a vertex position is computed (the DDA's grid lines use the same expression, in dda.h,
+// also compiled with -ffp-contract=off).
+Vec3 Heightfield::vertex(uint32_t i, uint32_t j) const {
+  return {placement_.x0 + float(i) * placement_.dx, placement_.y0 + float(j) * placement_.dy, height(i, j)};
+}
+
 Bounds Heightfield::bounds() const {
   const Vec3 a = vertex(0, 0), b = vertex(nx_ - 1, ny_ - 1);
   return {{a.x, a.y, zmin_}, {b.x, b.y, zmax_}};

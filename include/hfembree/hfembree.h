@@ -56,10 +56,10 @@ class Heightfield {
   float minHeight() const { return zmin_; }
   float maxHeight() const { return zmax_; }
 
-  // The position of sample (i, j), exactly as both geometries use it.
-  Vec3 vertex(uint32_t i, uint32_t j) const {
-    return {placement_.x0 + float(i) * placement_.dx, placement_.y0 + float(j) * placement_.dy, height(i, j)};
-  }
+  // The position of sample (i, j), bit for bit as both geometries use it. Out of line on purpose: the
+  // library computes it with -ffp-contract=off, so an application's flags (-march=native, -ffp-contract)
+  // cannot turn it into an FMA that moves the vertex by an ulp from the library's.
+  Vec3 vertex(uint32_t i, uint32_t j) const;
   // The box of all vertices (exact, no padding).
   Bounds bounds() const;
 
@@ -148,7 +148,9 @@ void resetTraversalStats(RTCGeometry geometry);
 // The same surface as a native Embree triangle mesh with pbrt's split:
 //   cell (i, j): k=0 = (v(i,j), v(i+1,j), v(i+1,j+1)), k=1 = (v(i,j), v(i+1,j+1), v(i,j+1)),
 //   primID = 2*(j*(nx-1) + i) + k.
-// Committed; Embree owns the vertex and index buffers, so rtcReleaseGeometry frees everything.
+// Committed; Embree owns the vertex and index buffers, so rtcReleaseGeometry frees everything. Vertex
+// buffer 0 is RTC_FORMAT_FLOAT3, 12 bytes a vertex, vertex (i, j) at j*nx + i, each exactly vertex(i, j);
+// the index buffer is RTC_FORMAT_UINT3, triangle primID at primID.
 RTCGeometry newTriangleGeometry(RTCDevice device, const Heightfield& hf);
 
 // The cell (i, j) and triangle k of a primID of either geometry.
