@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include "pbrt_heightfield.h"
+#include "pbrt_lexer.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>

@@ -1,6 +1,6 @@
 // The pbrt tokenizer and parameter-list parser: token streams, numbers against strtod, the CS348B files,
 // and every malformed-input case giving "file:line: message".
-#include <hfembree/pbrt_lexer.h>
+#include "pbrt_lexer.h"
 
 #include <gtest/gtest.h>
 

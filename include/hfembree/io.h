@@ -29,7 +29,6 @@
 #pragma once
 
 #include <hfembree/hfembree.h>
-#include <hfembree/pbrt_lexer.h>
 
 #include <cstdint>
 #include <optional>
@@ -52,13 +51,6 @@ Heightfield makeHeightfield(const HeightGrid& grid);
 Placement unitSquarePlacement(uint32_t nx, uint32_t ny);
 
 // --- pbrt: Shape "heightfield" / "heightfield2" with "integer nu", "integer nv", "float Pz" -------------
-
-// The heightfield of an already parsed Shape "heightfield" (or "heightfield2") parameter list, for the scene
-// parser. file and shapeLine locate the Shape directive in messages ("file:line: ..."). Errors: nu or nv
-// missing, not one integer, below 2 or too large; Pz missing or with a count other than nu*nv (naming
-// both); a Pz value that is not a finite float.
-HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, const std::string& file,
-                                    int shapeLine);
 
 // The first Shape "heightfield"/"heightfield2" of a pbrt file such as the CS348B land.pbrt (other
 // directives are skipped; transforms and includes are the scene parser's business). Error if it has none.

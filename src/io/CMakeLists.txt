@@ -1,5 +1,6 @@
 # hfembree_io: file formats around the core (pbrt scene syntax and heightfields, images, SRTM, raw).
-# OpenImageIO::OpenImageIO comes from the top level (cmake/OpenImageIO.cmake).
+# OpenImageIO::OpenImageIO comes from the top level (cmake/OpenImageIO.cmake). Installed as the package's
+# component io, target hfembree::io, header <hfembree/io.h>.
 add_library(hfembree_io
   pbrt_lexer.cpp
   height_grid.cpp
@@ -8,7 +9,13 @@ add_library(hfembree_io
   image_heightfield.cpp
   srtm_hgt.cpp
   raw_float32.cpp)
-add_library(hfembree::hfembree_io ALIAS hfembree_io)
+add_library(hfembree::io ALIAS hfembree_io)
+set_target_properties(hfembree_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO)
 target_compile_options(hfembree_io PRIVATE -Wall -Wextra)
-set_target_properties(hfembree_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The pbrt lexer (pbrt_lexer.h) and the heightfield of a parsed parameter list (pbrt_heightfield.h) are
+# internal: not installed, reached by the tracer and the tests of this tree through this target.
+add_library(hfembree_io_internal INTERFACE)
+target_include_directories(hfembree_io_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hfembree_io_internal INTERFACE hfembree_io)

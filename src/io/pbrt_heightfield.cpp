@@ -1,6 +1,9 @@
 // pbrt's Shape "heightfield" / "heightfield2": Pz[j*nu + i] over the unit square.
+#include "pbrt_heightfield.h"
+
 #include <hfembree/io.h>
-#include <hfembree/pbrt_lexer.h>
+
+#include "pbrt_lexer.h"
 
 #include <charconv>
 #include <cmath>

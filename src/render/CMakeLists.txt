@@ -19,7 +19,7 @@ add_library(hfembree_render STATIC
   tile_renderer.cpp
   transform.cpp)
 target_include_directories(hfembree_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(hfembree_render PUBLIC hfembree hfembree_io embree TBB::tbb OpenImageIO::OpenImageIO)
+target_link_libraries(hfembree_render PUBLIC hfembree hfembree_io hfembree_io_internal embree TBB::tbb OpenImageIO::OpenImageIO)
 target_compile_options(hfembree_render PRIVATE -Wall -Wextra)
 
 add_executable(viewer_offline ${PROJECT_SOURCE_DIR}/src/viewer_offline.cpp)

@@ -6,7 +6,7 @@
 #include "spectrum.h"
 #include "vecmath.h"
 
-#include <hfembree/pbrt_lexer.h>
+#include "pbrt_lexer.h"
 
 #include <initializer_list>
 #include <string>

@@ -4,7 +4,9 @@
 #include "sampler.h"
 
 #include <hfembree/io.h>
-#include <hfembree/pbrt_lexer.h>
+
+#include "pbrt_heightfield.h"
+#include "pbrt_lexer.h"
 
 #include <cmath>
 #include <map>

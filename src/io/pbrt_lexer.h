@@ -1,4 +1,5 @@
-// A tokenizer for pbrt-v1/v2 scene files and a parser for their parameter lists.
+// A tokenizer for pbrt-v1/v2 scene files and a parser for their parameter lists. Internal to hfembree_io
+// and the tracer (not installed): targets in this tree reach it through hfembree_io_internal.
 //
 // Tokens: identifiers (directives such as Shape, WorldBegin), "quoted strings" (with \" \\ \n \t
 // escapes; a string may not span lines), numbers (integer or floating point, optional sign, as
