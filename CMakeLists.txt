@@ -1,15 +1,29 @@
 cmake_minimum_required(VERSION 3.25)
 project(hfembree VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+# Built on its own, hfembree picks C++17 and a Release build. Used through add_subdirectory it leaves both
+# to the parent project (the library asks for C++17 itself, target_compile_features) and builds only the
+# core library unless told otherwise.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+  endif()
 endif()
 
+# The core library (hfembree::hfembree) needs Embree alone; each part below adds its own dependencies.
+option(HFE_BUILD_IO "Build hfembree_io (hfembree::io), the terrain loaders and writers; needs OpenImageIO"
+       ${PROJECT_IS_TOP_LEVEL})
+option(HFE_BUILD_TOOLS "Build viewer_offline, hf_terrain and hf_bench; needs HFE_BUILD_IO, TBB, CLI11, nlohmann-json"
+       ${PROJECT_IS_TOP_LEVEL})
+option(HFE_BUILD_TESTS "Build the GoogleTest suite; needs GoogleTest and TBB" ${PROJECT_IS_TOP_LEVEL})
+option(HFE_INSTALL "Generate install rules and the CMake package (hfembreeConfig.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(HFE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(HFE_BUILD_TESTS "Build the GoogleTest suite" ON)
+if(HFE_BUILD_TOOLS AND NOT HFE_BUILD_IO)
+  message(FATAL_ERROR "HFE_BUILD_TOOLS needs HFE_BUILD_IO (the tools read and write terrain files)")
+endif()
 set(HFE_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the public data (CS348B scenes, DEMs); tests that need it skip where it is absent")
 
@@ -18,9 +32,15 @@ if(HFE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(embree 3 REQUIRED)
-find_package(TBB REQUIRED)
-include(cmake/OpenImageIO.cmake)
+# Dependencies, each looked up only when the part that uses it is built. OpenImageIO and TBB are found here
+# because both src/ and tests/ use their targets; CLI11, nlohmann-json and GoogleTest by their folders.
+find_package(embree 3 REQUIRED)  # the core
+if(HFE_BUILD_IO)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenImageIO.cmake)  # hfembree_io, the tracer's textures, io tests
+endif()
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
+  find_package(TBB REQUIRED)  # the terrain generator, the tracer, the benchmark, the tests
+endif()
 
 add_subdirectory(src)
 

@@ -1,4 +1,5 @@
 # The core library: Embree only.
+include(GNUInstallDirs)
 add_library(hfembree
   heightfield.cpp
   shading_normals.cpp
@@ -7,31 +8,59 @@ add_library(hfembree
 add_library(hfembree::hfembree ALIAS hfembree)
 target_include_directories(hfembree PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(hfembree PUBLIC cxx_std_17)
 target_link_libraries(hfembree PUBLIC embree)
 # Vertex positions are x0 + i*dx in both geometries; a contracted FMA in one place and not in the other
-# would move a vertex by an ulp and break the bit-for-bit agreement of the two surfaces.
+# would move a vertex by an ulp and break the bit-for-bit agreement of the two surfaces. Nothing in the
+# public header computes a position inline (Heightfield::vertex() is out of line), so the application's
+# own flags cannot either (tests/consumer: consumer.clang_fma).
 target_compile_options(hfembree PRIVATE -ffp-contract=off -Wall -Wextra)
 set_target_properties(hfembree PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-include(GNUInstallDirs)
-include(CMakePackageConfigHelpers)
-install(TARGETS hfembree EXPORT hfembreeTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/hfembree.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree)
-install(EXPORT hfembreeTargets NAMESPACE hfembree:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
-configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hfembreeConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
-
 # The parts below are clients of the core through its public header; each folder owns its targets.
-foreach(part io terrain render bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
+# hfe_terrain (the fBm generator) serves the tools and the tests alike.
+if(HFE_BUILD_IO)
+  add_subdirectory(io)
+endif()
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
+  add_subdirectory(terrain)
+endif()
+if(HFE_BUILD_TOOLS)
+  add_subdirectory(render)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
   endif()
-endforeach()
+endif()
+
+# The installed package: hfembree::hfembree (needs Embree), and the component io, hfembree::io (needs
+# OpenImageIO), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
+# install component "hfembree" (cmake --install build --component hfembree: the C++ package alone).
+if(HFE_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(hfe_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
+  install(TARGETS hfembree EXPORT hfembreeTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
+  install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/hfembree.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
+  install(EXPORT hfembreeTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+  if(TARGET hfembree_io)
+    install(TARGETS hfembree_io EXPORT hfembreeIoTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
+    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/io.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
+    install(EXPORT hfembreeIoTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+    # The installed io component repairs Debian 12's OpenImageIO target as the build does.
+    install(FILES ${PROJECT_SOURCE_DIR}/cmake/OpenImageIO.cmake DESTINATION ${hfe_cmake_dir}
+      RENAME hfembreeFindOpenImageIO.cmake COMPONENT hfembree)
+  endif()
+  configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hfembreeConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake
+    INSTALL_DESTINATION ${hfe_cmake_dir})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfigVersion.cmake
+    DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+endif()

@@ -13,15 +13,51 @@ function(hfe_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# Each part's tests where the part is built (HFE_BUILD_IO, HFE_BUILD_TOOLS).
 include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
-foreach(part io terrain render bench)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
-endforeach()
+if(TARGET hfembree_io)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake)
+endif()
+if(TARGET hf_terrain)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/terrain.cmake)
+endif()
+if(TARGET hfembree_render)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
+endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
 
-# The installed package, used by an outside project (only meaningful for an unsanitized build, whose
-# flags the consumer does not share).
+# Outside projects that use hfembree as an Embree application would (tests/consumer/), both ways, each
+# running consumer (a ray against the reference mesh) and consumer_vertices (hf.vertex() bit for bit
+# against the library's geometries). Only meaningful for an unsanitized build, whose flags a consumer
+# does not share.
 if(NOT HFE_SANITIZE)
-  add_test(NAME consumer.installed_package
-    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set(hfe_consumer ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix)
+  set(hfe_consumer_run -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  # add_subdirectory of the source tree: the core alone, built with the consumer's (default) flags.
+  add_test(NAME consumer.add_subdirectory
+    COMMAND ${hfe_consumer} -DMODE=subdirectory -DHFE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer/subdirectory -DRUN=consumer,consumer_vertices
+            ${hfe_consumer_run})
+  if(HFE_INSTALL)
+    # find_package on the installed prefix, with the io component when it is built.
+    add_test(NAME consumer.install
+      COMMAND ${hfe_consumer} -DMODE=install -DBUILD_DIR=${PROJECT_BINARY_DIR} ${hfe_consumer_run})
+    set(hfe_consumer_programs consumer,consumer_vertices)
+    if(HFE_BUILD_IO)
+      string(APPEND hfe_consumer_programs ",consumer_io")
+    endif()
+    add_test(NAME consumer.installed_package
+      COMMAND ${hfe_consumer} -DMODE=package -DIO=${HFE_BUILD_IO} -DRUN=${hfe_consumer_programs}
+              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer/package ${hfe_consumer_run})
+    # The installed library (built by this build's compiler) used by a clang++ application built for its
+    # own machine with every contraction allowed: its vertices must still be the library's, bit for bit.
+    add_test(NAME consumer.clang_fma
+      COMMAND ${hfe_consumer} -DMODE=package -DCXX=clang++ -DREQUIRE_CXX=1
+              "-DCXX_FLAGS=-O3 -march=native -ffp-contract=fast" -DRUN=consumer_vertices
+              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer/clang_fma ${hfe_consumer_run})
+    set_tests_properties(consumer.install PROPERTIES FIXTURES_SETUP hfe_installed)
+    set_tests_properties(consumer.installed_package consumer.clang_fma PROPERTIES FIXTURES_REQUIRED hfe_installed)
+    set_tests_properties(consumer.clang_fma PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endif()
 endif()

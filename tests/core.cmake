@@ -4,10 +4,12 @@ add_library(hfe_test_agreement STATIC agreement.cpp)
 target_link_libraries(hfe_test_agreement PUBLIC hfembree embree GTest::gtest)
 target_include_directories(hfe_test_agreement PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# hfembree_io loads the pbrt and PNG terrains (hf4x4, land, Puget Sound).
-set(hfe_core_test_libs hfe_test_agreement hfembree hfembree_io hfe_terrain embree TBB::tbb)
+set(hfe_core_test_libs hfe_test_agreement hfembree hfe_terrain embree TBB::tbb)
 
-hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs})
+# hfembree_io loads the pbrt and PNG terrains (hf4x4, land, Puget Sound).
+if(TARGET hfembree_io)
+  hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs} hfembree_io)
+endif()
 
 hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreement hfembree embree TBB::tbb)
 hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})

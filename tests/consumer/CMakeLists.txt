@@ -1,7 +1,40 @@
-# An outside project that uses the installed package, as an Embree application would.
+# An outside project that uses hfembree as an Embree application would, either way:
+#   HFE_CONSUMER_VIA=package       find_package(hfembree) on an installed prefix (CMAKE_PREFIX_PATH)
+#   HFE_CONSUMER_VIA=subdirectory  add_subdirectory(HFE_SOURCE_DIR): the core library only, built here
+# It sets no C++ standard of its own: hfembree's target asks for C++17 (clang 14 defaults to C++14).
 cmake_minimum_required(VERSION 3.25)
 project(hfembree_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 17)
-find_package(hfembree CONFIG REQUIRED)
+set(HFE_CONSUMER_VIA package CACHE STRING "How to get hfembree: package or subdirectory")
+option(HFE_CONSUMER_IO "Also use the installed io component (hfembree::io)" OFF)
+set(HFE_SOURCE_DIR "" CACHE PATH "hfembree's source tree, for HFE_CONSUMER_VIA=subdirectory")
+
+if(HFE_CONSUMER_VIA STREQUAL "subdirectory")
+  set(build_type_before "${CMAKE_BUILD_TYPE}")
+  add_subdirectory(${HFE_SOURCE_DIR} hfembree)
+  # Used as a subproject, hfembree builds its core only, and leaves the build type alone.
+  foreach(t hfembree_io viewer_offline hf_terrain hf_bench test_heightfield _hfembree)
+    if(TARGET ${t})
+      message(FATAL_ERROR "add_subdirectory(hfembree) defined ${t}: only the core is built by default")
+    endif()
+  endforeach()
+  if(NOT "${CMAKE_BUILD_TYPE}" STREQUAL "${build_type_before}")
+    message(FATAL_ERROR "add_subdirectory(hfembree) changed CMAKE_BUILD_TYPE to '${CMAKE_BUILD_TYPE}'")
+  endif()
+elseif(HFE_CONSUMER_VIA STREQUAL "package")
+  if(HFE_CONSUMER_IO)
+    find_package(hfembree 0.1 CONFIG REQUIRED COMPONENTS io)
+  else()
+    find_package(hfembree 0.1 CONFIG REQUIRED)
+  endif()
+else()
+  message(FATAL_ERROR "HFE_CONSUMER_VIA must be package or subdirectory, not '${HFE_CONSUMER_VIA}'")
+endif()
+
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE hfembree::hfembree)
+add_executable(consumer_vertices vertices.cpp)
+target_link_libraries(consumer_vertices PRIVATE hfembree::hfembree)
+if(HFE_CONSUMER_IO)
+  add_executable(consumer_io main_io.cpp)
+  target_link_libraries(consumer_io PRIVATE hfembree::io)
+endif()

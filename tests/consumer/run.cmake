@@ -1,13 +1,59 @@
-# ctest driver: install the build tree to a fresh prefix, then configure, build and run the consumer
-# against it. Arguments: -DBUILD_DIR= -DSOURCE_DIR= -DWORK_DIR=
-file(REMOVE_RECURSE ${WORK_DIR})
-foreach(step
-    "${CMAKE_COMMAND};--install;${BUILD_DIR};--prefix;${WORK_DIR}/prefix"
-    "${CMAKE_COMMAND};-S;${SOURCE_DIR};-B;${WORK_DIR}/build;-DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix;-DCMAKE_BUILD_TYPE=Release"
-    "${CMAKE_COMMAND};--build;${WORK_DIR}/build"
-    "${WORK_DIR}/build/consumer")
-  execute_process(COMMAND ${step} RESULT_VARIABLE rc)
+# ctest driver for the outside-project tests (tests/CMakeLists.txt):
+#   -DMODE=install       install the C++ package of the build tree BUILD_DIR to PREFIX
+#   -DMODE=package       configure, build and run the consumer against PREFIX (find_package)
+#   -DMODE=subdirectory  configure, build and run the consumer with add_subdirectory(HFE_SOURCE_DIR)
+# Also: -DSOURCE_DIR= (tests/consumer) -DWORK_DIR= (scratch) [-DCXX= -DCXX_FLAGS=] [-DIO=ON]
+# [-DREQUIRE_CXX=1: skip, exit 0 with "SKIPPED:" as ctest's SKIP_REGULAR_EXPRESSION, if CXX is not found]
+# [-DRUN=consumer,consumer_vertices: the programs to run, comma-separated].
+function(step)
+  string(REPLACE ";" " " shown "${ARGN}")
+  message(STATUS "consumer: ${shown}")
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "consumer step failed (${rc}): ${step}")
+    message(FATAL_ERROR "consumer step failed (${rc}): ${shown}")
   endif()
+endfunction()
+
+if(MODE STREQUAL "install")
+  file(REMOVE_RECURSE ${PREFIX})
+  step(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX} --component hfembree)
+  file(GLOB config ${PREFIX}/lib*/cmake/hfembree/hfembreeConfig.cmake)
+  if(NOT config)
+    message(FATAL_ERROR "the install left no lib*/cmake/hfembree/hfembreeConfig.cmake in ${PREFIX}")
+  endif()
+  return()
+endif()
+
+set(configure ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build)
+if(CXX)
+  find_program(cxx_path NAMES ${CXX})
+  if(NOT cxx_path)
+    if(REQUIRE_CXX)
+      message("SKIPPED: ${CXX} not found (install clang on Debian 12 to run this test)")
+      return()
+    endif()
+    message(FATAL_ERROR "compiler ${CXX} not found")
+  endif()
+  list(APPEND configure -DCMAKE_CXX_COMPILER=${cxx_path})
+endif()
+if(CXX_FLAGS)
+  list(APPEND configure "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+endif()
+if(MODE STREQUAL "package")
+  list(APPEND configure -DHFE_CONSUMER_VIA=package -DCMAKE_PREFIX_PATH=${PREFIX} -DHFE_CONSUMER_IO=${IO})
+elseif(MODE STREQUAL "subdirectory")
+  list(APPEND configure -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=${HFE_SOURCE_DIR})
+else()
+  message(FATAL_ERROR "MODE must be install, package or subdirectory")
+endif()
+if(NOT RUN)
+  set(RUN consumer)
+endif()
+string(REPLACE "," ";" RUN "${RUN}")
+
+file(REMOVE_RECURSE ${WORK_DIR})
+step(${configure})
+step(${CMAKE_COMMAND} --build ${WORK_DIR}/build --target ${RUN})
+foreach(program IN LISTS RUN)
+  step(${WORK_DIR}/build/${program} ${WORK_DIR})
 endforeach()
