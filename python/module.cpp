@@ -1,0 +1,608 @@
+// The Python module hfembree._hfembree: an hfe::Heightfield from a numpy array or a terrain file, its DDA
+// geometry in an Embree scene of its own, and batched intersect/occluded queries over numpy arrays, traced
+// on all cores (TBB) with the GIL released. The package's __init__.py re-exports everything.
+//
+// Every argument is checked before anything is traced or written: a call either returns complete new
+// arrays or raises, and nothing the caller passed is modified.
+#include <hfembree/hfembree.h>
+#ifdef HFE_PYTHON_WITH_IO
+#include <hfembree/io.h>
+
+#include <OpenImageIO/imageio.h>
+#endif
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace py = pybind11;
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// ---- argument checks ----------------------------------------------------------------------------------
+
+[[noreturn]] void argError(const std::string& name, const std::string& what) {
+  throw py::value_error(name + ": " + what);
+}
+
+std::string shapeText(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+std::string dtypeText(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+// obj as a numpy array of real numbers (any integer or floating dtype), or a ValueError naming it.
+py::array realArray(py::handle obj, const std::string& name) {
+  py::array a = py::array::ensure(obj);
+  if (!a) argError(name, "expected an array of numbers, got " + py::repr(obj).cast<std::string>().substr(0, 80));
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    argError(name, "expected a float32 or float64 array (integers are converted too), got dtype " + dtypeText(a));
+  return a;
+}
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// A C-contiguous float32 copy or view of a real array (float64 and integers are converted to float32).
+FloatArray asFloat32(const py::array& a, const std::string& name) {
+  FloatArray f = FloatArray::ensure(a);
+  if (!f) argError(name, "cannot convert dtype " + dtypeText(a) + " to float32");
+  return f;
+}
+
+std::string floatText(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// (N, 3) real array as float32, every value finite.
+FloatArray vectors(py::handle obj, const std::string& name) {
+  const py::array a = realArray(obj, name);
+  if (a.ndim() != 2 || a.shape(1) != 3) argError(name, "expected shape (N, 3), got " + shapeText(a));
+  FloatArray f = asFloat32(a, name);
+  const float* p = f.data();
+  const size_t n = size_t(f.shape(0));
+  for (size_t k = 0; k < 3 * n; ++k)
+    if (!std::isfinite(p[k]))
+      argError(name, "[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] is " + floatText(p[k]) +
+                         (a.dtype().kind() == 'f' && a.itemsize() > 4 && !std::isnan(p[k])
+                              ? " (after conversion to float32)"
+                              : "") +
+                         ", values must be finite");
+  return f;
+}
+
+// tnear or tfar: a scalar, or one value a ray. Returns the per-ray array (empty) or sets scalar.
+struct RayParam {
+  FloatArray values;  // empty (no data) when scalar
+  float scalar = 0;
+  bool isArray = false;
+  float operator[](size_t k) const { return isArray ? values.data()[k] : scalar; }
+};
+
+RayParam rayParam(py::handle obj, const std::string& name, size_t n, bool isNear) {
+  RayParam r;
+  const py::array a = realArray(obj, name);
+  if (a.ndim() == 0) {
+    r.scalar = asFloat32(a, name).data()[0];
+  } else if (a.ndim() == 1 && size_t(a.shape(0)) == n) {
+    r.values = asFloat32(a, name);
+    r.isArray = true;
+  } else {
+    argError(name, "expected a scalar or shape (" + std::to_string(n) + ",) to match origins, got " + shapeText(a));
+  }
+  const size_t count = r.isArray ? n : 1;
+  for (size_t k = 0; k < count; ++k) {
+    const float v = r[k];
+    const std::string where = r.isArray ? "[" + std::to_string(k) + "]" : "";
+    if (std::isnan(v)) argError(name + where, "is NaN");
+    if (isNear && !(v >= 0)) argError(name + where, "is " + floatText(v) + ", must be >= 0 (Embree's rule)");
+  }
+  return r;
+}
+
+struct RayBatch {
+  FloatArray origins, directions;
+  RayParam tnear, tfar;
+  size_t n = 0;
+};
+
+RayBatch rayBatch(py::handle origins, py::handle directions, py::handle tnear, py::handle tfar) {
+  RayBatch b;
+  b.origins = vectors(origins, "origins");
+  b.directions = vectors(directions, "directions");
+  b.n = size_t(b.origins.shape(0));
+  if (size_t(b.directions.shape(0)) != b.n)
+    argError("directions", "has " + std::to_string(b.directions.shape(0)) + " rays, origins has " +
+                               std::to_string(b.n));
+  b.tnear = rayParam(tnear, "tnear", b.n, true);
+  b.tfar = rayParam(tfar, "tfar", b.n, false);
+  return b;
+}
+
+// ---- Embree ownership -----------------------------------------------------------------------------------
+
+// An Embree device that keeps its first error and counts its own allocations (rtcSetDeviceMemoryMonitor).
+class Device {
+ public:
+  Device() {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    rtcSetDeviceErrorFunction(device_, &Device::onError, this);
+    rtcSetDeviceMemoryMonitorFunction(device_, &Device::onMemory, this);
+  }
+  ~Device() { rtcReleaseDevice(device_); }
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  RTCDevice get() const { return device_; }
+  int64_t bytes() const { return bytes_.load(); }
+  // Raises the device's first error since the last check, as a RuntimeError.
+  void check(const char* during) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error_.empty()) return;
+    const std::string e = "Embree error during " + std::string(during) + ": " + error_;
+    error_.clear();
+    throw std::runtime_error(e);
+  }
+
+ private:
+  static void onError(void* self, RTCError code, const char* message) {
+    auto* d = static_cast<Device*>(self);
+    std::lock_guard<std::mutex> lock(d->mutex_);
+    if (d->error_.empty()) d->error_ = std::to_string(int(code)) + " " + (message ? message : "");
+  }
+  static bool onMemory(void* self, ssize_t bytes, bool /*post*/) {
+    static_cast<Device*>(self)->bytes_.fetch_add(int64_t(bytes));
+    return true;
+  }
+  RTCDevice device_ = nullptr;
+  std::atomic<int64_t> bytes_{0};
+  std::mutex mutex_;
+  std::string error_;
+};
+
+// What intersect() returns: new arrays, one row a ray.
+struct Hits {
+  py::array_t<float> t;
+  py::array_t<uint32_t> primId;
+  py::array_t<float> uv, normal;
+};
+
+// The heightfield, its own device and a scene holding only its DDA geometry.
+class PyHeightfield {
+ public:
+  explicit PyHeightfield(hfe::Heightfield hf) : hf_(std::move(hf)) {
+    scene_ = rtcNewScene(device_.get());
+    try {
+      geometry_ = hfe::newHeightfieldGeometry(device_.get(), hf_);
+      rtcAttachGeometry(scene_, geometry_);
+      rtcCommitScene(scene_);
+      device_.check("the scene build");
+    } catch (...) {
+      release();
+      throw;
+    }
+  }
+  ~PyHeightfield() { release(); }
+  PyHeightfield(const PyHeightfield&) = delete;
+  PyHeightfield& operator=(const PyHeightfield&) = delete;
+
+  const hfe::Heightfield& hf() const { return hf_; }
+  size_t memoryBytes() const {
+    return hfe::heightfieldGeometryBytes(geometry_) + size_t(std::max<int64_t>(0, device_.bytes()));
+  }
+
+  Hits intersect(const RayBatch& b) {
+    const size_t n = b.n;
+    Hits h{py::array_t<float>(py::ssize_t(n)), py::array_t<uint32_t>(py::ssize_t(n)),
+           py::array_t<float>({py::ssize_t(n), py::ssize_t(2)}), py::array_t<float>({py::ssize_t(n), py::ssize_t(3)})};
+    float* t = h.t.mutable_data();
+    uint32_t* prim = h.primId.mutable_data();
+    float* uv = h.uv.mutable_data();
+    float* normal = h.normal.mutable_data();
+    const float* org = b.origins.data();
+    const float* dir = b.directions.data();
+    {
+      py::gil_scoped_release release;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& range) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        for (size_t k = range.begin(); k < range.end(); ++k) {
+          RTCRayHit rh;
+          setRay(rh.ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
+          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+          if (rh.ray.tnear <= rh.ray.tfar) rtcIntersect1(scene_, &context, &rh);
+          if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+            t[k] = kInf;
+            prim[k] = RTC_INVALID_GEOMETRY_ID;
+            uv[2 * k] = uv[2 * k + 1] = 0;
+            normal[3 * k] = normal[3 * k + 1] = normal[3 * k + 2] = 0;
+            continue;
+          }
+          t[k] = rh.ray.tfar;
+          prim[k] = rh.hit.primID;
+          uv[2 * k] = rh.hit.u;
+          uv[2 * k + 1] = rh.hit.v;
+          const float len = std::sqrt(rh.hit.Ng_x * rh.hit.Ng_x + rh.hit.Ng_y * rh.hit.Ng_y + rh.hit.Ng_z * rh.hit.Ng_z);
+          const float inv = len > 0 ? 1 / len : 0;
+          normal[3 * k] = rh.hit.Ng_x * inv;
+          normal[3 * k + 1] = rh.hit.Ng_y * inv;
+          normal[3 * k + 2] = rh.hit.Ng_z * inv;
+        }
+      });
+    }
+    device_.check("intersect");
+    return h;
+  }
+
+  py::array_t<bool> occluded(const RayBatch& b) {
+    const size_t n = b.n;
+    py::array_t<bool> out{py::ssize_t(n)};
+    bool* o = out.mutable_data();
+    const float* org = b.origins.data();
+    const float* dir = b.directions.data();
+    {
+      py::gil_scoped_release release;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& range) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        for (size_t k = range.begin(); k < range.end(); ++k) {
+          RTCRay ray;
+          setRay(ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
+          // An empty segment is never occluded (and its tfar may already be -inf, Embree's mark).
+          if (!(ray.tnear <= ray.tfar)) {
+            o[k] = false;
+            continue;
+          }
+          rtcOccluded1(scene_, &context, &ray);
+          o[k] = ray.tfar == -kInf;
+        }
+      });
+    }
+    device_.check("occluded");
+    return out;
+  }
+
+ private:
+  static void setRay(RTCRay& r, const float* o, const float* d, float tnear, float tfar) {
+    r.org_x = o[0];
+    r.org_y = o[1];
+    r.org_z = o[2];
+    r.dir_x = d[0];
+    r.dir_y = d[1];
+    r.dir_z = d[2];
+    r.tnear = tnear;
+    r.tfar = tfar;
+    r.time = 0;
+    r.mask = 0xFFFFFFFFu;
+    r.id = 0;
+    r.flags = 0;
+  }
+  void release() {
+    if (scene_) rtcReleaseScene(scene_);
+    scene_ = nullptr;
+    if (geometry_) hfe::releaseHeightfieldGeometry(geometry_);  // after the scene that used it
+    geometry_ = nullptr;
+  }
+
+  hfe::Heightfield hf_;
+  Device device_;
+  RTCScene scene_ = nullptr;
+  RTCGeometry geometry_ = nullptr;
+};
+
+// Embree's bytes for the same surface as a native triangle mesh in a default scene (hf_bench's "bvh"),
+// measured on a device of its own and freed again.
+size_t triangleMeshBytes(const hfe::Heightfield& hf) {
+  Device device;
+  RTCScene scene = rtcNewScene(device.get());
+  RTCGeometry g = nullptr;
+  try {
+    g = hfe::newTriangleGeometry(device.get(), hf);
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);  // the scene holds it
+    g = nullptr;
+    rtcCommitScene(scene);
+    device.check("the triangle mesh build");
+  } catch (...) {
+    if (g) rtcReleaseGeometry(g);
+    rtcReleaseScene(scene);
+    throw;
+  }
+  const int64_t bytes = device.bytes();
+  rtcReleaseScene(scene);
+  return size_t(std::max<int64_t>(0, bytes));
+}
+
+std::unique_ptr<PyHeightfield> fromArray(py::handle heights, float x0, float y0, float dx, float dy) {
+  const py::array a = realArray(heights, "heights");
+  if (a.ndim() != 2) argError("heights", "expected a 2-D array of shape (ny, nx), got shape " + shapeText(a));
+  if (a.shape(0) < 2 || a.shape(1) < 2)
+    argError("heights", "needs at least 2x2 samples, got shape " + shapeText(a));
+  if (uint64_t(a.shape(0)) > hfe::kMaxSide || uint64_t(a.shape(1)) > hfe::kMaxSide)
+    argError("heights", "a side is above 2^24 - 1 samples: shape " + shapeText(a));
+  const FloatArray f = asFloat32(a, "heights");
+  const uint32_t ny = uint32_t(f.shape(0)), nx = uint32_t(f.shape(1));
+  const float* p = f.data();
+  for (size_t k = 0; k < size_t(nx) * ny; ++k)
+    if (!std::isfinite(p[k]))
+      argError("heights", "[" + std::to_string(k / nx) + ", " + std::to_string(k % nx) + "] (sample i=" +
+                              std::to_string(k % nx) + ", j=" + std::to_string(k / nx) + ") is " + floatText(p[k]) +
+                              (std::isnan(p[k]) || a.itemsize() <= 4 ? "" : " after conversion to float32") +
+                              ", heights must be finite");
+  py::gil_scoped_release release;
+  return std::make_unique<PyHeightfield>(hfe::Heightfield(nx, ny, p, hfe::Placement{x0, y0, dx, dy}));
+}
+
+#ifdef HFE_PYTHON_WITH_IO
+hfe::io::RasterOptions rasterOptions(const std::string& voids, float voidFill, std::optional<float> spacing,
+                                     std::optional<float> heightScale, std::optional<float> heightOffset,
+                                     int channel) {
+  hfe::io::RasterOptions o;
+  if (voids == "error")
+    o.voids = hfe::io::VoidPolicy::Error;
+  else if (voids == "constant")
+    o.voids = hfe::io::VoidPolicy::Constant;
+  else if (voids == "interpolate")
+    o.voids = hfe::io::VoidPolicy::Interpolate;
+  else
+    argError("voids", "expected 'error', 'constant' or 'interpolate', got '" + voids + "'");
+  if (!std::isfinite(voidFill)) argError("void_fill", "must be finite");
+  if (spacing && !(std::isfinite(*spacing) && *spacing > 0)) argError("spacing", "must be finite and > 0");
+  if (heightScale && !std::isfinite(*heightScale)) argError("height_scale", "must be finite");
+  if (heightOffset && !std::isfinite(*heightOffset)) argError("height_offset", "must be finite");
+  if (channel < 0) argError("channel", "must be >= 0");
+  o.voidFill = voidFill;
+  o.spacing = spacing;
+  o.heightScale = heightScale;
+  o.heightOffset = heightOffset;
+  o.channel = channel;
+  return o;
+}
+
+// pixels: (h, w) or (h, w, c) with c in 1..4, uint8, uint16 or float32/float64 (written as float), row 0 at
+// the top of the image. The format comes from the file extension (OpenImageIO).
+void writeImage(const std::filesystem::path& path, py::handle pixels) {
+  py::array a = py::array::ensure(pixels);
+  if (!a) argError("pixels", "expected an array");
+  if (a.ndim() != 2 && a.ndim() != 3) argError("pixels", "expected shape (h, w) or (h, w, channels), got " + shapeText(a));
+  const int channels = a.ndim() == 3 ? int(a.shape(2)) : 1;
+  if (channels < 1 || channels > 4) argError("pixels", "expected 1 to 4 channels, got shape " + shapeText(a));
+  if (a.shape(0) < 1 || a.shape(1) < 1) argError("pixels", "is empty: shape " + shapeText(a));
+  OIIO::TypeDesc type;
+  py::array data;
+  if (py::isinstance<py::array_t<uint8_t>>(a)) {
+    type = OIIO::TypeDesc::UINT8;
+    data = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  } else if (py::isinstance<py::array_t<uint16_t>>(a)) {
+    type = OIIO::TypeDesc::UINT16;
+    data = py::array_t<uint16_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  } else if (a.dtype().kind() == 'f') {
+    type = OIIO::TypeDesc::FLOAT;
+    data = FloatArray::ensure(a);
+  } else {
+    argError("pixels", "expected dtype uint8, uint16, float32 or float64, got " + dtypeText(a));
+  }
+  const std::string file = path.string();
+  const int w = int(a.shape(1)), h = int(a.shape(0));
+  OIIO::ImageSpec spec(w, h, channels, type);
+  const void* ptr = data.data();
+  py::gil_scoped_release release;
+  auto out = OIIO::ImageOutput::create(file);
+  if (!out) throw hfe::Error(file + ": cannot write images of this type: " + OIIO::geterror());
+  if (!out->open(file, spec) || !out->write_image(type, ptr) || !out->close()) {
+    const std::string why = out->geterror();
+    out.reset();
+    std::remove(file.c_str());  // no partial file left behind
+    throw hfe::Error(file + ": cannot write image: " + why);
+  }
+}
+#endif
+
+py::array_t<double> boundsArray(const hfe::Heightfield& hf) {
+  const hfe::Bounds b = hf.bounds();
+  py::array_t<double> out({2, 3});
+  double* p = out.mutable_data();
+  p[0] = b.lower.x, p[1] = b.lower.y, p[2] = b.lower.z;
+  p[3] = b.upper.x, p[4] = b.upper.y, p[5] = b.upper.z;
+  return out;
+}
+
+const char* kModuleDoc = R"(A terrain heightfield traced by hfembree's 2D-DDA Embree geometry, from numpy.
+
+Heightfield(heights, x0, y0, dx, dy) or load(path) make one; intersect() and occluded() trace batches of
+rays on all cores with the GIL released. See help(hfembree.Heightfield).)";
+
+const char* kHeightfieldDoc = R"(A heightfield: sample (i, j) at (x0 + i*dx, y0 + j*dy, heights[j, i]).
+
+heights is an (ny, nx) array, row j = y, column i = x (row-major, as hfe::Heightfield's heights[j*nx+i]);
+nx, ny >= 2. Any real integer or floating dtype is accepted and converted to float32 (float64 rounds);
+NaN or infinite heights, other dtypes and other shapes raise ValueError naming the argument. The samples
+are copied: changing the array afterwards does not change the heightfield.
+
+The surface is pbrt's split of each cell into two triangles, as hfe::newTriangleGeometry builds it:
+cell (i, j) has k=0 = (v(i,j), v(i+1,j), v(i+1,j+1)) and k=1 = (v(i,j), v(i+1,j+1), v(i,j+1)),
+prim_id = 2*(j*(nx-1) + i) + k. It is traced by the DDA user geometry in an Embree scene owned by this
+object; nothing of it is a triangle mesh.)";
+
+const char* kRayArgsDoc = R"(
+origins, directions: (N, 3) arrays, float32 or float64 (float64 and integers are converted to float32),
+    finite values. Directions need not be unit length; t is in units of their length.
+tnear, tfar: scalars or (N,) arrays; a ray finds hits with tnear < t <= tfar. tnear >= 0 (Embree's
+    rule); tfar may be inf; a ray with tfar < tnear finds nothing. NaN raises ValueError.
+Every argument is checked before anything is traced; a ValueError names the argument (and the ray).
+Traced on all cores with the GIL released.)";
+
+}  // namespace
+
+PYBIND11_MODULE(_hfembree, m) {
+  m.doc() = kModuleDoc;
+  m.attr("__version__") = HFE_VERSION;
+  m.attr("INVALID_ID") = py::int_(RTC_INVALID_GEOMETRY_ID);
+
+  static py::exception<hfe::Error> error(m, "Error", PyExc_ValueError);
+  error.doc() =
+      "An error reported by the hfembree C++ library (hfe::Error): an invalid heightfield or placement, or "
+      "a terrain file that is missing, unreadable or malformed. A subclass of ValueError.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const hfe::Error& e) {
+      error(e.what());
+    }
+  });
+
+  py::class_<Hits>(m, "Hits", R"(The result of Heightfield.intersect(): new arrays, row k for ray k.
+
+t:       (N,) float32, the hit distance in units of the direction's length; inf where the ray missed.
+prim_id: (N,) uint32, the triangle hit, numbered as hfe::newTriangleGeometry numbers them
+         (2*(j*(nx-1) + i) + k); INVALID_ID (RTC_INVALID_GEOMETRY_ID, 2**32-1) where missed.
+uv:      (N, 2) float32, Embree's barycentrics of the hit in that triangle: p = (1-u-v) v0 + u v1 + v v2;
+         0 where missed.
+normal:  (N, 3) float32, the geometric normal: Embree's unnormalised Ng = cross(v1-v0, v2-v0), normalised
+         (it points to +z, up, for dx, dy > 0, whichever side the ray came from); 0 where missed.
+hit:     (N,) bool, t < inf.)")
+      .def_readonly("t", &Hits::t)
+      .def_readonly("prim_id", &Hits::primId)
+      .def_readonly("uv", &Hits::uv)
+      .def_readonly("normal", &Hits::normal)
+      .def_property_readonly("hit",
+                             [](const Hits& h) {
+                               const size_t n = size_t(h.t.shape(0));
+                               py::array_t<bool> out{py::ssize_t(n)};
+                               bool* o = out.mutable_data();
+                               const float* t = h.t.data();
+                               for (size_t k = 0; k < n; ++k) o[k] = t[k] < kInf;
+                               return out;
+                             })
+      .def("__len__", [](const Hits& h) { return size_t(h.t.shape(0)); })
+      .def("__repr__", [](const Hits& h) {
+        size_t hits = 0;
+        const float* t = h.t.data();
+        for (py::ssize_t k = 0; k < h.t.shape(0); ++k) hits += t[k] < kInf;
+        return "<hfembree.Hits: " + std::to_string(h.t.shape(0)) + " rays, " + std::to_string(hits) + " hits>";
+      });
+
+  py::class_<PyHeightfield>(m, "Heightfield", kHeightfieldDoc)
+      .def(py::init(&fromArray), py::arg("heights"), py::arg("x0") = 0.0f, py::arg("y0") = 0.0f,
+           py::arg("dx") = 1.0f, py::arg("dy") = 1.0f)
+      .def_property_readonly("nx", [](const PyHeightfield& h) { return h.hf().nx(); }, "Samples along x.")
+      .def_property_readonly("ny", [](const PyHeightfield& h) { return h.hf().ny(); }, "Samples along y.")
+      .def_property_readonly("x0", [](const PyHeightfield& h) { return h.hf().placement().x0; })
+      .def_property_readonly("y0", [](const PyHeightfield& h) { return h.hf().placement().y0; })
+      .def_property_readonly("dx", [](const PyHeightfield& h) { return h.hf().placement().dx; })
+      .def_property_readonly("dy", [](const PyHeightfield& h) { return h.hf().placement().dy; })
+      .def_property_readonly("triangle_count", [](const PyHeightfield& h) { return h.hf().triangleCount(); })
+      .def_property_readonly("bounds", [](const PyHeightfield& h) { return boundsArray(h.hf()); },
+                             "(2, 3) float64 array: [[xmin, ymin, zmin], [xmax, ymax, zmax]] of the vertices.")
+      .def_property_readonly(
+          "heights",
+          [](py::object self) {
+            const hfe::Heightfield& hf = self.cast<const PyHeightfield&>().hf();
+            py::array_t<float> view({py::ssize_t(hf.ny()), py::ssize_t(hf.nx())}, hf.heights(), self);
+            view.attr("setflags")(py::arg("write") = false);
+            return view;
+          },
+          "The float32 samples as held, (ny, nx), a read-only view.")
+      .def_property_readonly("memory_bytes", &PyHeightfield::memoryBytes,
+                             "Bytes held for tracing: the library's (heights, cell ranges, hierarchy) and "
+                             "Embree's own allocations for this object's scene and geometry (counted by a "
+                             "device memory monitor).")
+      .def(
+          "mesh_memory_bytes",
+          [](const PyHeightfield& h) {
+            py::gil_scoped_release release;
+            return triangleMeshBytes(h.hf());
+          },
+          "Builds the same surface as an Embree triangle mesh in a default scene on a device of its own, and "
+          "returns the bytes Embree holds for it after the build (vertices, indices, BVH). For comparison "
+          "with memory_bytes; the mesh is freed again.")
+      .def(
+          "intersect",
+          [](PyHeightfield& h, py::handle origins, py::handle directions, py::handle tnear, py::handle tfar) {
+            return h.intersect(rayBatch(origins, directions, tnear, tfar));
+          },
+          py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
+          (std::string("The nearest hit of each ray, as Hits (t, prim_id, uv, normal, hit).\n") + kRayArgsDoc)
+              .c_str())
+      .def(
+          "occluded",
+          [](PyHeightfield& h, py::handle origins, py::handle directions, py::handle tnear, py::handle tfar) {
+            return h.occluded(rayBatch(origins, directions, tnear, tfar));
+          },
+          py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
+          (std::string("(N,) bool: True where the ray meets the surface in tnear < t <= tfar.\n") + kRayArgsDoc)
+              .c_str())
+      .def("__repr__", [](const PyHeightfield& h) {
+        const hfe::Placement& p = h.hf().placement();
+        std::ostringstream s;
+        s << "<hfembree.Heightfield " << h.hf().nx() << "x" << h.hf().ny() << " x0=" << floatText(p.x0)
+          << " y0=" << floatText(p.y0) << " dx=" << floatText(p.dx) << " dy=" << floatText(p.dy) << ">";
+        return s.str();
+      });
+
+#ifdef HFE_PYTHON_WITH_IO
+  m.attr("has_io") = true;
+  m.def(
+      "load",
+      [](const std::filesystem::path& path, const std::string& voids, float voidFill, std::optional<float> spacing,
+         std::optional<float> heightScale, std::optional<float> heightOffset, int channel) {
+        const hfe::io::RasterOptions o = rasterOptions(voids, voidFill, spacing, heightScale, heightOffset, channel);
+        py::gil_scoped_release release;
+        return std::make_unique<PyHeightfield>(hfe::io::makeHeightfield(hfe::io::loadHeightGrid(path.string(), o)));
+      },
+      py::arg("path"), py::arg("voids") = "error", py::arg("void_fill") = 0.0f, py::arg("spacing") = py::none(),
+      py::arg("height_scale") = py::none(), py::arg("height_offset") = py::none(), py::arg("channel") = 0,
+      R"(A Heightfield from a terrain file, by extension: .pbrt (Shape "heightfield"), .hgt (SRTM), otherwise an
+image through OpenImageIO (PNG, TIFF, GeoTIFF, EXR, ...), with the file's placement (hfe::io's rules:
+raster row 0 is north, +x east, +y north; SRTM in metres).
+
+voids: 'error' (default), 'constant' (void_fill) or 'interpolate' for SRTM/int16 no-data (-32768).
+spacing: dx = dy for rasters (default 1, SRTM metres). height_scale, height_offset: height = value *
+scale + offset. channel: which channel of a multi-channel image. Options apply to rasters only.
+A missing or malformed file raises hfembree.Error naming it.)")
+      .def(
+          "load_raw",
+          [](const std::filesystem::path& path, uint32_t nx, uint32_t ny, std::optional<float> spacing,
+             std::optional<float> heightScale, std::optional<float> heightOffset) {
+            const hfe::io::RasterOptions o = rasterOptions("error", 0, spacing, heightScale, heightOffset, 0);
+            py::gil_scoped_release release;
+            return std::make_unique<PyHeightfield>(
+                hfe::io::makeHeightfield(hfe::io::loadRawFloat32(path.string(), nx, ny, o)));
+          },
+          py::arg("path"), py::arg("nx"), py::arg("ny"), py::arg("spacing") = py::none(),
+          py::arg("height_scale") = py::none(), py::arg("height_offset") = py::none(),
+          "A Heightfield from raw little-endian float32 samples in raster order (row 0 north); the file size "
+          "must be 4*nx*ny bytes.")
+      .def("write_image", &writeImage, py::arg("path"), py::arg("pixels"),
+           R"(Writes pixels as an image through OpenImageIO, the format by extension (.png, .tif, .exr, ...).
+
+pixels: (h, w) or (h, w, channels) with 1 to 4 channels; uint8, uint16, or float (written as float32).
+Row 0 is the top of the image: for a map of a Heightfield (row j = y, south first) pass a[::-1] to put
+north at the top. Raises hfembree.Error if the file cannot be written (and leaves no partial file).)");
+#else
+  m.attr("has_io") = false;
+#endif
+}
