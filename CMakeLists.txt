@@ -48,3 +48,12 @@ if(HFE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python module hfembree (python/; pybind11, Python 3 and numpy from Debian). Not under the sanitizers:
+# an instrumented extension cannot be loaded into the uninstrumented interpreter.
+option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${PROJECT_IS_TOP_LEVEL})
+if(HFE_BUILD_PYTHON AND HFE_SANITIZE)
+  message(STATUS "hfembree: HFE_SANITIZE is on, so the Python module (HFE_BUILD_PYTHON) is not built")
+elseif(HFE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
