@@ -37,7 +37,7 @@ foreach(f IN LISTS hfe_py_sources)
 endforeach()
 add_custom_target(hfembree_python ALL DEPENDS _hfembree ${hfe_py_outputs})
 
-# The C++ side of the throughput comparison (python/measure_throughput.py): the same rays, traced by a
+# The C++ side of the throughput comparison (tests/python/measure_throughput.py): the same rays, traced by a
 # plain C++ loop over the library's API.
 if(TARGET hfembree_io)
   add_executable(hfe_throughput_cpp throughput_cpp.cpp)

@@ -1,6 +1,6 @@
-// The C++ side of python/measure_throughput.py: traces the rays of a file through the library's DDA
+// The C++ side of tests/python/measure_throughput.py: traces the rays of a file through the library's DDA
 // geometry the way a C++ application would (one scene, rtcIntersect1 or rtcOccluded1 in a tbb::parallel_for
-// over the rays, results into arrays), and prints the median rays per second of the timed repeats.
+// over the rays, results into arrays), and prints the rays per second of each timed repeat as JSON.
 //
 //   hfe_throughput_cpp TERRAIN RAYS intersect|occluded REPEATS [--voids interpolate]
 //
@@ -83,11 +83,11 @@ int main(int argc, char** argv) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       rates.push_back(double(n) / s);
     }
-    std::sort(rates.begin(), rates.end());
     size_t hits = 0;
     for (size_t k = 0; k < n; ++k) hits += occluded ? blockedBytes[k] != 0 : t[k] < 1.0f / 0.0f;
-    std::printf("{\"rays\": %zu, \"hits\": %zu, \"median\": %.6g, \"min\": %.6g, \"max\": %.6g}\n", n, hits,
-                rates[rates.size() / 2], rates.front(), rates.back());
+    std::printf("{\"rays\": %zu, \"hits\": %zu, \"rates\": [", n, hits);
+    for (size_t r = 0; r < rates.size(); ++r) std::printf("%s%.6g", r ? ", " : "", rates[r]);
+    std::printf("]}\n");
     rtcReleaseScene(scene);
     hfe::releaseHeightfieldGeometry(g);
     rtcReleaseDevice(device);
