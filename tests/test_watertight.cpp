@@ -1,0 +1,389 @@
+// Watertightness and finite t. A ray segment that starts above a heightfield and ends below it, staying
+// over the grid, must cross the surface (it is one continuous function over the rectangle), so it must
+// hit, wherever it crosses: here exactly at a vertex, on a cell side or on a cell diagonal, where a
+// test that is not watertight lets rays slip between two triangles. The oracle is that argument, with
+// both ends checked in double against the surface. Embree's own triangle mesh is traced too, in its
+// default and robust modes, for comparison only (its counts are printed, not judged).
+//
+// And rays with denormal or tiny directions (t up to 1e38 and beyond): every hit the DDA reports must have
+// a finite t >= tnear on a real triangle, and it must find what a double-precision brute force finds
+// robustly.
+#include <gtest/gtest.h>
+#include <hfembree/hfembree.h>
+
+#include <cfloat>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "agreement.h"
+#include "brute_force.h"
+#include "fbm.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define HFE_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HFE_TEST_SANITIZED 1
+#endif
+#endif
+
+namespace hfe::test {
+namespace {
+
+constexpr double kTol = kToleranceUlps;
+#ifdef HFE_TEST_SANITIZED
+constexpr int kWatertightRays = 100000;  // ASan's cost; still thousands per kind of target and origin
+#else
+constexpr int kWatertightRays = 400000;
+#endif
+
+std::string hex(float f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%a", double(f));
+  return b;
+}
+
+std::string describe(const Ray& r) {
+  return "org (" + hex(r.org.x) + ", " + hex(r.org.y) + ", " + hex(r.org.z) + ") dir (" + hex(r.dir.x) + ", " +
+         hex(r.dir.y) + ", " + hex(r.dir.z) + ") tnear " + hex(r.tnear) + " tfar " + hex(r.tfar);
+}
+
+// The scenes the rays go through: the DDA geometry and Embree's triangle mesh, each in a default and a
+// RTC_SCENE_FLAG_ROBUST scene.
+class Scenes {
+ public:
+  Scenes(RTCDevice device, const Heightfield& hf) {
+    for (int robust = 0; robust < 2; ++robust) {
+      for (int mesh = 0; mesh < 2; ++mesh) {
+        RTCScene s = rtcNewScene(device);
+        if (robust) rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+        RTCGeometry g = mesh ? newTriangleGeometry(device, hf) : newHeightfieldGeometry(device, hf);
+        rtcAttachGeometry(s, g);
+        rtcCommitScene(s);
+        scenes_[robust][mesh] = s;
+        geometries_[robust][mesh] = g;
+      }
+    }
+  }
+  ~Scenes() {
+    for (int robust = 0; robust < 2; ++robust) {
+      for (int mesh = 0; mesh < 2; ++mesh) rtcReleaseScene(scenes_[robust][mesh]);
+      releaseHeightfieldGeometry(geometries_[robust][0]);
+      rtcReleaseGeometry(geometries_[robust][1]);
+    }
+  }
+  Scenes(const Scenes&) = delete;
+  Scenes& operator=(const Scenes&) = delete;
+  RTCScene dda(bool robust) const { return scenes_[robust][0]; }
+  RTCScene mesh(bool robust) const { return scenes_[robust][1]; }
+
+ private:
+  RTCScene scenes_[2][2];
+  RTCGeometry geometries_[2][2];
+};
+
+// A reported hit that no triangle has: primID out of range, t not finite or outside [tnear, tfar], or
+// the point not on the reported triangle within float rounding (against the exact ray-plane hit).
+bool impossibleHit(const Heightfield& hf, const Ray& r, const TraceResult& g) {
+  if (!std::isfinite(g.t) || g.t < r.tnear || g.t > r.tfar || g.primID >= hf.triangleCount()) return true;
+  const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
+  const PlaneHit own = intersectPlane(triangleVertices(hf, g.primID), ray);
+  return !own.valid || own.minBary() < -kTol * own.baryRounding || std::abs(own.t - g.t) > kTol * own.tRounding;
+}
+
+// ---- watertightness ----
+
+enum Target { kVertex, kSide, kDiagonal, kTargets };
+const char* const kTargetNames[kTargets] = {"vertex", "side", "diagonal"};
+// Where the origin is: a random azimuth; in the vertical plane of a grid line through the target (one
+// horizontal component of dir exactly 0); in the vertical plane along the diagonals' direction; straight
+// above the target.
+enum Approach { kAzimuth, kGridPlane, kDiagonalPlane, kVertical, kApproaches };
+const char* const kApproachNames[kApproaches] = {"azimuth", "grid-plane", "diagonal-plane", "vertical"};
+
+struct AimedRay {
+  Ray ray;
+  Target target;
+  Approach approach;
+};
+
+// The float lerp a + s (b - a), one component at a time: on a side, the coordinate the two ends share
+// comes out exactly theirs.
+Vec3 floatLerp(const Vec3& a, const Vec3& b, float s) {
+  return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), a.z + s * (b.z - a.z)};
+}
+
+bool overGrid(const Heightfield& hf, double x, double y) { return !std::isnan(surfaceHeight(hf, x, y)); }
+
+// Rays at interior vertices, at points of cell sides (both kinds) and of pbrt's diagonals v(i,j)-v(i+1,j+1):
+// the target in float as the geometries see it, the origin above the highest sample, dir = target - origin
+// in float, 10 to 90 degrees above the horizon (60 % random azimuth, 20 % grid plane, 10 % diagonal plane,
+// 10 % vertical). tfar puts the segment's
+// end below the lowest sample, or else just below the surface past the target; rays whose ends would not
+// both lie over the grid are drawn again.
+std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  const auto index = [&](uint32_t lo, uint32_t hi) { return std::uniform_int_distribution<uint32_t>(lo, hi)(rng); };
+  const Placement& p = hf.placement();
+  const double zmin = hf.minHeight(), zmax = hf.maxHeight(), relief = zmax - zmin;
+  std::vector<AimedRay> rays;
+  while (int(rays.size()) < count) {
+    const Target kind = Target(rays.size() % kTargets);
+    const uint32_t i = index(1, hf.nx() - 3), j = index(1, hf.ny() - 3);
+    const float s = float(uniform(0, 1));
+    Vec3 target;
+    bool alongX = false;  // a side target's grid line runs along x (y = y_j)
+    if (kind == kVertex) target = hf.vertex(i, j);
+    else if (kind == kSide) {
+      alongX = index(0, 1);
+      target = floatLerp(hf.vertex(i, j), alongX ? hf.vertex(i + 1, j) : hf.vertex(i, j + 1), s);
+    } else target = floatLerp(hf.vertex(i, j), hf.vertex(i + 1, j + 1), s);
+
+    const float top = float(zmax + relief * uniform(0.01, 1));
+    const double drop = double(top) - target.z;
+    const double mode = uniform(0, 1);
+    const Approach approach = mode < 0.6 ? kAzimuth : mode < 0.8 ? kGridPlane : mode < 0.9 ? kDiagonalPlane : kVertical;
+    double ux = 0, uy = 0;  // horizontal unit direction of travel
+    if (approach == kAzimuth) {
+      const double phi = uniform(0, 2 * M_PI);
+      ux = std::cos(phi), uy = std::sin(phi);
+    } else if (approach == kGridPlane) {
+      const bool x = kind == kSide ? alongX : index(0, 1);
+      const double sign = index(0, 1) ? 1 : -1;
+      ux = x ? sign : 0, uy = x ? 0 : sign;
+    } else if (approach == kDiagonalPlane) {
+      const double sign = index(0, 1) ? 1 : -1, len = std::hypot(p.dx, p.dy);
+      ux = sign * p.dx / len, uy = sign * p.dy / len;
+    }
+    const double reach = approach == kVertical ? 0 : drop / std::tan(uniform(10, 90) * M_PI / 180);
+    Ray ray;
+    // Along a grid line the origin keeps the target's coordinate on that line exactly (ux or uy is 0).
+    ray.org = {ux == 0 ? target.x : float(target.x - reach * ux), uy == 0 ? target.y : float(target.y - reach * uy),
+               top};
+    ray.dir = {target.x - ray.org.x, target.y - ray.org.y, target.z - ray.org.z};
+    if (!overGrid(hf, ray.org.x, ray.org.y)) continue;
+
+    // The end: below the lowest sample if that is still over the grid, else just past the target.
+    const DRay d{toDouble(ray.org), toDouble(ray.dir)};
+    const auto endBelow = [&](double t) {
+      const DVec e = d.org + t * d.dir;
+      return overGrid(hf, e.x, e.y) && e.z < surfaceHeight(hf, e.x, e.y) - 1e-4 * relief;
+    };
+    double tEnd = (d.org.z - (zmin - 0.01 * relief)) / -d.dir.z;
+    if (!endBelow(tEnd)) {
+      tEnd = 0;
+      for (double t : {1.1, 1.02, 1.005})
+        if (endBelow(t)) {
+          tEnd = t;
+          break;
+        }
+      if (tEnd == 0) continue;
+    }
+    ray.tnear = 0;
+    ray.tfar = std::nextafter(float(tEnd), FLT_MAX);
+    if (!endBelow(ray.tfar)) continue;
+    rays.push_back({ray, kind, approach});
+  }
+  return rays;
+}
+
+// What the double-precision brute force finds on the segment (edges inclusive), for the messages.
+std::string bruteForceAlong(const Heightfield& hf, const Ray& r) {
+  const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
+  BruteHit best;
+  forEachCandidate(hf, ray, [&](unsigned prim) {
+    const PlaneHit h = intersectPlane(triangleVertices(hf, prim), ray);
+    if (!h.valid || h.minBary() < 0 || h.t < ray.tnear || h.t > ray.tfar || h.t >= best.t) return;
+    best.hit = true, best.t = h.t, best.primID = prim, best.plane = h;
+  });
+  if (!best.hit) return "brute force: no hit";
+  char b[128];
+  std::snprintf(b, sizeof b, "brute force: primID %u t %.9g min barycentric %.3g", best.primID, best.t,
+                best.plane.minBary());
+  return b;
+}
+
+struct Slips {
+  uint64_t misses[kTargets][kApproaches] = {}, impossible = 0;
+  std::vector<std::string> examples;
+  uint64_t of(Target t) const {
+    uint64_t n = 0;
+    for (uint64_t m : misses[t]) n += m;
+    return n;
+  }
+  uint64_t total() const { return of(kVertex) + of(kSide) + of(kDiagonal); }
+};
+
+Slips countSlips(const Heightfield& hf, RTCScene scene, const std::vector<AimedRay>& aimed, Path path) {
+  std::vector<Ray> rays;
+  for (const AimedRay& a : aimed) rays.push_back(a.ray);
+  const std::vector<TraceResult> res = trace(scene, rays, path);
+  Slips s;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    if (!res[k].hit) {
+      ++s.misses[aimed[k].target][aimed[k].approach];
+      if (s.examples.size() < 5)
+        s.examples.push_back(std::string("missed (") + kTargetNames[aimed[k].target] + ", " +
+                             kApproachNames[aimed[k].approach] + "): " + describe(rays[k]) + "; " +
+                             bruteForceAlong(hf, rays[k]));
+    } else if (!isOcclusion(path) && impossibleHit(hf, rays[k], res[k])) {
+      ++s.impossible;
+      if (s.examples.size() < 5)
+        s.examples.push_back("impossible hit t " + hex(res[k].t) + " primID " + std::to_string(res[k].primID) +
+                             ": " + describe(rays[k]));
+    }
+  }
+  return s;
+}
+
+// One line, and the misses by target and approach (azimuth/grid-plane/diagonal-plane/vertical).
+void print(const std::string& name, const Slips& s, size_t rays) {
+  char line[512];
+  int n = std::snprintf(line, sizeof line, "[watertight] %-24s rays %7zu slipped through %6" PRIu64 ":", name.c_str(),
+                        rays, s.total());
+  for (int t = 0; t < kTargets; ++t)
+    n += std::snprintf(line + n, sizeof line - size_t(n), " %s %" PRIu64 "/%" PRIu64 "/%" PRIu64 "/%" PRIu64,
+                       kTargetNames[t], s.misses[t][kAzimuth], s.misses[t][kGridPlane], s.misses[t][kDiagonalPlane],
+                       s.misses[t][kVertical]);
+  std::snprintf(line + n, sizeof line - size_t(n), "; impossible hits %" PRIu64, s.impossible);
+  std::cout << line << std::endl;
+  ::testing::Test::RecordProperty(name + ".slipped", std::to_string(s.total()));
+}
+
+std::unique_ptr<Heightfield> fbmField(uint32_t n, uint64_t seed) {
+  terrain::FbmParams f;
+  f.nx = f.ny = n;
+  f.seed = seed;
+  f.amplitude = 0.08f;
+  const std::vector<float> h = terrain::fbm(f);
+  // Spacings with full mantissas, away from the origin: no coordinate is a round binary number.
+  return std::make_unique<Heightfield>(n, n, h.data(), Placement{-0.37f, 1.13f, 0.0021f, 0.0019f});
+}
+
+class Watertight : public ::testing::Test {
+ protected:
+  void TearDown() override {
+    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
+  }
+  Device device_;
+};
+
+TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
+  const auto hf = fbmField(513, 21);
+  const std::vector<AimedRay> rays = aimedRays(*hf, kWatertightRays, 5);
+  const Scenes scenes(device_.get(), *hf);
+  std::cout << "[watertight] misses by target, each as azimuth/grid-plane/diagonal-plane/vertical approaches\n";
+  for (const bool robust : {false, true})
+    for (const Path path : {Path::Intersect1, Path::Occluded1}) {
+      const std::string name = std::string("dda.") + (robust ? "robust." : "") + pathName(path);
+      const Slips s = countSlips(*hf, scenes.dda(robust), rays, path);
+      print(name, s, rays.size());
+      std::string ex;
+      for (const std::string& e : s.examples) ex += e + "\n";
+      EXPECT_EQ(s.total(), 0u) << name << ": rays slipped through the DDA geometry\n" << ex;
+      EXPECT_EQ(s.impossible, 0u) << name << "\n" << ex;
+    }
+  // Embree's own triangle test, for comparison (not watertight in its default mode).
+  for (const bool robust : {false, true})
+    for (const Path path : {Path::Intersect1, Path::Occluded1}) {
+      const std::string name = std::string("mesh.") + (robust ? "robust." : "") + pathName(path);
+      print(name, countSlips(*hf, scenes.mesh(robust), rays, path), rays.size());
+    }
+}
+
+// ---- finite t ----
+
+// Directions with denormal or tiny components: rdir = 1/dir overflows to infinity, and the hits' t reach
+// about 1e38. The last four take t past the largest float from most origins: there the only right answer
+// is a miss (no float t is the hit's), and a hit with a finite but clamped t counts as impossible.
+const std::vector<Vec3> kTinyDirections{
+    {1e-40f, -1e-40f, -1e-38f}, {0, 0, -1e-38f},         {1e-30f, 1e-30f, -1e-38f},  {-1e-39f, 0, -1e-38f},
+    {0, 1e-41f, -1e-37f},       {1e-45f, -1e-45f, -1e-38f}, {-3e-39f, 2e-39f, -5e-39f}, {1e-38f, 1e-38f, -1e-38f},
+    {-1e-36f, 0, -1e-38f},      {0, 0, 1e-38f},          {1e-40f, 1e-40f, 1e-38f},   {0, 0, -1e-45f},
+    {1e-45f, 0, -1e-44f},       {0, -1e-44f, -1e-42f},   {-1e-45f, 1e-45f, -1e-41f}};
+
+TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
+  const auto hf = fbmField(65, 22);
+  const Placement& p = hf->placement();
+  const double relief = double(hf->maxHeight()) - hf->minHeight();
+  std::mt19937_64 rng(9);
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  // Origins over the grid: just above the surface, higher above it, and above the highest sample.
+  std::vector<Ray> rays;
+  for (int k = 0; k < 40; ++k) {
+    const double x = p.x0 + uniform(0.02, 0.98) * p.dx * (hf->nx() - 1);
+    const double y = p.y0 + uniform(0.02, 0.98) * p.dy * (hf->ny() - 1);
+    const double above = k % 4 == 0 ? 1e-4 * relief : k % 4 == 1 ? 1e-2 * relief : k % 4 == 2 ? 0.3 * relief : -1;
+    const double z = above > 0 ? surfaceHeight(*hf, x, y) + above : hf->maxHeight() + 0.2 * relief;
+    for (const Vec3& d : kTinyDirections) {
+      Ray r;
+      r.org = {float(x), float(y), float(z)};
+      r.dir = d;
+      rays.push_back(r);
+    }
+  }
+  const Scenes scenes(device_.get(), *hf);
+  const auto hits = trace(scenes.dda(false), rays, Path::Intersect1);
+  const auto occluded = trace(scenes.dda(false), rays, Path::Occluded1);
+  uint64_t robustHits = 0, nonFinite = 0, impossible = 0, missed = 0, occlusionMissed = 0, falseOcclusion = 0;
+  std::string ex;
+  const auto note = [&](const std::string& what, const Ray& r, const BruteHit& bf, float t) {
+    if (ex.size() > 3000) return;
+    char b[64];
+    std::snprintf(b, sizeof b, bf.hit ? "hit t %.9g" : "miss", bf.t);
+    ex += what + ": " + describe(r) + "; brute force " + b + "; got t " + hex(t) + "\n";
+  };
+  for (size_t k = 0; k < rays.size(); ++k) {
+    const Ray& r = rays[k];
+    const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
+    const BruteHit bf = bruteForceNearest(*hf, ray);
+    const bool robust = bf.hit && bf.t <= FLT_MAX && bf.plane.minBary() > kTol * bf.plane.baryRounding &&
+                        bf.t > ray.tnear + kTol * bf.plane.tRounding;
+    robustHits += robust;
+    if (hits[k].hit && !std::isfinite(hits[k].t)) {
+      ++nonFinite;
+      note("non-finite t", r, bf, hits[k].t);
+    } else if (hits[k].hit && impossibleHit(*hf, r, hits[k])) {
+      ++impossible;
+      note("impossible hit", r, bf, hits[k].t);
+    } else if (robust && (!hits[k].hit || hits[k].t > bf.t + kTol * bf.plane.tRounding)) {
+      ++missed;
+      note("robust hit missed", r, bf, hits[k].t);
+    }
+    if (robust && !occluded[k].hit) {
+      ++occlusionMissed;
+      note("robust hit not occluded", r, bf, occluded[k].t);
+    }
+    // Occluded with nothing near: no triangle within rounding of a hit on the segment.
+    if (occluded[k].hit && !bf.hit) {
+      bool near = false;
+      for (unsigned prim = 0; prim < hf->triangleCount() && !near; ++prim) {
+        const PlaneHit h = intersectPlane(triangleVertices(*hf, prim), ray);
+        near = h.valid && h.minBary() >= -kTol * h.baryRounding && h.t >= ray.tnear - kTol * h.tRounding;
+      }
+      if (!near) {
+        ++falseOcclusion;
+        note("occluded with nothing there", r, bf, occluded[k].t);
+      }
+    }
+  }
+  std::printf("[finite-t] rays %zu robust hits %" PRIu64 ": non-finite t %" PRIu64 ", impossible %" PRIu64
+              ", robust missed %" PRIu64 ", not occluded %" PRIu64 ", falsely occluded %" PRIu64 "\n",
+              rays.size(), robustHits, nonFinite, impossible, missed, occlusionMissed, falseOcclusion);
+  std::fputs(ex.c_str(), stdout);
+  EXPECT_EQ(nonFinite, 0u);
+  EXPECT_EQ(impossible, 0u);
+  EXPECT_EQ(missed, 0u);
+  EXPECT_EQ(occlusionMissed, 0u);
+  EXPECT_EQ(falseOcclusion, 0u);
+  EXPECT_GT(robustHits, rays.size() / 4) << "too few hits to say anything";
+}
+
+}  // namespace
+}  // namespace hfe::test
