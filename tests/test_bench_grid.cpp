@@ -124,6 +124,12 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     traceRays(built.scene(), set, 2, &hits);
     built.toPbrtPrimIDs(&hits);
     const Accuracy a = compareHits(*hf, set, hits, ref);
+    if (!tracesSurface(m)) {
+      // floor clips each ray to the box and returns: it must hit nothing.
+      EXPECT_EQ(a.bothHit, 0u) << methodName(m);
+      EXPECT_GT(a.hitMissDisagreements, 1000u) << methodName(m);
+      continue;
+    }
     EXPECT_LE(a.hitMissDisagreements, 2u) << methodName(m);
     EXPECT_LE(a.primIDUnexplained, 2u) << methodName(m);
     EXPECT_GT(a.bothHit, 1000u) << methodName(m);

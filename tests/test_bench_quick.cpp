@@ -66,7 +66,8 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
     ++seen[t + "/" + s + "/" + m + "/" + std::to_string(th)];
   }
   EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
-  for (const char* m : {"dda", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid"})
+  for (const char* m :
+       {"dda", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid", "floor"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(threads.count(1));
   EXPECT_EQ(seen.size(), terrains.size() * sets.size() * methods.size() * threads.size());
@@ -93,6 +94,9 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     EXPECT_GE(mem.at("bytes_per_sample").get<double>(), 4.0) << id;
     EXPECT_GE(r.at("build_s").get<double>(), 0) << id;
     EXPECT_EQ(r.at("samples").get<uint64_t>(), r.at("nx").get<uint64_t>() * r.at("ny").get<uint64_t>()) << id;
+    // floor and grid run beside every method: each has its median per-round difference and ratio to them.
+    EXPECT_TRUE(r.at("ns_above_floor").is_number()) << id;
+    EXPECT_GT(r.at("ratio_to_grid").get<double>(), 0) << id;
   }
 }
 
@@ -101,6 +105,12 @@ TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
   for (const json& r : doc_.at("records")) {
     const std::string method = r.at("method");
     const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" + method;
+    // floor hits nothing by design: marked so, with no accuracy figures for a summary to count.
+    EXPECT_EQ(r.at("traces_surface").get<bool>(), method != "floor") << id;
+    if (method == "floor") {
+      EXPECT_TRUE(r.at("accuracy_vs_bvh").is_null()) << id;
+      continue;
+    }
     const json& a = r.at("accuracy_vs_bvh");
     const uint64_t rays = a.at("rays"), both = a.at("both_hit"), hm = a.at("hit_miss_disagreements");
     EXPECT_EQ(rays, r.at("rays").get<uint64_t>()) << id;
@@ -141,6 +151,9 @@ TEST_F(BenchQuick, DdaStatisticsArePlausible) {
     EXPECT_GT(visited, 0);
     EXPECT_LE(tests, 2 * visited + 1e-9);  // two triangles a cell at most
     if (method == "dda") EXPECT_LE(tests, 2 * passed + 1e-9);
+    const json& blocks = s.at("blocks_visited_per_ray");
+    if (method == "dda-flat") EXPECT_TRUE(blocks.empty()) << "dda-flat builds no block levels";
+    for (const json& b : blocks) EXPECT_GE(b.get<double>(), 0) << method;
   }
   EXPECT_GT(withStats, 0);
 }

@@ -58,25 +58,32 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
              std::vector<Record>* out) {
   const Heightfield& hf = *terrain.hf;
   std::vector<Hit> hits;
-  int bvh = -1;
-  for (size_t m = 0; m < built.size(); ++m)
-    if (built[m]->method() == Method::Bvh) bvh = int(m);
+  const auto indexOf = [&](Method method) {
+    for (size_t m = 0; m < built.size(); ++m)
+      if (built[m]->method() == method) return int(m);
+    return -1;
+  };
+  const int bvh = indexOf(Method::Bvh), grid = indexOf(Method::Grid), floor = indexOf(Method::Floor);
   for (size_t s = 0; s < sets.size(); ++s) {
     // The untimed first pass warms the caches and gives the hits the accuracy is judged on.
     std::vector<Accuracy> accuracy;
     for (const BuiltMethod* b : built) {
       traceRays(b->scene(), sets[s], config.threads.back(), &hits);
       b->toPbrtPrimIDs(&hits);
-      accuracy.push_back(compareHits(hf, sets[s], hits, reference[s]));
+      accuracy.push_back(tracesSurface(b->method()) ? compareHits(hf, sets[s], hits, reference[s]) : Accuracy{});
     }
     const double rays = double(sets[s].rays.size());
     for (int threads : config.threads) {
-      std::vector<std::vector<double>> mrays(built.size()), ratio(built.size());
+      std::vector<std::vector<double>> mrays(built.size()), ratio(built.size()), ratioGrid(built.size()),
+          aboveFloor(built.size());
       for (int r = 0; r < config.repeats; ++r) {
         for (size_t m = 0; m < built.size(); ++m)
           mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits) * 1e-6);
-        if (bvh >= 0)
-          for (size_t m = 0; m < built.size(); ++m) ratio[m].push_back(mrays[m].back() / mrays[size_t(bvh)].back());
+        for (size_t m = 0; m < built.size(); ++m) {
+          if (bvh >= 0) ratio[m].push_back(mrays[m].back() / mrays[size_t(bvh)].back());
+          if (grid >= 0) ratioGrid[m].push_back(mrays[m].back() / mrays[size_t(grid)].back());
+          if (floor >= 0) aboveFloor[m].push_back(1e3 / mrays[m].back() - 1e3 / mrays[size_t(floor)].back());
+        }
       }
       for (size_t m = 0; m < built.size(); ++m) {
         const BuiltMethod& b = *built[m];
@@ -91,11 +98,15 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
         rec.repeats = config.repeats;
         rec.mraysMedian = t.median, rec.mraysMin = t.min, rec.mraysMax = t.max;
         if (bvh >= 0) rec.ratioToBvh = summarize(ratio[m]).median;
+        if (grid >= 0) rec.ratioToGrid = summarize(ratioGrid[m]).median;
+        rec.hasFloor = floor >= 0;
+        if (rec.hasFloor) rec.nsAboveFloor = summarize(aboveFloor[m]).median;
         rec.buildSeconds = b.buildSeconds();
         rec.embreeBytes = b.embreeBytes();
         rec.embreePeakBytes = b.embreePeakBytes();
         rec.libraryBytes = b.libraryBytes();
         rec.accuracy = accuracy[m];
+        rec.tracesSurface = tracesSurface(b.method());
         out->push_back(rec);
       }
     }
@@ -121,6 +132,9 @@ void addStats(RTCDevice device, MemoryMonitor& monitor, const Terrain& terrain, 
       r.cellsVisited = double(st.cellsVisited) * per;
       r.cellsPassed = double(st.cellsPassed) * per;
       r.triangleTests = double(st.triangleTests) * per;
+      r.blocksVisited.clear();
+      for (int l = 0; l < st.blockLevels && l < TraversalStats::kMaxBlockLevels; ++l)
+        r.blocksVisited.push_back(double(st.blocksVisited[l]) * per);
     }
   }
 }
@@ -136,6 +150,7 @@ void failedRecords(const Terrain& terrain, Method method, const std::vector<RayS
       rec.rays = set.rays.size();
       rec.method = methodName(method);
       rec.threads = threads;
+      rec.tracesSurface = tracesSurface(method);
       rec.error = error;
       out->push_back(rec);
     }

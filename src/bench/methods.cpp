@@ -23,7 +23,7 @@ const char* embreeErrorName(RTCError e) {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,
                                            Method::Bvh,       Method::BvhCompact,      Method::BvhRobust,
-                                           Method::BvhHigh,   Method::Grid};
+                                           Method::BvhHigh,   Method::Grid,            Method::Floor};
   return methods;
 }
 
@@ -37,6 +37,7 @@ std::string methodName(Method m) {
     case Method::BvhRobust: return "bvh-robust";
     case Method::BvhHigh: return "bvh-high";
     case Method::Grid: return "grid";
+    case Method::Floor: return "floor";
   }
   return "?";
 }
@@ -52,6 +53,8 @@ Method parseMethod(const std::string& name) {
 
 bool isDda(Method m) { return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat; }
 
+bool tracesSurface(Method m) { return m != Method::Floor; }
+
 BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightfield& hf, Method method,
                          bool collectStats)
     : method_(method) {
@@ -65,11 +68,13 @@ BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightf
     switch (method) {
       case Method::Dda:
       case Method::DdaNoCellBounds:
-      case Method::DdaFlat: {
-        // Each ablation turns off one trick of the default configuration.
+      case Method::DdaFlat:
+      case Method::Floor: {
+        // Each ablation turns off one trick of the default configuration; floor keeps only the box clip.
         GeometryOptions options;
         options.cellBounds = method != Method::DdaNoCellBounds;
         options.blockLevels = method != Method::DdaFlat;
+        options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;
         heightfield_ = newHeightfieldGeometry(device, hf, options);
         rtcAttachGeometry(scene_, heightfield_);

@@ -14,13 +14,16 @@
 
 namespace hfe::bench {
 
-enum class Method { Dda, DdaNoCellBounds, DdaFlat, Bvh, BvhCompact, BvhRobust, BvhHigh, Grid };
+enum class Method { Dda, DdaNoCellBounds, DdaFlat, Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor };
 
 const std::vector<Method>& allMethods();
 std::string methodName(Method m);
 // Parses a method name as methodName() writes it; throws hfe::Error naming the valid ones.
 Method parseMethod(const std::string& name);
 bool isDda(Method m);
+// False for floor, the DDA geometry built with GeometryOptions::clipOnly: it clips every ray to the box
+// and hits nothing, so its hits are not compared with the reference's.
+bool tracesSurface(Method m);
 
 // One method's committed scene over one heightfield, with what it cost to build.
 class BuiltMethod {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace hfe::bench {
 
@@ -16,13 +17,21 @@ struct Record {
   int threads = 0;
   int repeats = 0;
   double mraysMedian = 0, mraysMin = 0, mraysMax = 0;
-  double ratioToBvh = 0;  // median over bvh's median, same terrain, ray set and threads; 0 if no bvh
+  // Medians over the interleaved rounds of the ratio within a round to bvh's and grid's Mrays/s, same
+  // terrain, ray set and threads; 0 where that method was not run.
+  double ratioToBvh = 0, ratioToGrid = 0;
+  // Median over the rounds of (this method's ns/ray - floor's ns/ray): what a user geometry spends past
+  // Embree's own path to it. Set when floor ran beside it.
+  bool hasFloor = false;
+  double nsAboveFloor = 0;
   double buildSeconds = 0;
   int64_t embreeBytes = 0, embreePeakBytes = 0, libraryBytes = 0;
   Accuracy accuracy;  // against bvh
+  bool tracesSurface = true;  // false for floor, which hits nothing: its accuracy means nothing
   // DDA traversal statistics per ray whose segment overlapped the field's box (DDA methods only).
   bool hasStats = false;
   double boxRays = 0, cellsVisited = 0, cellsPassed = 0, triangleTests = 0;
+  std::vector<double> blocksVisited;  // [l-1]: blocks of hierarchy level l (1 = finest) tested
   // Set when the method could not be built (for example it did not fit in memory): no figures then.
   std::string error;
 

@@ -37,13 +37,18 @@ nlohmann::ordered_json toJson(const Record& r) {
   j["mrays_per_s"] = {{"median", r.mraysMedian}, {"min", r.mraysMin}, {"max", r.mraysMax}};
   j["ns_per_ray"] = r.nsPerRay();
   j["ratio_to_bvh"] = r.ratioToBvh > 0 ? nlohmann::ordered_json(r.ratioToBvh) : nlohmann::ordered_json();
+  j["ratio_to_grid"] = r.ratioToGrid > 0 ? nlohmann::ordered_json(r.ratioToGrid) : nlohmann::ordered_json();
+  j["ns_above_floor"] = r.hasFloor ? nlohmann::ordered_json(r.nsAboveFloor) : nlohmann::ordered_json();
   j["build_s"] = r.buildSeconds;
   j["memory"] = {{"embree_bytes", r.embreeBytes},
                  {"embree_peak_bytes", r.embreePeakBytes},
                  {"library_bytes", r.libraryBytes},
                  {"bytes_per_sample", r.bytesPerSample()}};
+  // floor hits nothing by design: null, so that no summary counts its misses as disagreements.
+  j["traces_surface"] = r.tracesSurface;
   const Accuracy& a = r.accuracy;
-  j["accuracy_vs_bvh"] = {
+  if (!r.tracesSurface) j["accuracy_vs_bvh"] = nullptr;
+  else j["accuracy_vs_bvh"] = {
       {"rays", a.rays},
       {"both_hit", a.bothHit},
       {"hit_miss_disagreements", a.hitMissDisagreements},
@@ -58,7 +63,8 @@ nlohmann::ordered_json toJson(const Record& r) {
     j["dda_stats"] = {{"box_rays_fraction", r.boxRays},
                       {"cells_visited_per_ray", r.cellsVisited},
                       {"cells_passed_per_ray", r.cellsPassed},
-                      {"triangle_tests_per_ray", r.triangleTests}};
+                      {"triangle_tests_per_ray", r.triangleTests},
+                      {"blocks_visited_per_ray", r.blocksVisited}};
   return j;
 }
 
@@ -72,11 +78,24 @@ std::string humanBytes(double b) {
 
 }  // namespace
 
+std::string blockVisits(const std::vector<double>& perLevel) {
+  std::string s;
+  char v[32];
+  for (double b : perLevel) {
+    std::snprintf(v, sizeof v, "%s%.1f", s.empty() ? "" : "/", b);
+    s += v;
+  }
+  return s;
+}
+
 void writeTable(std::ostream& out, const std::vector<Record>& records) {
-  char line[400];
-  std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3s %8s %17s %6s %8s %7s %6s %7s %8s %8s %8s %9s %6s %6s\n",
-                "terrain", "rays", "method", "thr", "Mray/s", "[min, max]", "x bvh", "ns/ray", "build", "B/smp",
-                "mem", "hit/miss", "primID", "dt/t.max", "dt/t.999", "cells", "tests");
+  char line[480];
+  // ns>floor: ns/ray above floor's (negative: faster than a user geometry can be); blk: blocks tested per
+  // ray, finest level first.
+  std::snprintf(line, sizeof line,
+                "%-14s %-8s %-16s %3s %8s %17s %6s %8s %8s %7s %6s %7s %8s %8s %8s %9s %6s %6s %s\n", "terrain",
+                "rays", "method", "thr", "Mray/s", "[min, max]", "x bvh", "ns/ray", "ns>floor", "build", "B/smp",
+                "mem", "hit/miss", "primID", "dt/t.max", "dt/t.999", "cells", "tests", "blk");
   out << line;
   for (const Record& r : records) {
     if (!r.error.empty()) {
@@ -85,17 +104,21 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
       out << line;
       continue;
     }
-    char range[40], stats[40] = "     -      -";
+    char range[40], floor[16] = "-", stats[120] = "     -      - -",
+                    accuracy[64] = "     n/a      n/a      n/a       n/a";
     std::snprintf(range, sizeof range, "[%.2f, %.2f]", r.mraysMin, r.mraysMax);
-    if (r.hasStats) std::snprintf(stats, sizeof stats, "%6.2f %6.2f", r.cellsVisited, r.triangleTests);
-    std::snprintf(line, sizeof line,
-                  "%-14s %-8s %-16s %3d %8.3f %17s %6.2f %8.1f %6.2fs %6.1f %7s %8llu %8llu %8.1e %9.1e %s\n",
+    if (r.hasFloor && r.tracesSurface) std::snprintf(floor, sizeof floor, "%.1f", r.nsAboveFloor);
+    if (r.hasStats)
+      std::snprintf(stats, sizeof stats, "%6.2f %6.2f %s", r.cellsVisited, r.triangleTests,
+                    r.blocksVisited.empty() ? "-" : blockVisits(r.blocksVisited).c_str());
+    if (r.tracesSurface)
+      std::snprintf(accuracy, sizeof accuracy, "%8llu %8llu %8.1e %9.1e",
+                    (unsigned long long)r.accuracy.hitMissDisagreements,
+                    (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax, r.accuracy.relDtP999);
+    std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3d %8.3f %17s %6.2f %8.1f %8s %6.2fs %6.1f %7s %s %s\n",
                   r.terrain.c_str(), r.raySet.c_str(), r.method.c_str(), r.threads, r.mraysMedian, range,
-                  r.ratioToBvh, r.nsPerRay(), r.buildSeconds, r.bytesPerSample(),
-                  humanBytes(double(r.embreeBytes + r.libraryBytes)).c_str(),
-                  (unsigned long long)r.accuracy.hitMissDisagreements,
-                  (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax, r.accuracy.relDtP999,
-                  stats);
+                  r.ratioToBvh, r.nsPerRay(), floor, r.buildSeconds, r.bytesPerSample(),
+                  humanBytes(double(r.embreeBytes + r.libraryBytes)).c_str(), accuracy, stats);
     out << line;
   }
 }
@@ -116,20 +139,29 @@ void writeJson(const std::string& path, const Machine& machine, const std::strin
 void writeCsv(const std::string& path, const std::vector<Record>& records) {
   std::ofstream out = openOutput(path);
   out << "terrain,nx,ny,ray_set,rays,method,threads,repeats,mrays_median,mrays_min,mrays_max,ns_per_ray,"
-         "ratio_to_bvh,build_s,embree_bytes,embree_peak_bytes,library_bytes,bytes_per_sample,both_hit,"
-         "hit_miss_disagreements,primid_unexplained,primid_shared_edge,rel_dt_max,rel_dt_p999,"
-         "box_rays_fraction,cells_visited_per_ray,cells_passed_per_ray,triangle_tests_per_ray,error\n";
+         "ratio_to_bvh,ratio_to_grid,ns_above_floor,build_s,embree_bytes,embree_peak_bytes,library_bytes,"
+         "bytes_per_sample,both_hit,hit_miss_disagreements,primid_unexplained,primid_shared_edge,rel_dt_max,"
+         "rel_dt_p999,box_rays_fraction,cells_visited_per_ray,cells_passed_per_ray,triangle_tests_per_ray,"
+         "blocks_visited_per_ray,error\n";
   out.precision(9);
   for (const Record& r : records) {
     const Accuracy& a = r.accuracy;
     out << r.terrain << ',' << r.nx << ',' << r.ny << ',' << r.raySet << ',' << r.rays << ',' << r.method << ','
         << r.threads << ',' << r.repeats << ',' << r.mraysMedian << ',' << r.mraysMin << ',' << r.mraysMax << ','
-        << r.nsPerRay() << ',' << r.ratioToBvh << ',' << r.buildSeconds << ',' << r.embreeBytes << ','
-        << r.embreePeakBytes << ',' << r.libraryBytes << ',' << r.bytesPerSample() << ',' << a.bothHit << ','
-        << a.hitMissDisagreements << ',' << a.primIDUnexplained << ',' << a.primIDExplained << ',' << a.relDtMax
-        << ',' << a.relDtP999 << ',';
-    if (r.hasStats) out << r.boxRays << ',' << r.cellsVisited << ',' << r.cellsPassed << ',' << r.triangleTests;
-    else out << ",,,";
+        << r.nsPerRay() << ',' << r.ratioToBvh << ',' << r.ratioToGrid << ',';
+    if (r.hasFloor) out << r.nsAboveFloor;
+    out << ',' << r.buildSeconds << ',' << r.embreeBytes << ',' << r.embreePeakBytes << ',' << r.libraryBytes
+        << ',' << r.bytesPerSample() << ',';
+    // Empty accuracy fields for floor, which hits nothing by design.
+    if (r.tracesSurface)
+      out << a.bothHit << ',' << a.hitMissDisagreements << ',' << a.primIDUnexplained << ',' << a.primIDExplained
+          << ',' << a.relDtMax << ',' << a.relDtP999 << ',';
+    else out << ",,,,,,";
+    // blocks_visited_per_ray: one figure per level, finest first, separated by '/'.
+    if (r.hasStats) {
+      out << r.boxRays << ',' << r.cellsVisited << ',' << r.cellsPassed << ',' << r.triangleTests << ',';
+      for (size_t l = 0; l < r.blocksVisited.size(); ++l) out << (l ? "/" : "") << r.blocksVisited[l];
+    } else out << ",,,,";
     out << ',' << '"' << r.error << '"' << '\n';
   }
 }

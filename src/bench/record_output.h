@@ -10,6 +10,8 @@
 namespace hfe::bench {
 
 void writeTable(std::ostream& out, const std::vector<Record>& records);
+// Blocks tested per ray by hierarchy level, finest first: "3.1/1.2/0.4" (empty without levels).
+std::string blockVisits(const std::vector<double>& perLevel);
 // {"machine": {...}, "command": ..., "records": [one object per record]}
 void writeJson(const std::string& path, const Machine& machine, const std::string& command,
                const std::vector<Record>& records);

@@ -195,7 +195,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       for (const auto& m : methods) {
         Series s{m, {}};
         for (const auto& t : terrains)
-          if (const Record* r = find(records, t, set, m, 1)) {
+          if (const Record* r = find(records, t, set, m, 1); r && r->tracesSurface) {
             const double frac = double(r->accuracy.hitMissDisagreements) / double(std::max<uint64_t>(1, r->rays));
             s.points.push_back({r->nsPerRay(), shadow ? std::max(frac, 1e-7) : std::max(r->accuracy.relDtP999, 1e-9)});
           }
@@ -263,8 +263,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
      << "×bvh = ratio to bvh's median in the same run. Embree builds on all cores.\n\n";
 
   md << "## Headline: dda against bvh and grid\n\n"
-     << "dda/bvh is the median over the interleaved rounds of the ratio within a round; dda/grid is the "
-        "quotient of the two methods' ratios to bvh. Bytes per height sample as held after the build.\n\n"
+     << "dda/bvh and dda/grid are medians over the interleaved rounds of the ratio within a round. Bytes per "
+        "height sample as held after the build.\n\n"
      << "| terrain | rays | thr | dda Mrays/s | bvh | grid | dda/bvh | dda/grid | B/sample dda | bvh | grid |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& t : {std::string("fbm1000"), std::string("fbm4096")})
@@ -275,7 +275,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
         if (!d || !b || !g) continue;
         md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
            << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | "
-           << fmt("%.2f", d->ratioToBvh) << " | " << fmt("%.2f", d->ratioToBvh / g->ratioToBvh)
+           << fmt("%.2f", d->ratioToBvh) << " | " << fmt("%.2f", d->ratioToGrid)
            << " | " << fmt("%.1f", d->bytesPerSample()) << " | " << fmt("%.1f", b->bytesPerSample()) << " | "
            << fmt("%.1f", g->bytesPerSample()) << " |\n";
       }
@@ -287,8 +287,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
                    *g = find(records, r.terrain, r.raySet, "grid", r.threads);
       std::string against;
       if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt("%.2f", r.ratioToBvh);
-      if (g && r.ratioToBvh < g->ratioToBvh)
-        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.ratioToBvh / g->ratioToBvh);
+      if (g && r.ratioToGrid < 1)
+        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.ratioToGrid);
       if (against.empty()) continue;
       md << "- " << r.terrain << ", " << r.raySet << " rays, " << r.threads << " thread(s): " << against << "\n";
       ++losses;
@@ -357,7 +357,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   md << "\n## Accuracy against bvh\n\nhit/miss: one hits (or is occluded) and the other not, as a count and a "
         "fraction of the rays. primID: both hit but different triangles, not explained by a shared edge or "
         "vertex (the reference's hit point more than 1/1000 of a cell from the other triangle), count and "
-        "fraction of the rays both hit; shared: those explained. |dt|/t over the rays both hit.\n\n"
+        "fraction of the rays both hit; shared: those explained. |dt|/t over the rays both hit. floor is left "
+        "out: it hits nothing by design.\n\n"
      << "| terrain | rays | method | hit/miss | primID | shared | max \\|dt\\|/t | 99.9% \\|dt\\|/t |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& t : terrains)
@@ -365,7 +366,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       for (const auto& m : methods) {
         if (m == "bvh") continue;
         const Record* r = find(records, t, s, m, 1);
-        if (!r) continue;
+        if (!r || !r->tracesSurface) continue;
         const Accuracy& a = r->accuracy;
         md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
            << fmt("%.1e", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
@@ -378,8 +379,10 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
         "report measured, on landsea-big, 9.75 cells visited and 1.01 entries into the two-triangle test per "
         "box-hitting ray, with a flat DDA (no blocks) and cell bounds: compare its cells with dda-flat's "
         "cells visited and its entries with cells passed, on the landsea-big scene rays (the scene's own "
-        "camera over the 1000² sea stand-in; the original counted the 64² land's rays too).\n\n"
-     << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests |\n|---|---|---|---|---|---|---|\n";
+        "camera over the 1000² sea stand-in; the original counted the 64² land's rays too). Blocks: those "
+        "whose range the walk tested, per hierarchy level, finest first.\n\n"
+     << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests | blocks |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& t : terrains)
     for (const std::string& s : config.run.raySets)
       for (const std::string m : {"dda", "dda-nocellbounds", "dda-flat"}) {
@@ -387,7 +390,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
         if (!r || !r->hasStats) continue;
         md << "| " << t << " | " << s << " | " << m << " | " << fmt("%.3f", r->boxRays) << " | "
            << fmt("%.2f", r->cellsVisited) << " | " << fmt("%.2f", r->cellsPassed) << " | "
-           << fmt("%.2f", r->triangleTests) << " |\n";
+           << fmt("%.2f", r->triangleTests) << " | "
+           << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited)) << " |\n";
       }
 
   md << "\n## Terrains\n\n";
