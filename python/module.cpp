@@ -74,6 +74,13 @@ std::string floatText(double v) {
   return buf;
 }
 
+// The value a[r, c] as given, and what float32 made of it where that differs (an overflow to inf).
+std::string originalText(const py::array& a, size_t r, size_t c, float converted) {
+  const double given = a[py::make_tuple(r, c)].cast<double>();
+  if (std::isnan(given) || double(converted) == given) return floatText(converted);
+  return floatText(given) + " (" + floatText(converted) + " in float32)";
+}
+
 // (N, 3) real array as float32, every value finite.
 FloatArray vectors(py::handle obj, const std::string& name) {
   const py::array a = realArray(obj, name);
@@ -83,11 +90,8 @@ FloatArray vectors(py::handle obj, const std::string& name) {
   const size_t n = size_t(f.shape(0));
   for (size_t k = 0; k < 3 * n; ++k)
     if (!std::isfinite(p[k]))
-      argError(name, "[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] is " + floatText(p[k]) +
-                         (a.dtype().kind() == 'f' && a.itemsize() > 4 && !std::isnan(p[k])
-                              ? " (after conversion to float32)"
-                              : "") +
-                         ", values must be finite");
+      argError(name, "[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] is " +
+                         originalText(a, k / 3, k % 3, p[k]) + ", values must be finite");
   return f;
 }
 
@@ -336,7 +340,7 @@ size_t triangleMeshBytes(const hfe::Heightfield& hf) {
   return size_t(std::max<int64_t>(0, bytes));
 }
 
-std::unique_ptr<PyHeightfield> fromArray(py::handle heights, float x0, float y0, float dx, float dy) {
+std::unique_ptr<PyHeightfield> fromArray(py::object heights, float x0, float y0, float dx, float dy) {
   const py::array a = realArray(heights, "heights");
   if (a.ndim() != 2) argError("heights", "expected a 2-D array of shape (ny, nx), got shape " + shapeText(a));
   if (a.shape(0) < 2 || a.shape(1) < 2)
@@ -349,9 +353,8 @@ std::unique_ptr<PyHeightfield> fromArray(py::handle heights, float x0, float y0,
   for (size_t k = 0; k < size_t(nx) * ny; ++k)
     if (!std::isfinite(p[k]))
       argError("heights", "[" + std::to_string(k / nx) + ", " + std::to_string(k % nx) + "] (sample i=" +
-                              std::to_string(k % nx) + ", j=" + std::to_string(k / nx) + ") is " + floatText(p[k]) +
-                              (std::isnan(p[k]) || a.itemsize() <= 4 ? "" : " after conversion to float32") +
-                              ", heights must be finite");
+                              std::to_string(k % nx) + ", j=" + std::to_string(k / nx) + ") is " +
+                              originalText(a, k / nx, k % nx, p[k]) + ", heights must be finite");
   py::gil_scoped_release release;
   return std::make_unique<PyHeightfield>(hfe::Heightfield(nx, ny, p, hfe::Placement{x0, y0, dx, dy}));
 }
@@ -384,7 +387,7 @@ hfe::io::RasterOptions rasterOptions(const std::string& voids, float voidFill, s
 
 // pixels: (h, w) or (h, w, c) with c in 1..4, uint8, uint16 or float32/float64 (written as float), row 0 at
 // the top of the image. The format comes from the file extension (OpenImageIO).
-void writeImage(const std::filesystem::path& path, py::handle pixels) {
+void writeImage(const std::filesystem::path& path, py::object pixels) {
   py::array a = py::array::ensure(pixels);
   if (!a) argError("pixels", "expected an array");
   if (a.ndim() != 2 && a.ndim() != 3) argError("pixels", "expected shape (h, w) or (h, w, channels), got " + shapeText(a));
@@ -541,7 +544,7 @@ hit:     (N,) bool, t < inf.)")
           "with memory_bytes; the mesh is freed again.")
       .def(
           "intersect",
-          [](PyHeightfield& h, py::handle origins, py::handle directions, py::handle tnear, py::handle tfar) {
+          [](PyHeightfield& h, py::object origins, py::object directions, py::object tnear, py::object tfar) {
             return h.intersect(rayBatch(origins, directions, tnear, tfar));
           },
           py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
@@ -549,7 +552,7 @@ hit:     (N,) bool, t < inf.)")
               .c_str())
       .def(
           "occluded",
-          [](PyHeightfield& h, py::handle origins, py::handle directions, py::handle tnear, py::handle tfar) {
+          [](PyHeightfield& h, py::object origins, py::object directions, py::object tnear, py::object tfar) {
             return h.occluded(rayBatch(origins, directions, tnear, tfar));
           },
           py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
