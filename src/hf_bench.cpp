@@ -4,6 +4,7 @@
 #include "machine.h"
 #include "record_output.h"
 #include "report.h"
+#include "targets.h"
 
 #include <unistd.h>
 
@@ -22,6 +23,9 @@ namespace {
 const char* kUsage = R"(usage: hf_bench [options]
   --quick              a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set
   --report DIR         the full error-against-run-time report: DIR/report.md and its PNG plots
+  --targets            issue 8's traversal targets: fbm 1000^2 and 4096^2, puget1k, land64 and kauai-srtm;
+                       camera, topdown, grazing, random and shadow rays; dda, bvh, grid and floor; prints
+                       dda/bvh and dda/grid against the targets (--report has the same section)
   --json FILE          every record as JSON (with the machine)
   --csv FILE           every record as CSV
   --terrain FILE       measure this file instead of the default terrains (repeatable)
@@ -77,7 +81,8 @@ int main(int argc, char** argv) {
   try {
     std::string command = "hf_bench";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
-    bool quick = false;
+    bool quick = false, targets = false;
+    std::vector<std::string> selection;  // options that choose what to run, which --targets fixes itself
     std::string jsonPath, csvPath, reportDir, sharedOption, scenePath;
     std::vector<TerrainSpec> terrains;
     std::vector<std::string> scenes;
@@ -94,7 +99,11 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw hfe::Error(a + " needs a value");
         return argv[++i];
       };
+      if (a == "--quick" || a == "--terrain" || a == "--fbm" || a == "--scene" || a == "--methods" ||
+          a == "--ray-sets" || a == "--report")
+        selection.push_back(a);
       if (a == "--quick") quick = true;
+      else if (a == "--targets") targets = true;
       else if (a == "--report") reportDir = value();
       else if (a == "--json") jsonPath = value();
       else if (a == "--csv") csvPath = value();
@@ -127,6 +136,9 @@ int main(int argc, char** argv) {
         return 0;
       } else throw hfe::Error("unknown option '" + a + "'\n" + kUsage);
     }
+    if (targets && !selection.empty())
+      throw hfe::Error("--targets runs its own terrains, ray sets and methods; it does not take " + selection.front() +
+                       " (--report has the targets section already)");
     if (config.methods.empty() || config.raySets.empty()) throw hfe::Error("no methods or no ray sets to run");
     const int cores = std::max(1, int(std::thread::hardware_concurrency()));
     if (config.threads.empty()) config.threads = cores > 1 ? std::vector<int>{1, cores} : std::vector<int>{1};
@@ -140,6 +152,9 @@ int main(int argc, char** argv) {
     if (!raysGiven && quick) config.rays = 4096;
     config.terrains = terrains;
     config.log = [](const std::string& s) { std::cerr << s << std::endl; };
+    std::vector<std::string> missing;
+    if (targets) config = targetRun(config, shared, &missing);
+    for (const std::string& m : missing) config.log("not measured: " + m);
 
     RTCDevice device = rtcNewDevice(nullptr);
     if (!device) throw hfe::Error("rtcNewDevice failed");
@@ -154,9 +169,18 @@ int main(int argc, char** argv) {
       } else {
         const std::vector<Record> records = runBenchmark(config, device, monitor);
         std::cout << "# " << machine.cpuModel << ", " << machine.cores << " cores, " << machine.compiler
-                  << ", Embree " << machine.embreeVersion << ", " << machine.date << "\n";
-        writeTable(std::cout, records);
-        if (!jsonPath.empty()) writeJson(jsonPath, machine, command, records);
+                  << ", Embree " << machine.embreeVersion << ", " << machine.date << ", load average "
+                  << machine.loadAverage << "\n";
+        nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+        if (targets) {
+          const std::vector<TargetRow> rows = targetRows(records);
+          writeTargetsTable(std::cout, rows);
+          for (const std::string& m : missing) std::cout << "not measured: " << m << "\n";
+          extra["targets"] = targetsJson(rows);
+        } else {
+          writeTable(std::cout, records);
+        }
+        if (!jsonPath.empty()) writeJson(jsonPath, machine, command, records, extra);
         if (!csvPath.empty()) writeCsv(csvPath, records);
       }
     }

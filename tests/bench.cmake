@@ -3,6 +3,7 @@
 if(TARGET hfe_bench)
   find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev, for reading the JSON back
   hfe_add_test(test_bench_grid SOURCES test_bench_grid.cpp LIBS hfe_bench embree)
+  hfe_add_test(test_bench_targets SOURCES test_bench_targets.cpp LIBS hfe_bench)
   hfe_add_test(test_bench_quick SOURCES test_bench_quick.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bench_quick PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
   add_dependencies(test_bench_quick hf_bench)

@@ -166,6 +166,8 @@ TEST(BenchCli, BadInputGivesAClearErrorAndNonZeroExit) {
   EXPECT_NE(slurp(log).find("--rays"), std::string::npos) << slurp(log);
   EXPECT_NE(run("--methods dda,kdtree", log), 0);
   EXPECT_NE(slurp(log).find("kdtree"), std::string::npos) << slurp(log);
+  EXPECT_NE(run("--targets --methods dda", log), 0);
+  EXPECT_NE(slurp(log).find("--methods"), std::string::npos) << slurp(log);
   EXPECT_NE(run("--frobnicate", log), 0);
   fs::remove(log);
 }

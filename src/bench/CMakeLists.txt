@@ -14,6 +14,7 @@ add_library(hfe_bench STATIC
   render_error.cpp
   report.cpp
   scene_rays.cpp
+  targets.cpp
   terrain_files.cpp
   terrains.cpp
   trace.cpp)

@@ -2,9 +2,6 @@
 
 #include <hfembree/hfembree.h>
 
-// nlohmann/json (Debian nlohmann-json3-dev): a well-kept JSON library instead of hand-written escaping.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <fstream>
 
@@ -124,13 +121,14 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
 }
 
 void writeJson(const std::string& path, const Machine& machine, const std::string& command,
-               const std::vector<Record>& records) {
+               const std::vector<Record>& records, const nlohmann::ordered_json& extra) {
   nlohmann::ordered_json j;
   j["machine"] = {{"cpu_model", machine.cpuModel}, {"cores", machine.cores},
                   {"memory", machine.memory},      {"os", machine.os},
                   {"compiler", machine.compiler},  {"embree_version", machine.embreeVersion},
                   {"date", machine.date},          {"load_average", machine.loadAverage}};
   j["command"] = command;
+  for (const auto& [key, value] : extra.items()) j[key] = value;
   j["records"] = nlohmann::ordered_json::array();
   for (const Record& r : records) j["records"].push_back(toJson(r));
   openOutput(path) << j.dump(1) << "\n";

@@ -3,6 +3,9 @@
 #include "machine.h"
 #include "record.h"
 
+// nlohmann/json (Debian nlohmann-json3-dev): a well-kept JSON library instead of hand-written escaping.
+#include <nlohmann/json.hpp>
+
 #include <ostream>
 #include <string>
 #include <vector>
@@ -12,9 +15,11 @@ namespace hfe::bench {
 void writeTable(std::ostream& out, const std::vector<Record>& records);
 // Blocks tested per ray by hierarchy level, finest first: "3.1/1.2/0.4" (empty without levels).
 std::string blockVisits(const std::vector<double>& perLevel);
-// {"machine": {...}, "command": ..., "records": [one object per record]}
+// {"machine": {...}, "command": ..., each member of extra (such as "targets"), "records": [one object per
+// record]}
 void writeJson(const std::string& path, const Machine& machine, const std::string& command,
-               const std::vector<Record>& records);
+               const std::vector<Record>& records,
+               const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
 void writeCsv(const std::string& path, const std::vector<Record>& records);
 
 }  // namespace hfe::bench

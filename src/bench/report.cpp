@@ -3,6 +3,7 @@
 #include "plots.h"
 #include "record_output.h"
 #include "render_error.h"
+#include "targets.h"
 
 #include <algorithm>
 #include <chrono>
@@ -176,7 +177,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   std::vector<Record> all = records;
   for (const Record& r : sweep)
     if (!mainTerrains.count(r.terrain)) all.push_back(r);
-  writeJson((dir / "report.json").string(), config.machine, config.command, all);
+  const std::vector<TargetRow> targets = targetRows(records);
+  writeJson((dir / "report.json").string(), config.machine, config.command, all, {{"targets", targetsJson(targets)}});
   writeCsv((dir / "report.csv").string(), all);
 
   // Plots.
@@ -294,6 +296,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       ++losses;
     }
   if (!losses) md << "- nowhere in this run.\n";
+  md << "\n";
+  writeTargetsMarkdown(md, targets);
 
   md << "\n## Geometric error against time per ray\n\n![geometric error against ns per ray](geometric_error_vs_time.png)\n\n"
      << "One point per terrain. bvh is the reference, so its error is 0 and sits on the floor, as does every "
