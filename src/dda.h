@@ -1,11 +1,10 @@
-// The 2D walk over a heightfield's cells along a ray (Amanatides & Woo), with no Embree types.
+// The pieces of the 2D walk over a heightfield's cells and blocks along a ray (Amanatides & Woo), with
+// no Embree types: grid axes at each level, the ray along one axis, and where a walk starts.
 //
 // Float reasoning. The walk never accumulates t: each next-crossing t is computed afresh from the very
 // float grid-line coordinate x0 + i*dx that the triangle vertices use, so the walk and the triangle edges
 // agree on where each line is, and a long walk does not drift. A coarser level of blocks of cells uses
 // the same expression at every block's first cell line, so its crossings are bit-identical to the cells'.
-// Where the ray passes within rounding of a grid vertex (both crossings at the same t), the walk also
-// visits the corner cell it would skip, so a hit on that vertex is not lost between two cells.
 #pragma once
 
 #include <algorithm>
@@ -83,47 +82,5 @@ HFE_INLINE uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t
 
 // Relative width within which two crossings count as one (the ray passes through a grid vertex).
 constexpr float kCornerTie = 64.0f * std::numeric_limits<float>::epsilon();
-
-// A rectangle of cells [i0, i1] x [j0, j1] that a walk stays in.
-struct CellRect {
-  uint32_t i0, i1, j0, j1;
-};
-
-// Visits the cells of `rect` from (i, j) on, in order along the ray, from t = tEnter while cells start
-// before tMax. visit(i, j, t0, t1, tMax) handles cell (i, j) over [t0, t1] and returns the new tMax
-// (smaller after a hit, -inf to stop at once). Returns the final tMax.
-template <class Visit>
-float walkCells(const Axis& ax, const Axis& ay, const AxisWalk& wx, const AxisWalk& wy, const CellRect& rect,
-                uint32_t i, uint32_t j, float tEnter, float tMax, Visit&& visit) {
-  float tx = wx.nextT(ax, i), ty = wy.nextT(ay, j);
-  float t0 = tEnter;
-  for (;;) {
-    const float tNext = minf(tx, ty);
-    tMax = visit(i, j, t0, minf(tNext, tMax), tMax);
-    if (!(tNext < tMax)) return tMax;
-    const bool corner = std::fabs(tx - ty) <= kCornerTie * std::fabs(tNext);
-    if (tx <= ty) {
-      if (corner) {  // also the cell across the nearly shared vertex, if it exists
-        const uint32_t jj = j + uint32_t(wy.step);
-        if (jj >= rect.j0 && jj <= rect.j1) tMax = visit(i, jj, t0, minf(ty, tMax), tMax);
-        if (!(tNext < tMax)) return tMax;
-      }
-      i += uint32_t(wx.step);
-      if (i < rect.i0 || i > rect.i1) return tMax;  // unsigned: also catches stepping below 0
-      t0 = tx;
-      tx = wx.nextT(ax, i);
-    } else {
-      if (corner) {
-        const uint32_t ii = i + uint32_t(wx.step);
-        if (ii >= rect.i0 && ii <= rect.i1) tMax = visit(ii, j, t0, minf(tx, tMax), tMax);
-        if (!(tNext < tMax)) return tMax;
-      }
-      j += uint32_t(wy.step);
-      if (j < rect.j0 || j > rect.j1) return tMax;
-      t0 = ty;
-      ty = wy.nextT(ay, j);
-    }
-  }
-}
 
 }  // namespace hfe::detail

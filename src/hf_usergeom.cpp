@@ -1,5 +1,5 @@
 // Embree glue: the heightfield as an RTC_GEOMETRY_TYPE_USER geometry with one primitive, whose bounds,
-// intersect and occluded callbacks run the 2D-DDA of traversal.h. Packets (N > 1) are traced lane by
+// intersect and occluded callbacks run the walk of traversal.h. Packets (N > 1) are traced lane by
 // lane; inactive lanes are never read for tracing nor written.
 #include <hfembree/hfembree.h>
 
@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace hfe {
 
@@ -22,14 +23,15 @@ namespace {
 
 struct GeometryData {
   std::shared_ptr<const float[]> heights;
-  std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // per level: [min, max] of each cell or block
+  std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
   detail::TraversalGrid grid;
+  detail::TraversalConfig config;
+  bool occlusionProof = true;
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;
-  int blockLevels = 0;
   std::atomic<uint64_t> rays{0}, cellsVisited{0}, cellsPassed{0}, triangleTests{0};
-  std::atomic<uint64_t> blocksVisited[detail::kMaxLevels] = {};  // [L], L >= 1
+  std::atomic<uint64_t> blocksVisited[detail::kMaxLevels] = {};  // [l], l >= 1
 };
 
 // Embree's packets are at most 16 wide; a hit packet of that width for the filter callbacks.
@@ -62,14 +64,39 @@ void copyHit(RTCHitN* from, RTCHitN* to, unsigned N, unsigned i) {
     RTCHitN_instID(to, N, i, l) = RTCHitN_instID(from, N, i, l);
 }
 
-detail::RayGeom rayOf(RTCRayN* ray, unsigned N, unsigned i) {
-  return {{RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)},
-          {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)}};
+// Lane i of a ray packet, as the walk traces it. A direction far outside float's comfortable range
+// (below 2^-32 or above 2^32, denormals among them) is rescaled by a power of two, t with it: exact,
+// and it keeps the crossing t and the triangle test's products from underflowing or overflowing.
+// The ray's t is then tWalk * 2^tExponent.
+struct LaneRay {
+  detail::RayGeom geom;
+  float tnear, tfar;
+  int tExponent = 0;
+  float toRay(float tWalk) const { return tExponent ? std::ldexp(tWalk, tExponent) : tWalk; }
+};
+
+LaneRay laneRay(RTCRayN* ray, unsigned N, unsigned i) {
+  LaneRay l{{{RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)},
+             {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)}},
+            RTCRayN_tnear(ray, N, i),
+            RTCRayN_tfar(ray, N, i)};
+  detail::V3& d = l.geom.dir;
+  const float m = detail::maxf(std::fabs(d.x), detail::maxf(std::fabs(d.y), std::fabs(d.z)));
+  if ((m < 0x1p-32f || m > 0x1p32f) && m > 0.0f && m < detail::kInf) {
+    const int e = std::ilogb(m);  // |d| / 2^e in [1, 2)
+    d = {std::ldexp(d.x, -e), std::ldexp(d.y, -e), std::ldexp(d.z, -e)};
+    l.tnear = std::ldexp(l.tnear, e);
+    l.tfar = std::ldexp(l.tfar, e);
+    l.tExponent = -e;
+  }
+  return l;
 }
 
 template <bool kStats>
+using CountersOf = std::conditional_t<kStats, detail::TraversalCounters, detail::NoCounters>;
+
+void addCounters(GeometryData*, const detail::NoCounters&) {}
 void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
-  if (!kStats) return;
   d->rays.fetch_add(c.rays, std::memory_order_relaxed);
   d->cellsVisited.fetch_add(c.cellsVisited, std::memory_order_relaxed);
   d->cellsPassed.fetch_add(c.cellsPassed, std::memory_order_relaxed);
@@ -99,51 +126,61 @@ bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectConte
   return false;
 }
 
-template <bool kCellBounds, int kLevels, bool kStats>
+template <bool kStats>
 void intersectN(const RTCIntersectFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
   auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterIntersection(args, f); };
-  detail::TraversalCounters counters;
+  CountersOf<kStats> counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
+    const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
+      detail::TriangleHit candidateHit = h;
+      candidateHit.t = lane.toRay(h.t);
+      if (!(candidateHit.t < detail::kInf)) return tCur;
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, h, primID,
-                             candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID,
+                             candidateHit, primID, candidate))
         return tCur;
       copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
     };
-    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i),
-                                                   RTCRayN_tfar(ray, N, i), counters, onHit);
+    detail::traverse<false, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
   }
-  addCounters<kStats>(d, counters);
+  addCounters(d, counters);
 }
 
-template <bool kCellBounds, int kLevels, bool kStats>
+template <bool kStats>
 void occludedN(const RTCOccludedFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* ray = args->ray;
   auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterOcclusion(args, f); };
-  detail::TraversalCounters counters;
+  const bool prove = d->occlusionProof && args->context->filter == nullptr;
+  CountersOf<kStats> counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
+    const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
+      detail::TriangleHit candidateHit = h;
+      candidateHit.t = lane.toRay(h.t);
+      if (!(candidateHit.t < detail::kInf)) return tCur;
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, h, primID,
-                             candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID,
+                             candidateHit, primID, candidate))
         return tCur;
       RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    detail::traverse<kCellBounds, kLevels, kStats>(d->grid, rayOf(ray, N, i), RTCRayN_tnear(ray, N, i),
-                                                   RTCRayN_tfar(ray, N, i), counters, onHit);
+    const bool proved =
+        prove ? detail::traverse<true, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit)
+              : detail::traverse<false, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
+    if (proved) RTCRayN_tfar(ray, N, i) = -detail::kInf;
   }
-  addCounters<kStats>(d, counters);
+  addCounters(d, counters);
 }
 
 // hf_bench's floor: the box clip every walk starts with, and nothing else. The empty asm keeps the
@@ -155,10 +192,9 @@ void clipOnlyIntersectN(const RTCIntersectFunctionNArguments* args) {
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
+    const LaneRay lane = laneRay(ray, args->N, i);
     float t0 = 0, t1 = 0;
-    const bool in = detail::clipToBox(d->grid, rayOf(ray, args->N, i), RTCRayN_tnear(ray, args->N, i),
-                                      RTCRayN_tfar(ray, args->N, i), t0, t1);
-    keepResult(in, t0, t1);
+    keepResult(detail::clipToBox(d->grid, lane.geom, lane.tnear, lane.tfar, t0, t1), t0, t1);
   }
 }
 
@@ -166,10 +202,9 @@ void clipOnlyOccludedN(const RTCOccludedFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
+    const LaneRay lane = laneRay(args->ray, args->N, i);
     float t0 = 0, t1 = 0;
-    const bool in = detail::clipToBox(d->grid, rayOf(args->ray, args->N, i), RTCRayN_tnear(args->ray, args->N, i),
-                                      RTCRayN_tfar(args->ray, args->N, i), t0, t1);
-    keepResult(in, t0, t1);
+    keepResult(detail::clipToBox(d->grid, lane.geom, lane.tnear, lane.tfar, t0, t1), t0, t1);
   }
 }
 
@@ -186,35 +221,30 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
   b->upper_x = upper(d->bounds.upper.x), b->upper_y = upper(d->bounds.upper.y), b->upper_z = upper(d->bounds.upper.z);
 }
 
-template <bool kCellBounds, int kLevels, bool kStats>
-void setCallbacks(RTCGeometry g) {
-  rtcSetGeometryIntersectFunction(g, intersectN<kCellBounds, kLevels, kStats>);
-  rtcSetGeometryOccludedFunction(g, occludedN<kCellBounds, kLevels, kStats>);
-}
-
-// The callbacks for a set of options, chosen once here so the hot path has no branch on them.
-template <bool kCellBounds, int kLevels>
-void setCallbacks(RTCGeometry g, int levels, bool stats) {
-  if constexpr (kLevels > 1) {
-    if (levels < kLevels) return setCallbacks<kCellBounds, kLevels - 1>(g, levels, stats);
-  }
-  stats ? setCallbacks<kCellBounds, kLevels, true>(g) : setCallbacks<kCellBounds, kLevels, false>(g);
-}
-
-// [min, max] of each block of a level from those of its children one level down; edge blocks may have
-// fewer children.
-std::unique_ptr<float[]> blockRanges(const float* child, const detail::Axis& cx, const detail::Axis& cy,
-                                     const detail::Axis& bx, const detail::Axis& by) {
-  using detail::kFanout;
+// [min, max] of each block of a level: from the four corner heights of its cells at level 1, from its
+// children's ranges above. Edge blocks may have fewer children.
+std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level, uint32_t fanout) {
+  const detail::Axis &bx = g.x[level], &by = g.y[level], &cx = g.x[level - 1], &cy = g.y[level - 1];
+  const uint32_t nx = g.x[0].count + 1;
   std::unique_ptr<float[]> ranges(new float[2 * size_t(bx.count) * by.count]);
   for (uint32_t bj = 0; bj < by.count; ++bj)
     for (uint32_t bi = 0; bi < bx.count; ++bi) {
       float lo = detail::kInf, hi = -detail::kInf;
-      for (uint32_t j = bj * kFanout; j < std::min(cy.count, (bj + 1) * kFanout); ++j)
-        for (uint32_t i = bi * kFanout; i < std::min(cx.count, (bi + 1) * kFanout); ++i) {
-          lo = std::fmin(lo, child[2 * (size_t(j) * cx.count + i)]);
-          hi = std::fmax(hi, child[2 * (size_t(j) * cx.count + i) + 1]);
-        }
+      const uint32_t i1 = std::min(cx.count, (bi + 1) * fanout), j1 = std::min(cy.count, (bj + 1) * fanout);
+      if (level == 1) {  // the samples of the block's cells, corners included
+        for (uint32_t j = bj * fanout; j <= j1; ++j)
+          for (uint32_t i = bi * fanout; i <= i1; ++i) {
+            const float h = g.heights[size_t(j) * nx + i];
+            lo = std::fmin(lo, h), hi = std::fmax(hi, h);
+          }
+      } else {
+        const float* child = g.ranges[level - 1];
+        for (uint32_t j = bj * fanout; j < j1; ++j)
+          for (uint32_t i = bi * fanout; i < i1; ++i) {
+            lo = std::fmin(lo, child[2 * (size_t(j) * cx.count + i)]);
+            hi = std::fmax(hi, child[2 * (size_t(j) * cx.count + i) + 1]);
+          }
+      }
       ranges[2 * (size_t(bj) * bx.count + bi)] = lo;
       ranges[2 * (size_t(bj) * bx.count + bi) + 1] = hi;
     }
@@ -231,42 +261,37 @@ GeometryData* dataOf(RTCGeometry geometry) {
 
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
+  if (options.blockFanout != 2 && options.blockFanout != 4 && options.blockFanout != 8)
+    throw Error("GeometryOptions::blockFanout must be 2, 4 or 8, got " + std::to_string(options.blockFanout));
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
-  const size_t cells = size_t(nx - 1) * (ny - 1);
-  d->ranges[0].reset(new float[2 * cells]);
-  for (uint32_t j = 0; j + 1 < ny; ++j) {
-    const float* row0 = d->heights.get() + size_t(j) * nx;
-    const float* row1 = row0 + nx;
-    float* range = d->ranges[0].get() + 2 * size_t(j) * (nx - 1);
-    for (uint32_t i = 0; i + 1 < nx; ++i) {
-      range[2 * i] = std::fmin(std::fmin(row0[i], row0[i + 1]), std::fmin(row1[i], row1[i + 1]));
-      range[2 * i + 1] = std::fmax(std::fmax(row0[i], row0[i + 1]), std::fmax(row1[i], row1[i + 1]));
-    }
-  }
   const Placement& p = hf.placement();
   detail::TraversalGrid& grid = d->grid;
+  grid.heights = d->heights.get();
   grid.x[0] = detail::cellAxis(p.x0, p.dx, nx);
   grid.y[0] = detail::cellAxis(p.y0, p.dy, ny);
-  grid.ranges[0] = d->ranges[0].get();
-  size_t rangeBytes = 2 * cells * sizeof(float);
-  // A block level pays only while it has more than two blocks along a side (measured: a third level of
-  // 2x2 blocks over 1000^2 cost 3-8 % on camera and grazing rays, one of 8x8 over 4096^2 saved 5-15 %).
-  int levels = 1;
-  for (uint32_t scale = detail::kFanout; options.blockLevels && levels < detail::kMaxLevels;
-       scale *= detail::kFanout, ++levels) {
-    const detail::Axis bx = detail::blockAxis(grid.x[0], scale), by = detail::blockAxis(grid.y[0], scale);
-    if (bx.count <= 2 && by.count <= 2) break;
-    d->ranges[levels] = blockRanges(grid.ranges[levels - 1], grid.x[levels - 1], grid.y[levels - 1], bx, by);
-    grid.x[levels] = bx;
-    grid.y[levels] = by;
-    grid.ranges[levels] = d->ranges[levels].get();
-    rangeBytes += 2 * size_t(bx.count) * by.count * sizeof(float);
-  }
-  grid.heights = d->heights.get();
+  grid.ranges[0] = nullptr;  // a cell's range comes from its corners
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
+  const int log2Fanout = options.blockFanout == 2 ? 1 : options.blockFanout == 4 ? 2 : 3;
+  d->config = {log2Fanout, options.cellBounds, options.fastStart};
+  d->occlusionProof = options.occlusionProof;
+  // Levels up to the first with at most two blocks a side (the top walk is then a few steps).
+  size_t rangeBytes = 0;
+  int top = 0;
+  uint32_t scale = 1;
+  while (options.blockLevels && top + 1 < detail::kMaxLevels &&
+         (grid.x[top].count > 2 || grid.y[top].count > 2)) {
+    scale *= options.blockFanout;
+    ++top;
+    grid.x[top] = detail::blockAxis(grid.x[0], scale);
+    grid.y[top] = detail::blockAxis(grid.y[0], scale);
+    d->ranges[top] = blockRanges(grid, top, options.blockFanout);
+    grid.ranges[top] = d->ranges[top].get();
+    rangeBytes += 2 * size_t(grid.x[top].count) * grid.y[top].count * sizeof(float);
+  }
+  grid.top = top;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes = sizeof(GeometryData) + hf.sampleCount() * sizeof(float) + rangeBytes +
@@ -277,14 +302,16 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   rtcSetGeometryUserPrimitiveCount(g, 1);
   rtcSetGeometryUserData(g, d.get());
   rtcSetGeometryBoundsFunction(g, boundsOf, nullptr);
-  d->blockLevels = levels - 1;
   if (options.clipOnly) {
     rtcSetGeometryIntersectFunction(g, clipOnlyIntersectN);
     rtcSetGeometryOccludedFunction(g, clipOnlyOccludedN);
-  } else if (options.cellBounds)
-    setCallbacks<true, detail::kMaxLevels>(g, levels, options.collectStats);
-  else
-    setCallbacks<false, detail::kMaxLevels>(g, levels, options.collectStats);
+  } else if (options.collectStats) {
+    rtcSetGeometryIntersectFunction(g, intersectN<true>);
+    rtcSetGeometryOccludedFunction(g, occludedN<true>);
+  } else {
+    rtcSetGeometryIntersectFunction(g, intersectN<false>);
+    rtcSetGeometryOccludedFunction(g, occludedN<false>);
+  }
   rtcCommitGeometry(g);
   d.release();
   return g;
@@ -310,8 +337,8 @@ TraversalStats traversalStats(RTCGeometry geometry) {
   TraversalStats s;
   s.rays = d->rays.load(), s.cellsVisited = d->cellsVisited.load(), s.cellsPassed = d->cellsPassed.load();
   s.triangleTests = d->triangleTests.load();
-  s.blockLevels = d->blockLevels;
-  for (int l = 1; l <= d->blockLevels && l <= TraversalStats::kMaxBlockLevels; ++l)
+  s.blockLevels = d->grid.top;
+  for (int l = 1; l <= d->grid.top && l <= TraversalStats::kMaxBlockLevels; ++l)
     s.blocksVisited[l - 1] = d->blocksVisited[l].load();
   return s;
 }

@@ -1,7 +1,13 @@
-// A ray against a whole heightfield: clip to its box, walk the cells, test each cell's height range with
-// the walk's own entry and exit t, and only then the cell's two triangles. Optionally a coarser walk over
-// blocks of cells first, with each block's height range, so that long and grazing rays skip whole blocks
-// above (or below) the terrain. No Embree types here.
+// A ray against a whole heightfield: clip to its box, then one loop over a min-max hierarchy of blocks
+// (a maximum mipmap: level l has blocks of F^l x F^l cells, each with its height range), descending into
+// a block whose range the ray's heights overlap over the block's own t-interval, stepping to the next
+// block where they do not, and climbing back up when a step leaves the parent block. At level 0 a cell's
+// range comes from its four corners, which its triangle test needs anyway, and only then are its two
+// triangles intersected. No Embree types here.
+//
+// Every t the loop compares is a crossing of a float grid line x0 + k*dx (dda.h), the same expression the
+// vertices use, at every level: a block's lines are bit-identical to its cells' lines, so descending picks
+// the child the walk at the finer level would be in, with no point computed and rounded.
 #pragma once
 
 #include "cell_triangles.h"
@@ -12,34 +18,36 @@
 
 namespace hfe::detail {
 
-// Children per block side from one level to the next: level 0 is the cells, level l has blocks of
-// 8^l x 8^l cells. Up to kMaxLevels levels in all.
-constexpr uint32_t kFanout = 8;
-constexpr int kMaxLevels = 4;
+// Levels: 0 is the cells, level l has blocks of F^l cells a side. Enough levels for a side of 2^24 cells
+// at F = 2 (the top level has at most two blocks a side).
+constexpr int kMaxLevels = 25;
 
-// What the traversal reads: the heights, and per level the axes and the [min, max] of every cell or block.
+// What the traversal reads: the heights, and per level its axes and the [min, max] of every block.
 struct TraversalGrid {
   Axis x[kMaxLevels], y[kMaxLevels];  // level 0: cells
-  const float* ranges[kMaxLevels];    // 2 per cell or block, row-major: min, max
+  const float* ranges[kMaxLevels];    // level >= 1: 2 per block, row-major: min, max
   const float* heights;               // nx*ny, row-major
+  int top;                            // the coarsest level (0: no blocks)
   float zmin, zmax;
 };
 
 struct TraversalCounters {
   uint64_t rays = 0, cellsVisited = 0, cellsPassed = 0, triangleTests = 0;
-  uint64_t blocksVisited[kMaxLevels] = {};  // [L]: blocks of level L tested (L >= 1)
+  uint64_t blocksVisited[kMaxLevels] = {};  // [l]: blocks of level l whose range was tested (l >= 1)
+};
+// What a walk without statistics counts: nothing, and nothing to clear per call.
+struct NoCounters {};
+
+// How a traversal is configured, fixed per geometry so the loop has no branch on it.
+struct TraversalConfig {
+  int log2Fanout;  // F = 2^log2Fanout children per block side
+  bool cellBounds;    // test a cell's corner range before its triangles
+  bool fastStart;     // start at the smallest block that holds the clipped segment, not at the top
 };
 
 // Relative padding for the height-range and box tests: they only cull, so being generous costs a few
 // triangle tests, while being tight could lose a hit that rounding puts just outside a cell's range.
 constexpr float kRangePad = 1024.0f * std::numeric_limits<float>::epsilon();
-
-HFE_INLINE CellCorners cellCorners(const TraversalGrid& g, uint32_t i, uint32_t j) {
-  const uint32_t nx = g.x[0].count + 1;
-  const float* h = g.heights + size_t(j) * nx + i;
-  const float x0 = g.x[0].line(i), x1 = g.x[0].line(i + 1), y0 = g.y[0].line(j), y1 = g.y[0].line(j + 1);
-  return {{x0, y0, h[0]}, {x1, y0, h[1]}, {x0, y1, h[nx]}, {x1, y1, h[nx + 1]}};
-}
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
 inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, float& t0, float& t1) {
@@ -63,98 +71,230 @@ inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, flo
   return lo <= hi;
 }
 
-// Whether the ray's z over [t0, t1], widened by pad, overlaps range = {min, max}.
+// The ray's heights over [t0, t1], widened by one pad for the whole segment (z(t) rounds relative to
+// |oz| + |t*dz|, largest at the segment's far end).
 struct RayHeights {
   float oz, dz, pad;
-  HFE_INLINE bool overlaps(const float* range, float t0, float t1) const {
+  struct Span {
+    float lo, hi;
+  };
+  HFE_INLINE Span over(float t0, float t1) const {
     const float za = oz + t0 * dz, zb = oz + t1 * dz;
-    return !(minf(za, zb) - pad > range[1] || maxf(za, zb) + pad < range[0]);
+    return {minf(za, zb) - pad, maxf(za, zb) + pad};
   }
 };
 
-// The walk at level L over `rect` from (i, j): a block whose height range the ray's overlaps is entered,
-// walking its children at level L-1 from where the ray enters it; level 0 visits cells.
-template <int L, bool kStats, class VisitCell>
-float walkLevel(const TraversalGrid& g, const RayGeom& r, const AxisWalk& wx, const AxisWalk& wy,
-                const RayHeights& rz, const CellRect& rect, uint32_t i, uint32_t j, float t0, float tMax,
-                TraversalCounters& counters, VisitCell& visitCell) {
-  if constexpr (L == 0) {
-    return walkCells(g.x[0], g.y[0], wx, wy, rect, i, j, t0, tMax, visitCell);
+// The child along one axis, among those of block `parent` one level down, that the ray is in at t (it
+// entered the parent at or before t): by the walk's own crossing t, or by position without motion.
+HFE_INLINE uint32_t childAt(const Axis& a, const AxisWalk& w, uint32_t parent, int log2Fanout, float t) {
+  const uint32_t lo = parent << log2Fanout;
+  const uint32_t hi = std::min(lo + (1u << log2Fanout) - 1, a.count - 1);
+  uint32_t k;
+  if (w.step > 0) {
+    for (k = lo; k < hi && (a.line(k + 1) - w.o) * w.invD <= t;) ++k;
+  } else if (w.step < 0) {
+    for (k = hi; k > lo && (a.line(k) - w.o) * w.invD <= t;) --k;
   } else {
-    auto visitBlock = [&](uint32_t bi, uint32_t bj, float b0, float b1, float tCur) -> float {
-      if constexpr (kStats) ++counters.blocksVisited[L];
-      if (!rz.overlaps(g.ranges[L] + 2 * (size_t(bj) * g.x[L].count + bi), b0, b1)) return tCur;
-      const Axis &cx = g.x[L - 1], &cy = g.y[L - 1];
-      const CellRect child{bi * kFanout, std::min(bi * kFanout + kFanout, cx.count) - 1, bj * kFanout,
-                           std::min(bj * kFanout + kFanout, cy.count) - 1};
-      const uint32_t ci = startCell(cx, wx, r.org.x + b0 * r.dir.x, b0, child.i0, child.i1);
-      const uint32_t cj = startCell(cy, wy, r.org.y + b0 * r.dir.y, b0, child.j0, child.j1);
-      return walkLevel<L - 1, kStats>(g, r, wx, wy, rz, child, ci, cj, b0, tCur, counters, visitCell);
-    };
-    return walkCells(g.x[L], g.y[L], wx, wy, rect, i, j, t0, tMax, visitBlock);
+    for (k = lo; k < hi && a.line(k + 1) <= w.o;) ++k;
+  }
+  return k;
+}
+
+// Whether [t0, t1] is longer than the rounding of its ends, so that its middle is inside the block or
+// cell whose crossings bound it.
+HFE_INLINE bool longerThanRounding(float t0, float t1) {
+  return t1 - t0 > kCornerTie * maxf(std::fabs(t0), std::fabs(t1));
+}
+
+// The walk's state that every visit needs, hoisted out of the loop.
+struct Walker {
+  const TraversalGrid& g;
+  const RayGeom& r;
+  AxisWalk wx, wy;
+  RayHeights rz;
+  float tnear;
+  uint32_t nx;  // samples per row
+};
+
+// Why a walk ended, beyond running out of segment.
+enum class WalkEnd { Done, Stopped, ProvedOccluded };
+
+// Walks from block (i, j) of `level` at t, climbing no higher than `topLevel`, until tMax (which hits
+// lower). visitCell(i, j, t0, t1, tMax, onPath) tests a cell and returns the new tMax (-inf to stop).
+// With kProveOcclusion, a ray seen wholly above a block or cell and later wholly below another one has
+// crossed the continuous surface in between: the walk ends with ProvedOccluded.
+template <bool kProveOcclusion, bool kStats, class Counters, class VisitCell>
+WalkEnd walk(const Walker& w, const TraversalConfig& cfg, int level, int topLevel, uint32_t i, uint32_t j, float t,
+             float& tMax, Counters& counters, VisitCell& visitCell) {
+  const int b = cfg.log2Fanout;
+  const uint32_t childMask = (1u << b) - 1;
+  bool seenAbove = false;
+  for (;;) {
+    const Axis &ax = w.g.x[level], &ay = w.g.y[level];
+    const float tx = w.wx.nextT(ax, i), ty = w.wy.nextT(ay, j);
+    const float tOut = minf(tx, ty);
+    const float t1 = minf(tOut, tMax);
+    if (level == 0) {
+      tMax = visitCell(i, j, t, t1, tMax, kProveOcclusion ? &seenAbove : nullptr);
+      if constexpr (kProveOcclusion) {
+        if (tMax == kInf) return WalkEnd::ProvedOccluded;  // visitCell's mark of a proof
+      }
+      if (tMax == -kInf) return WalkEnd::Stopped;
+    } else {
+      if constexpr (kStats) ++counters.blocksVisited[level];
+      const float* range = w.g.ranges[level] + 2 * (size_t(j) * ax.count + i);
+      const RayHeights::Span z = w.rz.over(t, t1);
+      if (!(z.lo > range[1] || z.hi < range[0])) {  // overlap: into the child the ray is in at t
+        --level;
+        i = childAt(w.g.x[level], w.wx, i, b, t);
+        j = childAt(w.g.y[level], w.wy, j, b, t);
+        continue;
+      }
+      if constexpr (kProveOcclusion) {
+        // Wholly above (below) a block over a span longer than rounding: its middle is over the block,
+        // above (below) the surface. Below after above: the segment crossed the surface in between.
+        if (longerThanRounding(t, t1)) {
+          if (z.lo > range[1])
+            seenAbove = true;
+          else if (seenAbove)
+            return WalkEnd::ProvedOccluded;
+        }
+      }
+    }
+    if (!(tOut < tMax)) return WalkEnd::Done;
+    // Where the ray passes within rounding of a block corner, the walk steps one way and skips the block
+    // across the corner; the ray may still clip that block's corner cell. Test that cell too.
+    const bool stepX = tx <= ty;
+    if (std::fabs(tx - ty) <= kCornerTie * std::fabs(tOut)) {
+      const uint32_t s = uint32_t(1) << (b * level);
+      // The cell of the skipped block at the corner: last (or first) cell of this block's column, first
+      // (or last) cell of the next row of blocks; or the mirror image when stepping in y.
+      const uint32_t ci = stepX ? (w.wx.step > 0 ? (i + 1) * s - 1 : i * s) : (w.wx.step > 0 ? (i + 1) * s : i * s - 1);
+      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) * s : j * s - 1) : (w.wy.step > 0 ? (j + 1) * s - 1 : j * s);
+      if (ci < w.g.x[0].count && cj < w.g.y[0].count) {  // unsigned: also catches -1
+        tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax, nullptr);
+        if (tMax == -kInf) return WalkEnd::Stopped;
+        if (!(tOut < tMax)) return WalkEnd::Done;
+      }
+    }
+    if (stepX) {
+      i += uint32_t(w.wx.step);
+      if (i >= ax.count) return WalkEnd::Done;  // unsigned: also catches stepping below 0
+      t = tx;
+      // Crossed into the next parent block: continue from there, as high as the crossing goes.
+      while (level < topLevel && (i & childMask) == (w.wx.step > 0 ? 0u : childMask)) {
+        i >>= b, j >>= b;
+        ++level;
+      }
+    } else {
+      j += uint32_t(w.wy.step);
+      if (j >= ay.count) return WalkEnd::Done;
+      t = ty;
+      while (level < topLevel && (j & childMask) == (w.wy.step > 0 ? 0u : childMask)) {
+        i >>= b, j >>= b;
+        ++level;
+      }
+    }
   }
 }
 
-// Traces one ray through kLevels levels. onHit(hit, primID, tMax) is called for each candidate hit closer
-// than the current tMax, nearest first within a cell, and returns the new tMax: the hit's t if accepted,
-// -inf to end the walk (occlusion), or tMax unchanged if a filter rejected it.
-template <bool kCellBounds, int kLevels, bool kStats, class OnHit>
-void traverse(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, TraversalCounters& counters,
-              OnHit&& onHit) {
+// Traces one ray; counters is a TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax) is called for each candidate hit closer than the current tMax,
+// nearest first within a cell, and returns the new tMax: the hit's t if accepted, -inf to end the walk
+// (occlusion), or tMax unchanged if a filter rejected it. With kProveOcclusion (occlusion rays with no
+// filter that could reject a hit), returns true when the walk proved the ray occluded without a
+// triangle: the caller marks it occluded.
+template <bool kProveOcclusion, bool kStats, class Counters, class OnHit>
+bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom& r, float tnear, float tfar,
+              Counters& counters, OnHit&& onHit) {
   float tEnter, tExit;
-  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
+  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return false;
   if constexpr (kStats) ++counters.rays;
-  const AxisWalk wx = axisWalk(r.org.x, r.dir.x), wy = axisWalk(r.org.y, r.dir.y);
-  // One padding for the whole segment: z(t) rounds relative to |oz| + |t*dz|, largest at its far end.
-  const RayHeights rz{r.org.z, r.dir.z,
-                      kRangePad * (std::fabs(r.org.z) +
-                                   std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))};
   const Axis &ax = g.x[0], &ay = g.y[0];
+  const Walker w{g,
+                 r,
+                 axisWalk(r.org.x, r.dir.x),
+                 axisWalk(r.org.y, r.dir.y),
+                 {r.org.z, r.dir.z,
+                  kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))},
+                 tnear,
+                 ax.count + 1};
 
-  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
+  // seenAbove, the walk's, is given for the cells on its path when it proves occlusion: a cell the ray
+  // passes wholly above sets it, one it then passes wholly below proves occlusion (returned as
+  // tMax = +inf, which no other visit returns).
+  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur, bool* seenAbove) -> float {
     if constexpr (kStats) ++counters.cellsVisited;
-    if (kCellBounds && !rz.overlaps(g.ranges[0] + 2 * (size_t(j) * ax.count + i), t0, t1)) return tCur;
-    if constexpr (kStats) ++counters.cellsPassed;
-    const CellCorners c = cellCorners(g, i, j);
-    TriangleHit h0, h1;
-    if constexpr (kStats) counters.triangleTests += 2;
-    const bool hit0 = intersectCellTriangle(r, c, 0, tnear, tCur, h0);
-    const bool hit1 = intersectCellTriangle(r, c, 1, tnear, tCur, h1);
-    if (!hit0 && !hit1) return tCur;
+    const float* h = g.heights + size_t(j) * w.nx + i;
+    const float h00 = h[0], h10 = h[1], h01 = h[w.nx], h11 = h[w.nx + 1];
+    if (cfg.cellBounds) {
+      const float lo = minf(minf(h00, h10), minf(h01, h11)), hi = maxf(maxf(h00, h10), maxf(h01, h11));
+      const RayHeights::Span z = w.rz.over(t0, t1);
+      if (z.lo > hi || z.hi < lo) {
+        if constexpr (kProveOcclusion) {
+          if (seenAbove && longerThanRounding(t0, t1)) {
+            if (z.lo > hi)
+              *seenAbove = true;
+            else if (*seenAbove)
+              return kInf;
+          }
+        }
+        return tCur;
+      }
+    }
+    if constexpr (kStats) ++counters.cellsPassed, counters.triangleTests += 2;
+    const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
+    const CellCorners c{{x0, y0, h00}, {x1, y0, h10}, {x0, y1, h01}, {x1, y1, h11}};
+    TriangleHit hits[2];
+    const unsigned mask = intersectCell(r, c, tnear, tCur, hits);
+    if (!mask) return tCur;
     const unsigned prim0 = 2u * (j * ax.count + i);
-    if (hit0 && hit1) {  // a ray through both triangles of one cell: the nearer one first
-      const bool firstIs1 = h1.t < h0.t;
-      tCur = onHit(firstIs1 ? h1 : h0, prim0 + (firstIs1 ? 1u : 0u), tCur);
-      const TriangleHit& second = firstIs1 ? h0 : h1;
-      if (second.t <= tCur) tCur = onHit(second, prim0 + (firstIs1 ? 0u : 1u), tCur);
+    if (mask == 3u) {  // a ray through both triangles of one cell: the nearer one first
+      const unsigned first = hits[1].t < hits[0].t ? 1u : 0u;
+      tCur = onHit(hits[first], prim0 + first, tCur);
+      if (tCur != -kInf && hits[1 - first].t <= tCur) tCur = onHit(hits[1 - first], prim0 + 1 - first, tCur);
       return tCur;
     }
-    return hit0 ? onHit(h0, prim0, tCur) : onHit(h1, prim0 + 1u, tCur);
+    const unsigned k = mask == 2u ? 1u : 0u;
+    return onHit(hits[k], prim0 + k, tCur);
   };
 
   const float px = r.org.x + tEnter * r.dir.x, py = r.org.y + tEnter * r.dir.y;
-  const CellRect all{0, ax.count - 1, 0, ay.count - 1};
-  const uint32_t i = startCell(ax, wx, px, tEnter, all.i0, all.i1), j = startCell(ay, wy, py, tEnter, all.j0, all.j1);
-  constexpr int top = kLevels - 1;
-  uint32_t topScale = 1;
-  for (int l = 0; l < top; ++l) topScale *= kFanout;
-  const CellRect topRect{0, g.x[top].count - 1, 0, g.y[top].count - 1};
-  float tMax = walkLevel<top, kStats>(g, r, wx, wy, rz, topRect, i / topScale, j / topScale, tEnter,
-                                      minf(tfar, tExit), counters, visitCell);
+  const uint32_t i = startCell(ax, w.wx, px, tEnter, 0, ax.count - 1);
+  const uint32_t j = startCell(ay, w.wy, py, tEnter, 0, ay.count - 1);
+  float tMax = minf(tfar, tExit);
+  // The smallest block that holds both ends of the segment (found by position: if rounding puts the
+  // far end one cell off, the walk just steps into the neighbouring block and climbs from there).
+  int level = g.top;
+  if (cfg.fastStart) {
+    const uint32_t iEnd = cellIndex(ax, r.org.x + tMax * r.dir.x, 0, ax.count - 1);
+    const uint32_t jEnd = cellIndex(ay, r.org.y + tMax * r.dir.y, 0, ay.count - 1);
+    level = 0;
+    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> (cfg.log2Fanout * level)) != 0) ++level;
+  }
+  const int shift = cfg.log2Fanout * level;
+  const WalkEnd end = walk<kProveOcclusion, kStats>(w, cfg, level, g.top, i >> shift, j >> shift, tEnter, tMax,
+                                                     counters, visitCell);
+  if (end == WalkEnd::ProvedOccluded) return true;
+  if (end == WalkEnd::Stopped) return false;
 
   // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
-  // it, and rounding decides which one's triangles report the hit: walk the other column (row) as well.
-  auto neighbour = [](const Axis& a, const AxisWalk& w, uint32_t c, float p) -> uint32_t {
-    if (w.step != 0) return c;
+  // it, and rounding decides which one's triangles report the hit: walk the other column (row) as well,
+  // over cells only (climbing would pick the ray's own column again).
+  auto neighbour = [](const Axis& a, const AxisWalk& aw, uint32_t c, float p) -> uint32_t {
+    if (aw.step != 0) return c;
     const float tol = 4.0f * std::numeric_limits<float>::epsilon() * maxf(std::fabs(p), a.dx);
     if (c > 0 && std::fabs(p - a.line(c)) <= tol) return c - 1;
     if (c + 1 < a.count && std::fabs(p - a.line(c + 1)) <= tol) return c + 1;
     return c;
   };
-  const uint32_t i2 = neighbour(ax, wx, i, px), j2 = neighbour(ay, wy, j, py);
-  if (i2 != i && tMax >= tEnter) tMax = walkCells(ax, ay, wx, wy, all, i2, j, tEnter, tMax, visitCell);
-  if (j2 != j && tMax >= tEnter) tMax = walkCells(ax, ay, wx, wy, all, i, j2, tEnter, tMax, visitCell);
-  if (i2 != i && j2 != j && tMax >= tEnter) walkCells(ax, ay, wx, wy, all, i2, j2, tEnter, tMax, visitCell);
+  const uint32_t i2 = neighbour(ax, w.wx, i, px), j2 = neighbour(ay, w.wy, j, py);
+  auto walkCells = [&](uint32_t ci, uint32_t cj) {
+    return walk<false, kStats>(w, cfg, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
+  };
+  if (i2 != i && walkCells(i2, j)) return false;
+  if (j2 != j && walkCells(i, j2)) return false;
+  if (i2 != i && j2 != j) walkCells(i2, j2);
+  return false;
 }
 
 }  // namespace hfe::detail

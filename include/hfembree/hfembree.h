@@ -94,13 +94,26 @@ class ShadingNormals {
 struct GeometryOptions {
   // Build per-vertex shading normals with the geometry (see shadingNormal()). Off: no memory for them.
   bool shadingNormals = false;
-  // Test each visited cell's height range against the ray before its triangles. Off only to measure
-  // what the test earns (hf_bench's dda-nocellbounds).
+  // Occlusion rays may end without a triangle test: a ray seen wholly above a block of the terrain and
+  // later wholly below another one has crossed the surface (it is continuous over the grid), so it is
+  // occluded. That is only the answer if no filter can reject the crossing hit. A filter on the
+  // intersect context is seen and turns the proof off for that call; a filter set on this geometry
+  // itself (rtcSetGeometryOccludedFilterFunction) cannot be seen through Embree's API: build such a
+  // geometry with occlusionProof off.
+  bool occlusionProof = true;
+  // Test each visited cell's height range (from its four corners) against the ray before its
+  // triangles. Off only to measure what the test earns (hf_bench's dda-nocellbounds).
   bool cellBounds = true;
-  // A min-max hierarchy: levels of 8x8, 64x64 and 512x512-cell blocks, each with its height range, walked
-  // coarse to fine so long and grazing rays skip whole blocks. A level is built only where it has more
-  // than two blocks along a side. Off only to measure what it earns (hf_bench's dda-flat).
+  // A min-max hierarchy (a maximum mipmap): level l has blocks of F^l x F^l cells, each with its height
+  // range, up to a level of at most two blocks a side. Off only to measure what it earns (hf_bench's
+  // dda-flat).
   bool blockLevels = true;
+  // F, the blocks' fan-out per side: 2, 4 or 8. Other values only to measure the shape (hf_bench's
+  // dda-fanout4, dda-fanout8).
+  uint32_t blockFanout = 2;
+  // Start each ray's walk at the smallest block that holds its clipped segment instead of the top
+  // level. Off only to measure what it earns (hf_bench's dda-topstart).
+  bool fastStart = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;
@@ -126,12 +139,12 @@ void releaseHeightfieldGeometry(RTCGeometry geometry);
 // Throws hfe::Error if the geometry has none.
 Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v);
 
-// Bytes the library itself holds for a heightfield geometry: heights, cell ranges, normals if any.
+// Bytes the library itself holds for a heightfield geometry: heights, block ranges, normals if any.
 // Embree's own allocations for it are not included (measure those with a device memory monitor).
 size_t heightfieldGeometryBytes(RTCGeometry geometry);
 
 struct TraversalStats {
-  static constexpr int kMaxBlockLevels = 12;
+  static constexpr int kMaxBlockLevels = 24;
   uint64_t rays = 0;           // rays whose segment overlapped the heightfield's box
   uint64_t cellsVisited = 0;   // cells the walk entered
   uint64_t cellsPassed = 0;    // cells whose height range overlapped the ray
