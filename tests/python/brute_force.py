@@ -171,11 +171,25 @@ def _classify_intersect(grid, origins, directions, tnear, tfar, hits, bf):
                      & (t >= tn - ttol) & (t <= tf + ttol))
     agree = dda_hit & bf_hit & (prim == bf["prim"]) & (np.abs(t - bf["t"]) <= ttol)
     agree |= ~dda_hit & ~bf_hit
-    # Rounding allows: a miss only if every hit is grazing; a hit that is a (loosely) valid hit on its
-    # triangle, no nearer than the nearest strict hit and no farther than the nearest robust one.
-    allowed_miss = ~dda_hit & ~np.isfinite(bf["t_robust"])
-    allowed_hit = dda_valid & (t >= np.minimum(bf["t"], bf["t_loose"]) - ttol) & (t <= bf["t_robust"] + ttol)
-    grazing = ~agree & (allowed_miss | allowed_hit)
+    # What rounding allows, where the two differ. "At an edge": within the barycentric slack of a
+    # triangle's border, or within the t tolerance of the segment's ends.
+    bprim = np.where(bf_hit, bf["prim"], 0)
+    _, _, _, _, bbr = _plane(grid, O, D, bprim)
+    with np.errstate(invalid="ignore"):
+        at_end_bf = (np.abs(bf["t"] - tn) <= ttol) | (np.abs(bf["t"] - tf) <= ttol)
+        at_end_dda = (np.abs(t - tn) <= ttol) | (np.abs(t - tf) <= ttol)
+    bf_edge = bf_hit & ((bf["minbary"] <= np.maximum(EDGE_TOL, 16 * bbr)) | at_end_bf)
+    dda_edge = dda_hit & ((pmb <= slack) | at_end_dda)
+    same_t = np.abs(t - bf["t"]) <= ttol
+    # - another triangle at the same t: only where the oracle's hit is at an edge (shared edges, vertices);
+    other_prim = dda_valid & bf_hit & (prim != bf["prim"]) & same_t & bf_edge
+    # - a nearer hit than the oracle's: only one at an edge of its own triangle (a graze the oracle misses);
+    nearer = dda_valid & dda_edge & (t < bf["t"] - ttol) & (t >= bf["t_loose"] - ttol)
+    # - a farther hit: only past oracle hits that are all at an edge (no robust hit before it);
+    farther = dda_valid & bf_edge & (t > bf["t"] + ttol) & (t <= bf["t_robust"] + ttol)
+    # - a miss: only if every oracle hit is at an edge.
+    allowed_miss = ~dda_hit & bf_hit & ~np.isfinite(bf["t_robust"])
+    grazing = ~agree & (other_prim | nearer | farther | allowed_miss)
     mismatch = ~agree & ~grazing
 
     same = agree & dda_hit
@@ -348,6 +362,19 @@ def inside_rays(g, n, seed):
     rng = np.random.default_rng(seed)
     o = g.lo + rng.uniform(0, 1, (n, 3)) * (g.hi - g.lo)
     return _f32(o, _sphere(rng, n))
+
+
+def below_surface_rays(g, n, seed):
+    """Origins strictly below the surface, directions mostly upwards."""
+    rng = np.random.default_rng(seed)
+    ext = g.hi - g.lo
+    x = g.lo[0] + rng.uniform(0.001, 0.999, 2 * n) * ext[0]
+    y = g.lo[1] + rng.uniform(0.001, 0.999, 2 * n) * ext[1]
+    o = np.stack([x, y, g.surface_height(x, y) - rng.uniform(0.001, 0.3, 2 * n) * g.H], axis=1).astype(np.float32)
+    o = o[o[:, 2].astype(np.float64) < g.surface_height(o[:, 0], o[:, 1])][:n]
+    d = _sphere(rng, len(o))
+    d[:, 2] = np.where((d[:, 2] < 0) & (rng.uniform(0, 1, len(o)) < 0.8), -d[:, 2], d[:, 2])
+    return _f32(o, d)
 
 
 def segment_rays(g, n, seed):

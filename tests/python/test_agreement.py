@@ -42,6 +42,7 @@ KINDS = {
     "vertex": bf.vertex_rays,
     "grid_line": bf.grid_line_rays,
     "inside": bf.inside_rays,
+    "below_surface": bf.below_surface_rays,
     "segments": bf.segment_rays,
 }
 
