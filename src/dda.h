@@ -24,27 +24,26 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 HFE_INLINE float minf(float a, float b) { return a < b ? a : b; }
 HFE_INLINE float maxf(float a, float b) { return a > b ? a : b; }
 
-// One axis of the grid at some level: `count` cells (or blocks of `stride` grid cells), line k at
-// x0 + (k*stride)*dx. The last block may reach past the grid's edge; its lines there are virtual: the walk
-// never goes past the box's exit t, and a block's children are only the real ones.
+// One axis of the grid: `count` cells, grid line k at x0 + k*dx. A block of level l spans 2^l cells, so
+// its lines are cell lines k << l, computed by the same expression: bit-identical at every level. The
+// last block of a level may reach past the grid's edge; its lines there are virtual: the walk never goes
+// past the box's exit t, and a block's children are only the real ones.
 struct Axis {
   float x0, dx;
-  uint32_t count;   // cells (or blocks) along this axis
-  uint32_t stride;  // grid cells per cell of this level
-  float invWidth;   // 1 / (stride*dx), for the first guess of cellIndex
-  // Signed conversion: one instruction, where unsigned-to-float takes several. k*stride < 2^25.
-  HFE_INLINE float line(uint32_t k) const { return x0 + float(int32_t(k * stride)) * dx; }
+  uint32_t count;  // cells along this axis
+  float invDx;     // 1 / dx, for the first guess of cellIndex
+  // Signed conversion: one instruction, where unsigned-to-float takes several. k << level < 2^25.
+  HFE_INLINE float line(uint32_t k, int level = 0) const { return x0 + float(int32_t(k << level)) * dx; }
 };
 
-inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1, 1.0f / dx}; }
-inline Axis blockAxis(const Axis& cells, uint32_t block) {
-  return {cells.x0, cells.dx, (cells.count + block - 1) / block, block, 1.0f / (float(block) * cells.dx)};
-}
+inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1.0f / dx}; }
+// Blocks of level l along an axis.
+inline uint32_t blockCount(const Axis& a, int level) { return ((a.count - 1) >> level) + 1; }
 
 // The index along one axis of the cell that contains coordinate p, clamped to [lo, hi], consistent with
 // line(): line(k) <= p < line(k+1) unless clamped.
 HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
-  const float g = (p - a.x0) * a.invWidth;
+  const float g = (p - a.x0) * a.invDx;
   uint32_t k = !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
   while (k < hi && a.line(k + 1) <= p) ++k;
   while (k > lo && a.line(k) > p) --k;
@@ -55,9 +54,12 @@ HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) 
 struct AxisWalk {
   int step;  // +1, -1 or 0
   float o, invD;
-  HFE_INLINE float nextT(const Axis& a, uint32_t k) const {
+  // The t at which the ray crosses grid line k (of level `level`).
+  HFE_INLINE float crossing(const Axis& a, uint32_t k, int level = 0) const { return (a.line(k, level) - o) * invD; }
+  // The t at which the ray leaves cell (or block of `level`) k.
+  HFE_INLINE float exitT(const Axis& a, uint32_t k, int level = 0) const {
     if (step == 0) return kInf;
-    return (a.line(step > 0 ? k + 1 : k) - o) * invD;
+    return crossing(a, step > 0 ? k + 1 : k, level);
   }
 };
 
@@ -67,20 +69,22 @@ inline AxisWalk axisWalk(float o, float d) {
   return {0, o, 0.0f};
 }
 
-// The cell the walk starts in at t, from the point p = o + t*d: cellIndex(p), then moved back along the
-// ray while the walk's own crossing arithmetic says the ray reaches that cell only after t. Far from the
-// origin p rounds by up to half an ulp of the coordinates (1/32 of a unit cell at 1e6), which can put it
-// one cell ahead; starting a cell early only costs a visit, starting late would skip a cell.
-HFE_INLINE uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t, uint32_t lo, uint32_t hi) {
-  uint32_t k = cellIndex(a, p, lo, hi);
-  if (w.step > 0)
-    while (k > lo && (a.line(k) - w.o) * w.invD > t) --k;
-  else if (w.step < 0)
-    while (k < hi && (a.line(k + 1) - w.o) * w.invD > t) ++k;
-  return k;
-}
-
 // Relative width within which two crossings count as one (the ray passes through a grid vertex).
 constexpr float kCornerTie = 64.0f * std::numeric_limits<float>::epsilon();
+
+// The cell the walk starts in at t, from the point p = o + t*d: cellIndex(p), then moved back along the
+// ray while the walk's own crossing arithmetic says the ray reaches that cell after t, or within
+// rounding of it. Far from the origin p rounds by up to half an ulp of the coordinates (1/32 of a unit
+// cell at 1e6), which can put it one cell ahead; starting a cell early only costs a visit, starting late
+// would skip a cell.
+HFE_INLINE uint32_t startCell(const Axis& a, const AxisWalk& w, float p, float t, uint32_t lo, uint32_t hi) {
+  uint32_t k = cellIndex(a, p, lo, hi);
+  const float tLate = t - kCornerTie * std::fabs(t);
+  if (w.step > 0)
+    while (k > lo && w.crossing(a, k) > tLate) --k;
+  else if (w.step < 0)
+    while (k < hi && w.crossing(a, k + 1) > tLate) ++k;
+  return k;
+}
 
 }  // namespace hfe::detail

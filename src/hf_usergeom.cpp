@@ -221,32 +221,33 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
   b->upper_x = upper(d->bounds.upper.x), b->upper_y = upper(d->bounds.upper.y), b->upper_z = upper(d->bounds.upper.z);
 }
 
-// [min, max] of each block of a level: from the four corner heights of its cells at level 1, from its
+// [min, max] of each block of a level: from the samples of its 2x2 cells at level 1, from its 2x2
 // children's ranges above. Edge blocks may have fewer children.
-std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level, uint32_t fanout) {
-  const detail::Axis &bx = g.x[level], &by = g.y[level], &cx = g.x[level - 1], &cy = g.y[level - 1];
-  const uint32_t nx = g.x[0].count + 1;
-  std::unique_ptr<float[]> ranges(new float[2 * size_t(bx.count) * by.count]);
-  for (uint32_t bj = 0; bj < by.count; ++bj)
-    for (uint32_t bi = 0; bi < bx.count; ++bi) {
+std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) {
+  const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
+  const uint32_t cx = level > 1 ? g.blocksX[level - 1] : g.x.count, cy = level > 1 ? g.blocksY[level - 1] : g.y.count;
+  const uint32_t nx = g.x.count + 1;
+  std::unique_ptr<float[]> ranges(new float[2 * size_t(bx) * by]);
+  for (uint32_t bj = 0; bj < by; ++bj)
+    for (uint32_t bi = 0; bi < bx; ++bi) {
       float lo = detail::kInf, hi = -detail::kInf;
-      const uint32_t i1 = std::min(cx.count, (bi + 1) * fanout), j1 = std::min(cy.count, (bj + 1) * fanout);
+      const uint32_t i1 = std::min(cx, 2 * bi + 2), j1 = std::min(cy, 2 * bj + 2);
       if (level == 1) {  // the samples of the block's cells, corners included
-        for (uint32_t j = bj * fanout; j <= j1; ++j)
-          for (uint32_t i = bi * fanout; i <= i1; ++i) {
+        for (uint32_t j = 2 * bj; j <= j1; ++j)
+          for (uint32_t i = 2 * bi; i <= i1; ++i) {
             const float h = g.heights[size_t(j) * nx + i];
             lo = std::fmin(lo, h), hi = std::fmax(hi, h);
           }
       } else {
         const float* child = g.ranges[level - 1];
-        for (uint32_t j = bj * fanout; j < j1; ++j)
-          for (uint32_t i = bi * fanout; i < i1; ++i) {
-            lo = std::fmin(lo, child[2 * (size_t(j) * cx.count + i)]);
-            hi = std::fmax(hi, child[2 * (size_t(j) * cx.count + i) + 1]);
+        for (uint32_t j = 2 * bj; j < j1; ++j)
+          for (uint32_t i = 2 * bi; i < i1; ++i) {
+            lo = std::fmin(lo, child[2 * (size_t(j) * cx + i)]);
+            hi = std::fmax(hi, child[2 * (size_t(j) * cx + i) + 1]);
           }
       }
-      ranges[2 * (size_t(bj) * bx.count + bi)] = lo;
-      ranges[2 * (size_t(bj) * bx.count + bi) + 1] = hi;
+      ranges[2 * (size_t(bj) * bx + bi)] = lo;
+      ranges[2 * (size_t(bj) * bx + bi) + 1] = hi;
     }
   return ranges;
 }
@@ -261,35 +262,29 @@ GeometryData* dataOf(RTCGeometry geometry) {
 
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
-  if (options.blockFanout != 2 && options.blockFanout != 4 && options.blockFanout != 8)
-    throw Error("GeometryOptions::blockFanout must be 2, 4 or 8, got " + std::to_string(options.blockFanout));
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
   const Placement& p = hf.placement();
   detail::TraversalGrid& grid = d->grid;
   grid.heights = d->heights.get();
-  grid.x[0] = detail::cellAxis(p.x0, p.dx, nx);
-  grid.y[0] = detail::cellAxis(p.y0, p.dy, ny);
-  grid.ranges[0] = nullptr;  // a cell's range comes from its corners
+  grid.x = detail::cellAxis(p.x0, p.dx, nx);
+  grid.y = detail::cellAxis(p.y0, p.dy, ny);
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
-  const int log2Fanout = options.blockFanout == 2 ? 1 : options.blockFanout == 4 ? 2 : 3;
-  d->config = {log2Fanout, options.cellBounds, options.fastStart};
+  d->config = {options.cellBounds, options.fastStart};
   d->occlusionProof = options.occlusionProof;
   // Levels up to the first with at most two blocks a side (the top walk is then a few steps).
   size_t rangeBytes = 0;
   int top = 0;
-  uint32_t scale = 1;
   while (options.blockLevels && top + 1 < detail::kMaxLevels &&
-         (grid.x[top].count > 2 || grid.y[top].count > 2)) {
-    scale *= options.blockFanout;
+         (detail::blockCount(grid.x, top) > 2 || detail::blockCount(grid.y, top) > 2)) {
     ++top;
-    grid.x[top] = detail::blockAxis(grid.x[0], scale);
-    grid.y[top] = detail::blockAxis(grid.y[0], scale);
-    d->ranges[top] = blockRanges(grid, top, options.blockFanout);
+    grid.blocksX[top] = detail::blockCount(grid.x, top);
+    grid.blocksY[top] = detail::blockCount(grid.y, top);
+    d->ranges[top] = blockRanges(grid, top);
     grid.ranges[top] = d->ranges[top].get();
-    rangeBytes += 2 * size_t(grid.x[top].count) * grid.y[top].count * sizeof(float);
+    rangeBytes += 2 * size_t(grid.blocksX[top]) * grid.blocksY[top] * sizeof(float);
   }
   grid.top = top;
   d->bounds = hf.bounds();

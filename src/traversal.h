@@ -1,5 +1,5 @@
 // A ray against a whole heightfield: clip to its box, then one loop over a min-max hierarchy of blocks
-// (a maximum mipmap: level l has blocks of F^l x F^l cells, each with its height range), descending into
+// (a maximum mipmap: level l has blocks of 2^l x 2^l cells, each with its height range), descending into
 // a block whose range the ray's heights overlap over the block's own t-interval, stepping to the next
 // block where they do not, and climbing back up when a step leaves the parent block. At level 0 a cell's
 // range comes from its four corners, which its triangle test needs anyway, and only then are its two
@@ -18,16 +18,18 @@
 
 namespace hfe::detail {
 
-// Levels: 0 is the cells, level l has blocks of F^l cells a side. Enough levels for a side of 2^24 cells
-// at F = 2 (the top level has at most two blocks a side).
+// Levels: 0 is the cells, level l has blocks of 2^l cells a side. Enough levels for a side of 2^24
+// cells (the top level has at most two blocks a side).
 constexpr int kMaxLevels = 25;
 
-// What the traversal reads: the heights, and per level its axes and the [min, max] of every block.
+// What the traversal reads: the heights, the cell axes, and per block level the blocks a side and the
+// [min, max] of every block.
 struct TraversalGrid {
-  Axis x[kMaxLevels], y[kMaxLevels];  // level 0: cells
-  const float* ranges[kMaxLevels];    // level >= 1: 2 per block, row-major: min, max
-  const float* heights;               // nx*ny, row-major
-  int top;                            // the coarsest level (0: no blocks)
+  Axis x, y;                                      // the cells
+  uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // level l >= 1: blocks a side
+  const float* ranges[kMaxLevels];                // level l >= 1: 2 per block, row-major: min, max
+  const float* heights;                           // nx*ny, row-major
+  int top;                                        // the coarsest level (0: no blocks)
   float zmin, zmax;
 };
 
@@ -40,9 +42,8 @@ struct NoCounters {};
 
 // How a traversal is configured, fixed per geometry so the loop has no branch on it.
 struct TraversalConfig {
-  int log2Fanout;  // F = 2^log2Fanout children per block side
-  bool cellBounds;    // test a cell's corner range before its triangles
-  bool fastStart;     // start at the smallest block that holds the clipped segment, not at the top
+  bool cellBounds;  // test a cell's corner range before its triangles
+  bool fastStart;   // start at the smallest block that holds the clipped segment, not at the top
 };
 
 // Relative padding for the height-range and box tests: they only cull, so being generous costs a few
@@ -63,8 +64,8 @@ inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, flo
     return true;
   };
   const float zpad = kRangePad * maxf(std::fabs(g.zmin), std::fabs(g.zmax));
-  if (!slab(r.org.x, r.dir.x, g.x[0].line(0), g.x[0].line(g.x[0].count))) return false;
-  if (!slab(r.org.y, r.dir.y, g.y[0].line(0), g.y[0].line(g.y[0].count))) return false;
+  if (!slab(r.org.x, r.dir.x, g.x.line(0), g.x.line(g.x.count))) return false;
+  if (!slab(r.org.y, r.dir.y, g.y.line(0), g.y.line(g.y.count))) return false;
   if (!slab(r.org.z, r.dir.z, g.zmin - zpad, g.zmax + zpad)) return false;
   t0 = lo;
   t1 = hi;
@@ -84,28 +85,6 @@ struct RayHeights {
   }
 };
 
-// The child along one axis, among those of block `parent` one level down, that the ray is in at t (it
-// entered the parent at or before t): by the walk's own crossing t, or by position without motion.
-HFE_INLINE uint32_t childAt(const Axis& a, const AxisWalk& w, uint32_t parent, int log2Fanout, float t) {
-  const uint32_t lo = parent << log2Fanout;
-  const uint32_t hi = std::min(lo + (1u << log2Fanout) - 1, a.count - 1);
-  uint32_t k;
-  if (w.step > 0) {
-    for (k = lo; k < hi && (a.line(k + 1) - w.o) * w.invD <= t;) ++k;
-  } else if (w.step < 0) {
-    for (k = hi; k > lo && (a.line(k) - w.o) * w.invD <= t;) --k;
-  } else {
-    for (k = lo; k < hi && a.line(k + 1) <= w.o;) ++k;
-  }
-  return k;
-}
-
-// Whether [t0, t1] is longer than the rounding of its ends, so that its middle is inside the block or
-// cell whose crossings bound it.
-HFE_INLINE bool longerThanRounding(float t0, float t1) {
-  return t1 - t0 > kCornerTie * maxf(std::fabs(t0), std::fabs(t1));
-}
-
 // The walk's state that every visit needs, hoisted out of the loop.
 struct Walker {
   const TraversalGrid& g;
@@ -116,22 +95,57 @@ struct Walker {
   uint32_t nx;  // samples per row
 };
 
+// Whether [t0, t1] is longer than the rounding of its ends, so that its middle is inside the block or
+// cell whose crossings bound it.
+HFE_INLINE bool longerThanRounding(float t0, float t1) {
+  return t1 - t0 > kCornerTie * maxf(std::fabs(t0), std::fabs(t1));
+}
+
 // Why a walk ended, beyond running out of segment.
 enum class WalkEnd { Done, Stopped, ProvedOccluded };
 
+// Descending one level along one axis: which of block `parent`'s two children (of level `level`, with
+// `count` of them in all) the ray is in at t (it entered the parent at or before t), and that child's
+// exit crossing, from the one crossing of the parent's middle line; the parent's exit crossing is its far
+// child's. Where the middle crossing is within rounding of t (the ray enters through a corner on the
+// middle line), the walk starts in the earlier child: the ray may touch it there, and a hit at that
+// corner may be in that child's triangles only.
+HFE_INLINE uint32_t childAt(const Axis& a, const AxisWalk& w, uint32_t parent, int level, uint32_t count, float t,
+                            float parentExit, float& childExit) {
+  const uint32_t first = 2 * parent, second = first + 1;
+  const bool hasSecond = second < count;  // the last block of a level may have one child
+  const float tPast = t - kCornerTie * std::fabs(t);
+  if (w.step > 0) {
+    const float tMid = w.crossing(a, second, level);
+    const bool past = hasSecond && tMid < tPast;
+    childExit = past ? parentExit : tMid;
+    return past ? second : first;
+  }
+  if (w.step < 0) {
+    const float tMid = w.crossing(a, second, level);
+    const bool before = hasSecond && !(tMid < tPast);
+    childExit = before ? tMid : parentExit;
+    return before ? second : first;
+  }
+  childExit = kInf;
+  return hasSecond && a.line(second, level) <= w.o ? second : first;
+}
+
 // Walks from block (i, j) of `level` at t, climbing no higher than `topLevel`, until tMax (which hits
-// lower). visitCell(i, j, t0, t1, tMax, onPath) tests a cell and returns the new tMax (-inf to stop).
+// lower). visitCell(i, j, t0, t1, tMax, seenAbove) tests a cell and returns the new tMax (-inf to stop).
+// The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
+// down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
 // With kProveOcclusion, a ray seen wholly above a block or cell and later wholly below another one has
 // crossed the continuous surface in between: the walk ends with ProvedOccluded.
 template <bool kProveOcclusion, bool kStats, class Counters, class VisitCell>
-WalkEnd walk(const Walker& w, const TraversalConfig& cfg, int level, int topLevel, uint32_t i, uint32_t j, float t,
-             float& tMax, Counters& counters, VisitCell& visitCell) {
-  const int b = cfg.log2Fanout;
-  const uint32_t childMask = (1u << b) - 1;
+WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax,
+             Counters& counters, VisitCell& visitCell) {
+  const Axis &ax = w.g.x, &ay = w.g.y;
+  float tx = w.wx.exitT(ax, i, level), ty = w.wy.exitT(ay, j, level);
+  float savedX[kMaxLevels], savedY[kMaxLevels];  // the ancestors' exit crossings, up to `known`
+  int known = level;
   bool seenAbove = false;
   for (;;) {
-    const Axis &ax = w.g.x[level], &ay = w.g.y[level];
-    const float tx = w.wx.nextT(ax, i), ty = w.wy.nextT(ay, j);
     const float tOut = minf(tx, ty);
     const float t1 = minf(tOut, tMax);
     if (level == 0) {
@@ -142,12 +156,14 @@ WalkEnd walk(const Walker& w, const TraversalConfig& cfg, int level, int topLeve
       if (tMax == -kInf) return WalkEnd::Stopped;
     } else {
       if constexpr (kStats) ++counters.blocksVisited[level];
-      const float* range = w.g.ranges[level] + 2 * (size_t(j) * ax.count + i);
+      const float* range = w.g.ranges[level] + 2 * (size_t(j) * w.g.blocksX[level] + i);
       const RayHeights::Span z = w.rz.over(t, t1);
       if (!(z.lo > range[1] || z.hi < range[0])) {  // overlap: into the child the ray is in at t
+        savedX[level] = tx, savedY[level] = ty;
         --level;
-        i = childAt(w.g.x[level], w.wx, i, b, t);
-        j = childAt(w.g.y[level], w.wy, j, b, t);
+        const uint32_t countX = level ? w.g.blocksX[level] : ax.count, countY = level ? w.g.blocksY[level] : ay.count;
+        i = childAt(ax, w.wx, i, level, countX, t, tx, tx);
+        j = childAt(ay, w.wy, j, level, countY, t, ty, ty);
         continue;
       }
       if constexpr (kProveOcclusion) {
@@ -162,39 +178,44 @@ WalkEnd walk(const Walker& w, const TraversalConfig& cfg, int level, int topLeve
       }
     }
     if (!(tOut < tMax)) return WalkEnd::Done;
+    const bool stepX = tx <= ty;
     // Where the ray passes within rounding of a block corner, the walk steps one way and skips the block
     // across the corner; the ray may still clip that block's corner cell. Test that cell too.
-    const bool stepX = tx <= ty;
-    if (std::fabs(tx - ty) <= kCornerTie * std::fabs(tOut)) {
-      const uint32_t s = uint32_t(1) << (b * level);
+    if (std::fabs(tx - ty) <= kCornerTie * tOut) {
       // The cell of the skipped block at the corner: last (or first) cell of this block's column, first
       // (or last) cell of the next row of blocks; or the mirror image when stepping in y.
-      const uint32_t ci = stepX ? (w.wx.step > 0 ? (i + 1) * s - 1 : i * s) : (w.wx.step > 0 ? (i + 1) * s : i * s - 1);
-      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) * s : j * s - 1) : (w.wy.step > 0 ? (j + 1) * s - 1 : j * s);
-      if (ci < w.g.x[0].count && cj < w.g.y[0].count) {  // unsigned: also catches -1
+      const uint32_t ci = stepX ? (w.wx.step > 0 ? ((i + 1) << level) - 1 : i << level)
+                                : (w.wx.step > 0 ? (i + 1) << level : (i << level) - 1);
+      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) << level : (j << level) - 1)
+                                : (w.wy.step > 0 ? ((j + 1) << level) - 1 : j << level);
+      if (ci < ax.count && cj < ay.count) {  // unsigned: also catches -1
         tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax, nullptr);
         if (tMax == -kInf) return WalkEnd::Stopped;
         if (!(tOut < tMax)) return WalkEnd::Done;
       }
     }
+    // Step; where that crosses into the next parent block, continue from there, as high as the
+    // crossing goes.
+    t = tOut;
+    const int from = level;
     if (stepX) {
       i += uint32_t(w.wx.step);
-      if (i >= ax.count) return WalkEnd::Done;  // unsigned: also catches stepping below 0
-      t = tx;
-      // Crossed into the next parent block: continue from there, as high as the crossing goes.
-      while (level < topLevel && (i & childMask) == (w.wx.step > 0 ? 0u : childMask)) {
-        i >>= b, j >>= b;
-        ++level;
-      }
+      if (i >= (level ? w.g.blocksX[level] : ax.count)) return WalkEnd::Done;  // unsigned: also below 0
+      const uint32_t firstChild = w.wx.step > 0 ? 0u : 1u;
+      while (level < topLevel && (i & 1u) == firstChild) i >>= 1, j >>= 1, ++level;
+      tx = w.wx.exitT(ax, i, level);
+      // After a climb the block is in the same row as the ancestor the walk came down from; above
+      // where the walk started there is none.
+      if (level != from) ty = level > known ? w.wy.exitT(ay, j, level) : savedY[level];
     } else {
       j += uint32_t(w.wy.step);
-      if (j >= ay.count) return WalkEnd::Done;
-      t = ty;
-      while (level < topLevel && (j & childMask) == (w.wy.step > 0 ? 0u : childMask)) {
-        i >>= b, j >>= b;
-        ++level;
-      }
+      if (j >= (level ? w.g.blocksY[level] : ay.count)) return WalkEnd::Done;
+      const uint32_t firstChild = w.wy.step > 0 ? 0u : 1u;
+      while (level < topLevel && (j & 1u) == firstChild) i >>= 1, j >>= 1, ++level;
+      ty = w.wy.exitT(ay, j, level);
+      if (level != from) tx = level > known ? w.wx.exitT(ax, i, level) : savedX[level];
     }
+    known = level > known ? level : known;
   }
 }
 
@@ -209,7 +230,7 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return false;
   if constexpr (kStats) ++counters.rays;
-  const Axis &ax = g.x[0], &ay = g.y[0];
+  const Axis &ax = g.x, &ay = g.y;
   const Walker w{g,
                  r,
                  axisWalk(r.org.x, r.dir.x),
@@ -266,14 +287,16 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
   // far end one cell off, the walk just steps into the neighbouring block and climbs from there).
   int level = g.top;
   if (cfg.fastStart) {
-    const uint32_t iEnd = cellIndex(ax, r.org.x + tMax * r.dir.x, 0, ax.count - 1);
-    const uint32_t jEnd = cellIndex(ay, r.org.y + tMax * r.dir.y, 0, ay.count - 1);
+    auto approxCell = [](const Axis& a, float p) {  // a first guess is enough here
+      const float g = (p - a.x0) * a.invDx;
+      return !(g > 0.0f) ? 0u : g >= float(a.count - 1) ? a.count - 1 : uint32_t(g);
+    };
+    const uint32_t iEnd = approxCell(ax, r.org.x + tMax * r.dir.x), jEnd = approxCell(ay, r.org.y + tMax * r.dir.y);
     level = 0;
-    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> (cfg.log2Fanout * level)) != 0) ++level;
+    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> level) != 0) ++level;
   }
-  const int shift = cfg.log2Fanout * level;
-  const WalkEnd end = walk<kProveOcclusion, kStats>(w, cfg, level, g.top, i >> shift, j >> shift, tEnter, tMax,
-                                                     counters, visitCell);
+  const WalkEnd end =
+      walk<kProveOcclusion, kStats>(w, level, g.top, i >> level, j >> level, tEnter, tMax, counters, visitCell);
   if (end == WalkEnd::ProvedOccluded) return true;
   if (end == WalkEnd::Stopped) return false;
 
@@ -289,7 +312,7 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
   };
   const uint32_t i2 = neighbour(ax, w.wx, i, px), j2 = neighbour(ay, w.wy, j, py);
   auto walkCells = [&](uint32_t ci, uint32_t cj) {
-    return walk<false, kStats>(w, cfg, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
+    return walk<false, kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
   };
   if (i2 != i && walkCells(i2, j)) return false;
   if (j2 != j && walkCells(i, j2)) return false;

@@ -104,13 +104,10 @@ struct GeometryOptions {
   // Test each visited cell's height range (from its four corners) against the ray before its
   // triangles. Off only to measure what the test earns (hf_bench's dda-nocellbounds).
   bool cellBounds = true;
-  // A min-max hierarchy (a maximum mipmap): level l has blocks of F^l x F^l cells, each with its height
-  // range, up to a level of at most two blocks a side. Off only to measure what it earns (hf_bench's
-  // dda-flat).
+  // A min-max hierarchy (a maximum mipmap): level l has blocks of 2^l x 2^l cells, each with its height
+  // range, up to a level of at most two blocks a side (2.7 bytes a sample in all). Off only to measure
+  // what it earns (hf_bench's dda-flat).
   bool blockLevels = true;
-  // F, the blocks' fan-out per side: 2, 4 or 8. Other values only to measure the shape (hf_bench's
-  // dda-fanout4, dda-fanout8).
-  uint32_t blockFanout = 2;
   // Start each ray's walk at the smallest block that holds its clipped segment instead of the top
   // level. Off only to measure what it earns (hf_bench's dda-topstart).
   bool fastStart = true;
