@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages hfembree builds, tests and benchmarks with, if any is missing.
+# Installs the Debian 12 packages hfembree builds, tests and benchmarks with, if any is missing (clang: the
+# consumer.clang_fma test builds an application with clang++, and skips without it).
 set -euo pipefail
-packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest)
+packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
