@@ -50,8 +50,9 @@ if(HFE_BUILD_TESTS)
 endif()
 
 # The Python module hfembree (python/; pybind11, Python 3 and numpy from Debian). Not under the sanitizers:
-# an instrumented extension cannot be loaded into the uninstrumented interpreter.
-option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${PROJECT_IS_TOP_LEVEL})
+# an instrumented extension cannot be loaded into the uninstrumented interpreter. Defaults to HFE_BUILD_TOOLS,
+# so that the core-only build (-DHFE_BUILD_IO=OFF -DHFE_BUILD_TOOLS=OFF -DHFE_BUILD_TESTS=OFF) needs Embree alone.
+option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${HFE_BUILD_TOOLS})
 if(HFE_BUILD_PYTHON AND HFE_SANITIZE)
   message(STATUS "hfembree: HFE_SANITIZE is on, so the Python module (HFE_BUILD_PYTHON) is not built")
 elseif(HFE_BUILD_PYTHON)
