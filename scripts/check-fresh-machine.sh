@@ -9,8 +9,7 @@
 #   full  the README's two "Quick start" commands, extracted from the exported README.md and run as written
 #         (install-deps + build + demo render; then scripts/run-tests.sh, the whole suite).
 #   core  a machine with only libembree-dev, cmake, make and g++ (no OpenImageIO, TBB of our own, CLI11,
-#         nlohmann-json, GoogleTest): configure with HFE_BUILD_IO/TOOLS/TESTS=OFF (and any other
-#         HFE_BUILD_* option the tree has), build, install, then
+#         nlohmann-json, GoogleTest): configure with HFE_BUILD_IO/TOOLS/TESTS=OFF, build, install, then
 #         build and run tests/consumer against the installed prefix (find_package) and against the source
 #         tree (add_subdirectory).
 #   both  core, then full (default).
@@ -120,7 +119,7 @@ run_step() {
   chroot "$dir" /usr/bin/env -i HOME=/root TERM=dumb PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     /bin/bash -c "cd /work/hfembree && $cmd" >"$logs/$n.log" 2>&1 </dev/null || rc=$?
   # The test summaries, if any, then the last lines.
-  grep -E '^[0-9]+% tests passed|tests failed out of|^ +[0-9]+ - .*\((Failed|Timeout|SEGFAULT|Subprocess)' "$logs/$n.log" |
+  grep -E '^[0-9]+% tests passed|tests failed out of|^\s+[0-9]+ - .*\((Failed|Timeout|SEGFAULT|Subprocess|Skipped|Not Run)' "$logs/$n.log" |
     sed 's/^/    | /' || true
   tail -n 3 "$logs/$n.log" | sed 's/^/    | /'
   echo "  -> exit $rc, $(elapsed $((SECONDS - t0)))   (log: $logs/$n.log)"
@@ -162,15 +161,12 @@ run_core() {
   run_step "$dir" "$logs" 1 "apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends libembree-dev cmake make g++"
   # None of the other parts' dependencies may be there (Embree's own TBB is).
   run_step "$dir" "$logs" 2 "! dpkg-query -W -f='\${Package} \${Status}\n' libopenimageio-dev libgtest-dev libcli11-dev nlohmann-json3-dev 2>/dev/null | grep 'install ok installed'"
-  # Every optional part off: HFE_BUILD_IO, HFE_BUILD_TOOLS, HFE_BUILD_TESTS and any other HFE_BUILD_* option
-  # the exported tree declares.
-  local off
-  off=$(grep -rhoE --include=CMakeLists.txt 'option\(HFE_BUILD_[A-Z0-9_]+' "$dir/work/hfembree" |
-        sed 's/^option(//' | sort -u | sed 's/.*/-D&=OFF/' | tr '\n' ' ')
-  run_step "$dir" "$logs" 3 "cmake -S . -B build-core -DCMAKE_BUILD_TYPE=Release ${off% }"
+  # The three options of the README's core-only build, nothing else: any other part that a new option
+  # turns on by default would show here as a missing dependency.
+  run_step "$dir" "$logs" 3 "cmake -S . -B build-core -DCMAKE_BUILD_TYPE=Release -DHFE_BUILD_IO=OFF -DHFE_BUILD_TOOLS=OFF -DHFE_BUILD_TESTS=OFF"
   run_step "$dir" "$logs" 4 "cmake --build build-core -j\"\$(nproc)\" && cmake --install build-core --prefix /opt/hfembree"
-  run_step "$dir" "$logs" 5 "cmake -S tests/consumer -B build-consumer -DCMAKE_PREFIX_PATH=/opt/hfembree && cmake --build build-consumer && build-consumer/consumer"
-  run_step "$dir" "$logs" 6 "cmake -S tests/consumer -B build-consumer-subdir -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=/work/hfembree && cmake --build build-consumer-subdir -j\"\$(nproc)\" && build-consumer-subdir/consumer"
+  run_step "$dir" "$logs" 5 "cmake -S tests/consumer -B build-consumer -DCMAKE_PREFIX_PATH=/opt/hfembree && cmake --build build-consumer && build-consumer/consumer && build-consumer/consumer_vertices"
+  run_step "$dir" "$logs" 6 "cmake -S tests/consumer -B build-consumer-subdir -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=/work/hfembree && cmake --build build-consumer-subdir -j\"\$(nproc)\" && build-consumer-subdir/consumer && build-consumer-subdir/consumer_vertices"
   unmount_all
 }
 
