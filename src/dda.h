@@ -32,13 +32,14 @@ struct Axis {
   float x0, dx;
   uint32_t count;  // cells along this axis
   float invDx;     // 1 / dx, for the first guess of cellIndex
-  // Signed conversion: one instruction, where unsigned-to-float takes several. k << level < 2^25.
-  HFE_INLINE float line(uint32_t k, int level = 0) const { return x0 + float(int32_t(k << level)) * dx; }
+  // Line k of blocks of 2^shift cells. Signed conversion: one instruction, where unsigned-to-float takes
+  // several. k << shift < 2^25.
+  HFE_INLINE float line(uint32_t k, int shift = 0) const { return x0 + float(int32_t(k << shift)) * dx; }
 };
 
 inline Axis cellAxis(float x0, float dx, uint32_t samples) { return {x0, dx, samples - 1, 1.0f / dx}; }
-// Blocks of level l along an axis.
-inline uint32_t blockCount(const Axis& a, int level) { return ((a.count - 1) >> level) + 1; }
+// Blocks of 2^shift cells along an axis.
+inline uint32_t blockCount(const Axis& a, int shift) { return ((a.count - 1) >> shift) + 1; }
 
 // The index along one axis of the cell that contains coordinate p, clamped to [lo, hi], consistent with
 // line(): line(k) <= p < line(k+1) unless clamped.
@@ -54,12 +55,12 @@ HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) 
 struct AxisWalk {
   int step;  // +1, -1 or 0
   float o, invD;
-  // The t at which the ray crosses grid line k (of level `level`).
-  HFE_INLINE float crossing(const Axis& a, uint32_t k, int level = 0) const { return (a.line(k, level) - o) * invD; }
-  // The t at which the ray leaves cell (or block of `level`) k.
-  HFE_INLINE float exitT(const Axis& a, uint32_t k, int level = 0) const {
+  // The t at which the ray crosses line k of blocks of 2^shift cells.
+  HFE_INLINE float crossing(const Axis& a, uint32_t k, int shift = 0) const { return (a.line(k, shift) - o) * invD; }
+  // The t at which the ray leaves block k of 2^shift cells (cell k for shift 0).
+  HFE_INLINE float exitT(const Axis& a, uint32_t k, int shift = 0) const {
     if (step == 0) return kInf;
-    return crossing(a, step > 0 ? k + 1 : k, level);
+    return crossing(a, step > 0 ? k + 1 : k, shift);
   }
 };
 

@@ -26,7 +26,6 @@ struct GeometryData {
   std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
   detail::TraversalGrid grid;
   detail::TraversalConfig config;
-  bool occlusionProof = true;
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;
@@ -148,7 +147,7 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
       copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
     };
-    detail::traverse<false, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
+    detail::traverse<kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
   }
   addCounters(d, counters);
 }
@@ -159,7 +158,6 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
   const unsigned N = args->N;
   RTCRayN* ray = args->ray;
   auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterOcclusion(args, f); };
-  const bool prove = d->occlusionProof && args->context->filter == nullptr;
   CountersOf<kStats> counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
@@ -175,10 +173,7 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
       RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    const bool proved =
-        prove ? detail::traverse<true, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit)
-              : detail::traverse<false, kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
-    if (proved) RTCRayN_tfar(ray, N, i) = -detail::kInf;
+    detail::traverse<kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
   }
   addCounters(d, counters);
 }
@@ -221,27 +216,28 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
   b->upper_x = upper(d->bounds.upper.x), b->upper_y = upper(d->bounds.upper.y), b->upper_z = upper(d->bounds.upper.z);
 }
 
-// [min, max] of each block of a level: from the samples of its 2x2 cells at level 1, from its 2x2
-// children's ranges above. Edge blocks may have fewer children.
+// [min, max] of each block of a level: from the samples of its cells at level 1 (corners included), from
+// its 2x2 children's ranges above. Edge blocks may have fewer children.
 std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) {
   const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
   const uint32_t cx = level > 1 ? g.blocksX[level - 1] : g.x.count, cy = level > 1 ? g.blocksY[level - 1] : g.y.count;
+  const uint32_t fanout = 1u << (g.shift[level] - g.shift[level - 1]);
   const uint32_t nx = g.x.count + 1;
   std::unique_ptr<float[]> ranges(new float[2 * size_t(bx) * by]);
   for (uint32_t bj = 0; bj < by; ++bj)
     for (uint32_t bi = 0; bi < bx; ++bi) {
       float lo = detail::kInf, hi = -detail::kInf;
-      const uint32_t i1 = std::min(cx, 2 * bi + 2), j1 = std::min(cy, 2 * bj + 2);
-      if (level == 1) {  // the samples of the block's cells, corners included
-        for (uint32_t j = 2 * bj; j <= j1; ++j)
-          for (uint32_t i = 2 * bi; i <= i1; ++i) {
+      const uint32_t i1 = std::min(cx, fanout * (bi + 1)), j1 = std::min(cy, fanout * (bj + 1));
+      if (level == 1) {
+        for (uint32_t j = fanout * bj; j <= j1; ++j)
+          for (uint32_t i = fanout * bi; i <= i1; ++i) {
             const float h = g.heights[size_t(j) * nx + i];
             lo = std::fmin(lo, h), hi = std::fmax(hi, h);
           }
       } else {
         const float* child = g.ranges[level - 1];
-        for (uint32_t j = 2 * bj; j < j1; ++j)
-          for (uint32_t i = 2 * bi; i < i1; ++i) {
+        for (uint32_t j = fanout * bj; j < j1; ++j)
+          for (uint32_t i = fanout * bi; i < i1; ++i) {
             lo = std::fmin(lo, child[2 * (size_t(j) * cx + i)]);
             hi = std::fmax(hi, child[2 * (size_t(j) * cx + i) + 1]);
           }
@@ -262,6 +258,8 @@ GeometryData* dataOf(RTCGeometry geometry) {
 
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
+  if (options.finestBlockCells != 2 && options.finestBlockCells != 4 && options.finestBlockCells != 8)
+    throw Error("GeometryOptions::finestBlockCells must be 2, 4 or 8, got " + std::to_string(options.finestBlockCells));
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
@@ -273,15 +271,17 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
   d->config = {options.cellBounds, options.fastStart};
-  d->occlusionProof = options.occlusionProof;
   // Levels up to the first with at most two blocks a side (the top walk is then a few steps).
   size_t rangeBytes = 0;
   int top = 0;
+  const int baseShift = options.finestBlockCells == 2 ? 1 : options.finestBlockCells == 4 ? 2 : 3;
+  grid.shift[0] = 0;
   while (options.blockLevels && top + 1 < detail::kMaxLevels &&
-         (detail::blockCount(grid.x, top) > 2 || detail::blockCount(grid.y, top) > 2)) {
+         (detail::blockCount(grid.x, grid.shift[top]) > 2 || detail::blockCount(grid.y, grid.shift[top]) > 2)) {
     ++top;
-    grid.blocksX[top] = detail::blockCount(grid.x, top);
-    grid.blocksY[top] = detail::blockCount(grid.y, top);
+    grid.shift[top] = top + baseShift - 1;
+    grid.blocksX[top] = detail::blockCount(grid.x, grid.shift[top]);
+    grid.blocksY[top] = detail::blockCount(grid.y, grid.shift[top]);
     d->ranges[top] = blockRanges(grid, top);
     grid.ranges[top] = d->ranges[top].get();
     rangeBytes += 2 * size_t(grid.blocksX[top]) * grid.blocksY[top] * sizeof(float);

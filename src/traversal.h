@@ -26,6 +26,7 @@ constexpr int kMaxLevels = 25;
 // [min, max] of every block.
 struct TraversalGrid {
   Axis x, y;                                      // the cells
+  int shift[kMaxLevels];                          // a block of level l spans 2^shift[l] cells a side
   uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // level l >= 1: blocks a side
   const float* ranges[kMaxLevels];                // level l >= 1: 2 per block, row-major: min, max
   const float* heights;                           // nx*ny, row-major
@@ -95,14 +96,8 @@ struct Walker {
   uint32_t nx;  // samples per row
 };
 
-// Whether [t0, t1] is longer than the rounding of its ends, so that its middle is inside the block or
-// cell whose crossings bound it.
-HFE_INLINE bool longerThanRounding(float t0, float t1) {
-  return t1 - t0 > kCornerTie * maxf(std::fabs(t0), std::fabs(t1));
-}
-
-// Why a walk ended, beyond running out of segment.
-enum class WalkEnd { Done, Stopped, ProvedOccluded };
+// Why a walk ended: out of segment or grid, or stopped by an occlusion hit.
+enum class WalkEnd { Done, Stopped };
 
 // Descending one level along one axis: which of block `parent`'s two children (of level `level`, with
 // `count` of them in all) the ray is in at t (it entered the parent at or before t), and that child's
@@ -110,49 +105,54 @@ enum class WalkEnd { Done, Stopped, ProvedOccluded };
 // child's. Where the middle crossing is within rounding of t (the ray enters through a corner on the
 // middle line), the walk starts in the earlier child: the ray may touch it there, and a hit at that
 // corner may be in that child's triangles only.
-HFE_INLINE uint32_t childAt(const Axis& a, const AxisWalk& w, uint32_t parent, int level, uint32_t count, float t,
+HFE_INLINE uint32_t childAt(const Axis& a, const AxisWalk& w, uint32_t parent, int shift, uint32_t count, float t,
                             float parentExit, float& childExit) {
   const uint32_t first = 2 * parent, second = first + 1;
   const bool hasSecond = second < count;  // the last block of a level may have one child
   const float tPast = t - kCornerTie * std::fabs(t);
   if (w.step > 0) {
-    const float tMid = w.crossing(a, second, level);
+    const float tMid = w.crossing(a, second, shift);
     const bool past = hasSecond && tMid < tPast;
     childExit = past ? parentExit : tMid;
     return past ? second : first;
   }
   if (w.step < 0) {
-    const float tMid = w.crossing(a, second, level);
+    const float tMid = w.crossing(a, second, shift);
     const bool before = hasSecond && !(tMid < tPast);
     childExit = before ? tMid : parentExit;
     return before ? second : first;
   }
   childExit = kInf;
-  return hasSecond && a.line(second, level) <= w.o ? second : first;
+  return hasSecond && a.line(second, shift) <= w.o ? second : first;
+}
+
+// Descending from a block of 2^bits x 2^bits cells to its cells: the cell the ray is in at t (by
+// startCell, which starts early within rounding) and its exit crossing.
+HFE_INLINE uint32_t cellAt(const Axis& a, const AxisWalk& w, float d, uint32_t parent, int bits, float t,
+                           float& cellExit) {
+  const uint32_t lo = parent << bits, hi = std::min(lo + (1u << bits) - 1, a.count - 1);
+  const uint32_t k = startCell(a, w, w.o + t * d, t, lo, hi);
+  cellExit = w.exitT(a, k);
+  return k;
 }
 
 // Walks from block (i, j) of `level` at t, climbing no higher than `topLevel`, until tMax (which hits
-// lower). visitCell(i, j, t0, t1, tMax, seenAbove) tests a cell and returns the new tMax (-inf to stop).
+// lower). visitCell(i, j, t0, t1, tMax) tests a cell and returns the new tMax (-inf to stop).
 // The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
 // down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
-// With kProveOcclusion, a ray seen wholly above a block or cell and later wholly below another one has
-// crossed the continuous surface in between: the walk ends with ProvedOccluded.
-template <bool kProveOcclusion, bool kStats, class Counters, class VisitCell>
+template <bool kStats, class Counters, class VisitCell>
 WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax,
              Counters& counters, VisitCell& visitCell) {
   const Axis &ax = w.g.x, &ay = w.g.y;
-  float tx = w.wx.exitT(ax, i, level), ty = w.wy.exitT(ay, j, level);
+  const int* shift = w.g.shift;
+  float tx = w.wx.exitT(ax, i, shift[level]), ty = w.wy.exitT(ay, j, shift[level]);
   float savedX[kMaxLevels], savedY[kMaxLevels];  // the ancestors' exit crossings, up to `known`
   int known = level;
-  bool seenAbove = false;
   for (;;) {
     const float tOut = minf(tx, ty);
     const float t1 = minf(tOut, tMax);
     if (level == 0) {
-      tMax = visitCell(i, j, t, t1, tMax, kProveOcclusion ? &seenAbove : nullptr);
-      if constexpr (kProveOcclusion) {
-        if (tMax == kInf) return WalkEnd::ProvedOccluded;  // visitCell's mark of a proof
-      }
+      tMax = visitCell(i, j, t, t1, tMax);
       if (tMax == -kInf) return WalkEnd::Stopped;
     } else {
       if constexpr (kStats) ++counters.blocksVisited[level];
@@ -161,20 +161,16 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       if (!(z.lo > range[1] || z.hi < range[0])) {  // overlap: into the child the ray is in at t
         savedX[level] = tx, savedY[level] = ty;
         --level;
-        const uint32_t countX = level ? w.g.blocksX[level] : ax.count, countY = level ? w.g.blocksY[level] : ay.count;
-        i = childAt(ax, w.wx, i, level, countX, t, tx, tx);
-        j = childAt(ay, w.wy, j, level, countY, t, ty, ty);
-        continue;
-      }
-      if constexpr (kProveOcclusion) {
-        // Wholly above (below) a block over a span longer than rounding: its middle is over the block,
-        // above (below) the surface. Below after above: the segment crossed the surface in between.
-        if (longerThanRounding(t, t1)) {
-          if (z.lo > range[1])
-            seenAbove = true;
-          else if (seenAbove)
-            return WalkEnd::ProvedOccluded;
+        const int bits = shift[level + 1] - shift[level];
+        if (bits == 1) {
+          const uint32_t countX = level ? w.g.blocksX[level] : ax.count, countY = level ? w.g.blocksY[level] : ay.count;
+          i = childAt(ax, w.wx, i, shift[level], countX, t, tx, tx);
+          j = childAt(ay, w.wy, j, shift[level], countY, t, ty, ty);
+        } else {  // only from the finest blocks to their cells
+          i = cellAt(ax, w.wx, w.r.dir.x, i, bits, t, tx);
+          j = cellAt(ay, w.wy, w.r.dir.y, j, bits, t, ty);
         }
+        continue;
       }
     }
     if (!(tOut < tMax)) return WalkEnd::Done;
@@ -184,12 +180,13 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
     if (std::fabs(tx - ty) <= kCornerTie * tOut) {
       // The cell of the skipped block at the corner: last (or first) cell of this block's column, first
       // (or last) cell of the next row of blocks; or the mirror image when stepping in y.
-      const uint32_t ci = stepX ? (w.wx.step > 0 ? ((i + 1) << level) - 1 : i << level)
-                                : (w.wx.step > 0 ? (i + 1) << level : (i << level) - 1);
-      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) << level : (j << level) - 1)
-                                : (w.wy.step > 0 ? ((j + 1) << level) - 1 : j << level);
+      const int s = shift[level];
+      const uint32_t ci = stepX ? (w.wx.step > 0 ? ((i + 1) << s) - 1 : i << s)
+                                : (w.wx.step > 0 ? (i + 1) << s : (i << s) - 1);
+      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) << s : (j << s) - 1)
+                                : (w.wy.step > 0 ? ((j + 1) << s) - 1 : j << s);
       if (ci < ax.count && cj < ay.count) {  // unsigned: also catches -1
-        tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax, nullptr);
+        tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax);
         if (tMax == -kInf) return WalkEnd::Stopped;
         if (!(tOut < tMax)) return WalkEnd::Done;
       }
@@ -201,34 +198,41 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
     if (stepX) {
       i += uint32_t(w.wx.step);
       if (i >= (level ? w.g.blocksX[level] : ax.count)) return WalkEnd::Done;  // unsigned: also below 0
-      const uint32_t firstChild = w.wx.step > 0 ? 0u : 1u;
-      while (level < topLevel && (i & 1u) == firstChild) i >>= 1, j >>= 1, ++level;
-      tx = w.wx.exitT(ax, i, level);
+      while (level < topLevel) {
+        const int bits = shift[level + 1] - shift[level];
+        const uint32_t mask = (1u << bits) - 1;
+        if ((i & mask) != (w.wx.step > 0 ? 0u : mask)) break;
+        i >>= bits, j >>= bits, ++level;
+      }
+      tx = w.wx.exitT(ax, i, shift[level]);
       // After a climb the block is in the same row as the ancestor the walk came down from; above
       // where the walk started there is none.
-      if (level != from) ty = level > known ? w.wy.exitT(ay, j, level) : savedY[level];
+      if (level != from) ty = level > known ? w.wy.exitT(ay, j, shift[level]) : savedY[level];
     } else {
       j += uint32_t(w.wy.step);
       if (j >= (level ? w.g.blocksY[level] : ay.count)) return WalkEnd::Done;
-      const uint32_t firstChild = w.wy.step > 0 ? 0u : 1u;
-      while (level < topLevel && (j & 1u) == firstChild) i >>= 1, j >>= 1, ++level;
-      ty = w.wy.exitT(ay, j, level);
-      if (level != from) tx = level > known ? w.wx.exitT(ax, i, level) : savedX[level];
+      while (level < topLevel) {
+        const int bits = shift[level + 1] - shift[level];
+        const uint32_t mask = (1u << bits) - 1;
+        if ((j & mask) != (w.wy.step > 0 ? 0u : mask)) break;
+        i >>= bits, j >>= bits, ++level;
+      }
+      ty = w.wy.exitT(ay, j, shift[level]);
+      if (level != from) tx = level > known ? w.wx.exitT(ax, i, shift[level]) : savedX[level];
     }
     known = level > known ? level : known;
   }
 }
 
-// Traces one ray; counters is a TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax) is called for each candidate hit closer than the current tMax,
-// nearest first within a cell, and returns the new tMax: the hit's t if accepted, -inf to end the walk
-// (occlusion), or tMax unchanged if a filter rejected it. With kProveOcclusion (occlusion rays with no
-// filter that could reject a hit), returns true when the walk proved the ray occluded without a
-// triangle: the caller marks it occluded.
-template <bool kProveOcclusion, bool kStats, class Counters, class OnHit>
-bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom& r, float tnear, float tfar,
+// Traces one ray; counters is a TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax)
+// is called for each candidate hit closer than the current tMax, nearest first within a cell, and
+// returns the new tMax: the hit's t if accepted, -inf to end the walk (occlusion), or tMax unchanged if a
+// filter rejected it.
+template <bool kStats, class Counters, class OnHit>
+void traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom& r, float tnear, float tfar,
               Counters& counters, OnHit&& onHit) {
   float tEnter, tExit;
-  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return false;
+  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
   const Axis &ax = g.x, &ay = g.y;
   const Walker w{g,
@@ -240,27 +244,14 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
                  tnear,
                  ax.count + 1};
 
-  // seenAbove, the walk's, is given for the cells on its path when it proves occlusion: a cell the ray
-  // passes wholly above sets it, one it then passes wholly below proves occlusion (returned as
-  // tMax = +inf, which no other visit returns).
-  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur, bool* seenAbove) -> float {
+  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     if constexpr (kStats) ++counters.cellsVisited;
     const float* h = g.heights + size_t(j) * w.nx + i;
     const float h00 = h[0], h10 = h[1], h01 = h[w.nx], h11 = h[w.nx + 1];
     if (cfg.cellBounds) {
       const float lo = minf(minf(h00, h10), minf(h01, h11)), hi = maxf(maxf(h00, h10), maxf(h01, h11));
       const RayHeights::Span z = w.rz.over(t0, t1);
-      if (z.lo > hi || z.hi < lo) {
-        if constexpr (kProveOcclusion) {
-          if (seenAbove && longerThanRounding(t0, t1)) {
-            if (z.lo > hi)
-              *seenAbove = true;
-            else if (*seenAbove)
-              return kInf;
-          }
-        }
-        return tCur;
-      }
+      if (z.lo > hi || z.hi < lo) return tCur;
     }
     if constexpr (kStats) ++counters.cellsPassed, counters.triangleTests += 2;
     const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
@@ -293,12 +284,11 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
     };
     const uint32_t iEnd = approxCell(ax, r.org.x + tMax * r.dir.x), jEnd = approxCell(ay, r.org.y + tMax * r.dir.y);
     level = 0;
-    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> level) != 0) ++level;
+    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> g.shift[level]) != 0) ++level;
   }
-  const WalkEnd end =
-      walk<kProveOcclusion, kStats>(w, level, g.top, i >> level, j >> level, tEnter, tMax, counters, visitCell);
-  if (end == WalkEnd::ProvedOccluded) return true;
-  if (end == WalkEnd::Stopped) return false;
+  if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell) ==
+      WalkEnd::Stopped)
+    return;
 
   // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
   // it, and rounding decides which one's triangles report the hit: walk the other column (row) as well,
@@ -312,12 +302,11 @@ bool traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
   };
   const uint32_t i2 = neighbour(ax, w.wx, i, px), j2 = neighbour(ay, w.wy, j, py);
   auto walkCells = [&](uint32_t ci, uint32_t cj) {
-    return walk<false, kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
+    return walk<kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
   };
-  if (i2 != i && walkCells(i2, j)) return false;
-  if (j2 != j && walkCells(i, j2)) return false;
+  if (i2 != i && walkCells(i2, j)) return;
+  if (j2 != j && walkCells(i, j2)) return;
   if (i2 != i && j2 != j) walkCells(i2, j2);
-  return false;
 }
 
 }  // namespace hfe::detail

@@ -56,10 +56,7 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   rtcSetSceneFlags(bvhScene_, flags);
   for (size_t k = 0; k < setup_.heightfields.size(); ++k) {
     const Heightfield& hf = *setup_.heightfields[k];
-    GeometryOptions options = setup_.options;
-    // A filter on the geometry itself can reject any hit: occlusion must then be found by triangles.
-    if (setup_.rejectOddPrimIDs && !setup_.filterInContext) options.occlusionProof = false;
-    RTCGeometry g = newHeightfieldGeometry(device, hf, options);
+    RTCGeometry g = newHeightfieldGeometry(device, hf, setup_.options);
     ddaGeoms_.push_back(g);
     RTCGeometry t = newTriangleGeometry(device, hf);
     bvhGeoms_.push_back(t);

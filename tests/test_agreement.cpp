@@ -262,6 +262,21 @@ TEST_F(Agreement, CellBoundsOffAgrees) {
   checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
 }
 
+// The hierarchy's other shapes and the walk without its fast start trace the same surface.
+TEST_F(Agreement, OtherHierarchyShapesAgree) {
+  const uint32_t n = 300;
+  const auto h = fbmHeights(n, n, 24, 30, 0.4f);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  for (uint32_t finest : {2u, 4u}) {
+    SceneSetup setup;
+    setup.options.finestBlockCells = finest;
+    checkTerrain("finest" + std::to_string(finest), device_.get(), hf, 6000, 1100 + finest, setup);
+  }
+  SceneSetup setup;
+  setup.options.fastStart = false;
+  checkTerrain("topstart", device_.get(), hf, 6000, 1110, setup);
+}
+
 TEST_F(Agreement, ShadingNormalsAndStatsOnAgree) {
   const uint32_t n = 200;
   const auto h = fbmHeights(n, n, 20, 15, 0.4f);

@@ -167,15 +167,19 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   const auto rays = mixedRays(hf, 12000);
   GeometryOptions full;
   full.collectStats = true;
-  GeometryOptions noCellBounds = full, noBlocks = full, neither = full;
+  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full,
+                  topStart = full;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
+  finest2.finestBlockCells = 2;
+  finest4.finestBlockCells = 4;
+  topStart.fastStart = false;
   DdaScene ref(device_.get(), hf, full);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither}) {
+  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart}) {
     DdaScene other(device_.get(), hf, *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
@@ -183,14 +187,26 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
       for (size_t i = 0; i < rays.size(); ++i) differ += !sameBits(hits[i], refHits[k][i]);
     }
     const TraversalStats s = traversalStats(other.geometry);
-    std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels
+    std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
+              << o->finestBlockCells << " fastStart " << o->fastStart
               << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
               << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
-    EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels;
+    EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
+                          << o->finestBlockCells << " fastStart " << o->fastStart;
     EXPECT_EQ(s.rays, refStats.rays);
     EXPECT_GE(s.triangleTests, refStats.triangleTests);
     if (!o->cellBounds) EXPECT_GT(s.triangleTests, refStats.triangleTests);
     if (!o->blockLevels) EXPECT_GT(s.cellsVisited, refStats.cellsVisited);
+  }
+}
+
+TEST_F(EmbreeApi, FinestBlockCellsOtherThan248IsAnError) {
+  const auto h = terrainHeights(16, 35);
+  const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});
+  for (uint32_t bad : {0u, 1u, 3u, 16u}) {
+    GeometryOptions o;
+    o.finestBlockCells = bad;
+    EXPECT_THROW(newHeightfieldGeometry(device_.get(), hf, o), Error) << bad;
   }
 }
 

@@ -94,20 +94,16 @@ class ShadingNormals {
 struct GeometryOptions {
   // Build per-vertex shading normals with the geometry (see shadingNormal()). Off: no memory for them.
   bool shadingNormals = false;
-  // Occlusion rays may end without a triangle test: a ray seen wholly above a block of the terrain and
-  // later wholly below another one has crossed the surface (it is continuous over the grid), so it is
-  // occluded. That is only the answer if no filter can reject the crossing hit. A filter on the
-  // intersect context is seen and turns the proof off for that call; a filter set on this geometry
-  // itself (rtcSetGeometryOccludedFilterFunction) cannot be seen through Embree's API: build such a
-  // geometry with occlusionProof off.
-  bool occlusionProof = true;
   // Test each visited cell's height range (from its four corners) against the ray before its
   // triangles. Off only to measure what the test earns (hf_bench's dda-nocellbounds).
   bool cellBounds = true;
-  // A min-max hierarchy (a maximum mipmap): level l has blocks of 2^l x 2^l cells, each with its height
-  // range, up to a level of at most two blocks a side (2.7 bytes a sample in all). Off only to measure
-  // what it earns (hf_bench's dda-flat).
+  // A min-max hierarchy (a maximum mipmap): blocks of finestBlockCells x finestBlockCells cells, then
+  // every level twice as wide, up to a level of at most two blocks a side; each block keeps its height
+  // range. Off only to measure what it earns (hf_bench's dda-flat).
   bool blockLevels = true;
+  // Cells a side of the finest blocks: 8 (0.17 bytes a sample for the whole hierarchy), 4 or 2 (2.7).
+  // Other than 8 only to measure the shape (hf_bench's dda-finest2, dda-finest4).
+  uint32_t finestBlockCells = 8;
   // Start each ray's walk at the smallest block that holds its clipped segment instead of the top
   // level. Off only to measure what it earns (hf_bench's dda-topstart).
   bool fastStart = true;

@@ -21,9 +21,10 @@ const char* embreeErrorName(RTCError e) {
 }  // namespace
 
 const std::vector<Method>& allMethods() {
-  static const std::vector<Method> methods{Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,
-                                           Method::Bvh,       Method::BvhCompact,      Method::BvhRobust,
-                                           Method::BvhHigh,   Method::Grid,            Method::Floor};
+  static const std::vector<Method> methods{
+      Method::Dda,        Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2, Method::DdaFinest4,
+      Method::DdaTopStart, Method::Bvh,            Method::BvhCompact, Method::BvhRobust, Method::BvhHigh,
+      Method::Grid,       Method::Floor};
   return methods;
 }
 
@@ -32,6 +33,9 @@ std::string methodName(Method m) {
     case Method::Dda: return "dda";
     case Method::DdaNoCellBounds: return "dda-nocellbounds";
     case Method::DdaFlat: return "dda-flat";
+    case Method::DdaFinest2: return "dda-finest2";
+    case Method::DdaFinest4: return "dda-finest4";
+    case Method::DdaTopStart: return "dda-topstart";
     case Method::Bvh: return "bvh";
     case Method::BvhCompact: return "bvh-compact";
     case Method::BvhRobust: return "bvh-robust";
@@ -51,7 +55,10 @@ Method parseMethod(const std::string& name) {
   throw Error("unknown method '" + name + "' (methods: " + valid + ")");
 }
 
-bool isDda(Method m) { return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat; }
+bool isDda(Method m) {
+  return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat || m == Method::DdaFinest2 ||
+         m == Method::DdaFinest4 || m == Method::DdaTopStart;
+}
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
 
@@ -69,11 +76,16 @@ BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightf
       case Method::Dda:
       case Method::DdaNoCellBounds:
       case Method::DdaFlat:
+      case Method::DdaFinest2:
+      case Method::DdaFinest4:
+      case Method::DdaTopStart:
       case Method::Floor: {
         // Each ablation turns off one trick of the default configuration; floor keeps only the box clip.
         GeometryOptions options;
         options.cellBounds = method != Method::DdaNoCellBounds;
         options.blockLevels = method != Method::DdaFlat;
+        options.finestBlockCells = method == Method::DdaFinest2 ? 2 : method == Method::DdaFinest4 ? 4 : 8;
+        options.fastStart = method != Method::DdaTopStart;
         options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;
         heightfield_ = newHeightfieldGeometry(device, hf, options);

@@ -14,7 +14,10 @@
 
 namespace hfe::bench {
 
-enum class Method { Dda, DdaNoCellBounds, DdaFlat, Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor };
+enum class Method {
+  Dda, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4, DdaTopStart,
+  Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor
+};
 
 const std::vector<Method>& allMethods();
 std::string methodName(Method m);
