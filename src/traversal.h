@@ -148,12 +148,29 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   float tx = w.wx.exitT(ax, i, shift[level]), ty = w.wy.exitT(ay, j, shift[level]);
   float savedX[kMaxLevels], savedY[kMaxLevels];  // the ancestors' exit crossings, up to `known`
   int known = level;
+  const int finestShift = topLevel > 0 ? shift[1] : 31;  // cells a side of a finest block, as a shift
   for (;;) {
-    const float tOut = minf(tx, ty);
+    float tOut = minf(tx, ty);
     const float t1 = minf(tOut, tMax);
     if (level == 0) {
-      tMax = visitCell(i, j, t, t1, tMax);
-      if (tMax == -kInf) return WalkEnd::Stopped;
+      // Most steps are between the cells of one finest block and need none of the block machinery: a
+      // loop of their own, left for the general step below at a block's edge, the grid's or a corner.
+      for (;;) {
+        tMax = visitCell(i, j, t, minf(tOut, tMax), tMax);
+        if (tMax == -kInf) return WalkEnd::Stopped;
+        if (!(tOut < tMax)) return WalkEnd::Done;
+        const bool stepX = tx <= ty;
+        const uint32_t ni = i + (stepX ? uint32_t(w.wx.step) : 0u), nj = j + (stepX ? 0u : uint32_t(w.wy.step));
+        if ((((ni ^ i) | (nj ^ j)) >> finestShift) != 0 || ni >= ax.count || nj >= ay.count ||
+            std::fabs(tx - ty) <= kCornerTie * tOut)
+          break;
+        t = tOut, i = ni, j = nj;
+        if (stepX)
+          tx = w.wx.exitT(ax, i);
+        else
+          ty = w.wy.exitT(ay, j);
+        tOut = minf(tx, ty);
+      }
     } else {
       if constexpr (kStats) ++counters.blocksVisited[level];
       const float* range = w.g.ranges[level] + 2 * (size_t(j) * w.g.blocksX[level] + i);
