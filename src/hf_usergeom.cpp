@@ -21,6 +21,8 @@ struct HeightfieldAccess {
 
 namespace {
 
+constexpr uint32_t kTopBlocks = 32;
+
 struct GeometryData {
   std::shared_ptr<const float[]> heights;
   std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
@@ -271,13 +273,15 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
   d->config = {options.cellBounds, options.fastStart};
-  // Levels up to the first with at most two blocks a side (the top walk is then a few steps).
+  // Levels up to the first with at most kTopBlocks blocks a side: the top is walked as a plain DDA.
+  // Measured (callgrind, land64 and fBm 1000^2): 32 blocks a side at the top took 5-12 % fewer
+  // instructions than 2 or 8, and was as fast or faster; more levels only add descents.
   size_t rangeBytes = 0;
   int top = 0;
   const int baseShift = options.finestBlockCells == 2 ? 1 : options.finestBlockCells == 4 ? 2 : 3;
   grid.shift[0] = 0;
   while (options.blockLevels && top + 1 < detail::kMaxLevels &&
-         (detail::blockCount(grid.x, grid.shift[top]) > 2 || detail::blockCount(grid.y, grid.shift[top]) > 2)) {
+         (detail::blockCount(grid.x, grid.shift[top]) > kTopBlocks || detail::blockCount(grid.y, grid.shift[top]) > kTopBlocks)) {
     ++top;
     grid.shift[top] = top + baseShift - 1;
     grid.blocksX[top] = detail::blockCount(grid.x, grid.shift[top]);

@@ -18,8 +18,8 @@
 
 namespace hfe::detail {
 
-// Levels: 0 is the cells, level l has blocks of 2^l cells a side. Enough levels for a side of 2^24
-// cells (the top level has at most two blocks a side).
+// Levels: 0 is the cells, level l >= 1 has blocks of 2^shift[l] cells a side (the finest 2, 4 or 8, then
+// doubling). More than enough levels for a side of 2^24 cells.
 constexpr int kMaxLevels = 25;
 
 // What the traversal reads: the heights, the cell axes, and per block level the blocks a side and the

@@ -98,7 +98,7 @@ struct GeometryOptions {
   // triangles. Off only to measure what the test earns (hf_bench's dda-nocellbounds).
   bool cellBounds = true;
   // A min-max hierarchy (a maximum mipmap): blocks of finestBlockCells x finestBlockCells cells, then
-  // every level twice as wide, up to a level of at most two blocks a side; each block keeps its height
+  // every level twice as wide, up to a level of at most 32 blocks a side; each block keeps its height
   // range. Off only to measure what it earns (hf_bench's dda-flat).
   bool blockLevels = true;
   // Cells a side of the finest blocks: 8 (0.17 bytes a sample for the whole hierarchy), 4 or 2 (2.7).
