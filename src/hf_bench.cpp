@@ -33,7 +33,7 @@ const char* kUsage = R"(usage: hf_bench [options]
   --scene FILE         also measure this pbrt scene's camera rays on its largest heightfield (repeatable;
                        with --report it is rendered in the render-error part too)
   -I DIR               folder for the scenes' includes (landsea-big needs a sea-l.pbrt: hf_terrain makes it)
-  --methods A,B,...    subset of: dda, dda-nocellbounds, dda-flat, dda-finest2, dda-finest4, dda-topstart, bvh,
+  --methods A,B,...    subset of: dda, dda-nocellbounds, dda-flat, dda-finest2, dda-finest4, bvh,
                        bvh-compact, bvh-robust, bvh-high, grid, floor (the DDA geometry's callbacks reduced to the
                        box clip: Embree's user-geometry cost)
   --ray-sets A,B,...   subset of: camera, topdown, grazing, random, shadow, scene

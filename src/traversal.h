@@ -44,7 +44,6 @@ struct NoCounters {};
 // How a traversal is configured, fixed per geometry so the loop has no branch on it.
 struct TraversalConfig {
   bool cellBounds;  // test a cell's corner range before its triangles
-  bool fastStart;   // start at the smallest block that holds the clipped segment, not at the top
 };
 
 // Relative padding for the height-range and box tests: they only cull, so being generous costs a few
@@ -291,18 +290,9 @@ void traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
   const uint32_t i = startCell(ax, w.wx, px, tEnter, 0, ax.count - 1);
   const uint32_t j = startCell(ay, w.wy, py, tEnter, 0, ay.count - 1);
   float tMax = minf(tfar, tExit);
-  // The smallest block that holds both ends of the segment (found by position: if rounding puts the
-  // far end one cell off, the walk just steps into the neighbouring block and climbs from there).
-  int level = g.top;
-  if (cfg.fastStart) {
-    auto approxCell = [](const Axis& a, float p) {  // a first guess is enough here
-      const float g = (p - a.x0) * a.invDx;
-      return !(g > 0.0f) ? 0u : g >= float(a.count - 1) ? a.count - 1 : uint32_t(g);
-    };
-    const uint32_t iEnd = approxCell(ax, r.org.x + tMax * r.dir.x), jEnd = approxCell(ay, r.org.y + tMax * r.dir.y);
-    level = 0;
-    while (level < g.top && (((i ^ iEnd) | (j ^ jEnd)) >> g.shift[level]) != 0) ++level;
-  }
+  // From the top block that holds the start cell. (Starting at the smallest block that holds the whole
+  // segment measured no faster on any set, shadow rays included: docs/PERFORMANCE.md.)
+  const int level = g.top;
   if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell) ==
       WalkEnd::Stopped)
     return;

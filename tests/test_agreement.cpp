@@ -262,7 +262,7 @@ TEST_F(Agreement, CellBoundsOffAgrees) {
   checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
 }
 
-// The hierarchy's other shapes and the walk without its fast start trace the same surface.
+// The hierarchy's other shapes trace the same surface.
 TEST_F(Agreement, OtherHierarchyShapesAgree) {
   const uint32_t n = 300;
   const auto h = fbmHeights(n, n, 24, 30, 0.4f);
@@ -272,9 +272,6 @@ TEST_F(Agreement, OtherHierarchyShapesAgree) {
     setup.options.finestBlockCells = finest;
     checkTerrain("finest" + std::to_string(finest), device_.get(), hf, 6000, 1100 + finest, setup);
   }
-  SceneSetup setup;
-  setup.options.fastStart = false;
-  checkTerrain("topstart", device_.get(), hf, 6000, 1110, setup);
 }
 
 TEST_F(Agreement, ShadingNormalsAndStatsOnAgree) {

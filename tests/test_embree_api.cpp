@@ -167,19 +167,17 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   const auto rays = mixedRays(hf, 12000);
   GeometryOptions full;
   full.collectStats = true;
-  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full,
-                  topStart = full;
+  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
   finest2.finestBlockCells = 2;
   finest4.finestBlockCells = 4;
-  topStart.fastStart = false;
   DdaScene ref(device_.get(), hf, full);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart}) {
+  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4}) {
     DdaScene other(device_.get(), hf, *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
@@ -188,11 +186,11 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
     }
     const TraversalStats s = traversalStats(other.geometry);
     std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
-              << o->finestBlockCells << " fastStart " << o->fastStart
+              << o->finestBlockCells
               << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
               << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
     EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
-                          << o->finestBlockCells << " fastStart " << o->fastStart;
+                          << o->finestBlockCells;
     EXPECT_EQ(s.rays, refStats.rays);
     EXPECT_GE(s.triangleTests, refStats.triangleTests);
     if (!o->cellBounds) EXPECT_GT(s.triangleTests, refStats.triangleTests);

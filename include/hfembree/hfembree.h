@@ -104,9 +104,6 @@ struct GeometryOptions {
   // Cells a side of the finest blocks: 8 (0.17 bytes a sample for the whole hierarchy), 4 or 2 (2.7).
   // Other than 8 only to measure the shape (hf_bench's dda-finest2, dda-finest4).
   uint32_t finestBlockCells = 8;
-  // Start each ray's walk at the smallest block that holds its clipped segment instead of the top
-  // level. Off only to measure what it earns (hf_bench's dda-topstart).
-  bool fastStart = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;

@@ -22,9 +22,9 @@ const char* embreeErrorName(RTCError e) {
 
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,        Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2, Method::DdaFinest4,
-      Method::DdaTopStart, Method::Bvh,            Method::BvhCompact, Method::BvhRobust, Method::BvhHigh,
-      Method::Grid,       Method::Floor};
+      Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2, Method::DdaFinest4,
+      Method::Bvh,       Method::BvhCompact,      Method::BvhRobust, Method::BvhHigh,    Method::Grid,
+      Method::Floor};
   return methods;
 }
 
@@ -35,7 +35,6 @@ std::string methodName(Method m) {
     case Method::DdaFlat: return "dda-flat";
     case Method::DdaFinest2: return "dda-finest2";
     case Method::DdaFinest4: return "dda-finest4";
-    case Method::DdaTopStart: return "dda-topstart";
     case Method::Bvh: return "bvh";
     case Method::BvhCompact: return "bvh-compact";
     case Method::BvhRobust: return "bvh-robust";
@@ -57,7 +56,7 @@ Method parseMethod(const std::string& name) {
 
 bool isDda(Method m) {
   return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat || m == Method::DdaFinest2 ||
-         m == Method::DdaFinest4 || m == Method::DdaTopStart;
+         m == Method::DdaFinest4;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
@@ -78,14 +77,12 @@ BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightf
       case Method::DdaFlat:
       case Method::DdaFinest2:
       case Method::DdaFinest4:
-      case Method::DdaTopStart:
       case Method::Floor: {
         // Each ablation turns off one trick of the default configuration; floor keeps only the box clip.
         GeometryOptions options;
         options.cellBounds = method != Method::DdaNoCellBounds;
         options.blockLevels = method != Method::DdaFlat;
         options.finestBlockCells = method == Method::DdaFinest2 ? 2 : method == Method::DdaFinest4 ? 4 : 8;
-        options.fastStart = method != Method::DdaTopStart;
         options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;
         heightfield_ = newHeightfieldGeometry(device, hf, options);

@@ -15,7 +15,7 @@
 namespace hfe::bench {
 
 enum class Method {
-  Dda, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4, DdaTopStart,
+  Dda, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
   Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor
 };
 
