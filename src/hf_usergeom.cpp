@@ -109,10 +109,14 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
 // rtcFilterIntersection or rtcFilterOcclusion bound to the callback's arguments. Embree's filters read the
 // candidate's distance from the ray's tfar: it is set to the candidate's t for the call and restored if
 // the candidate is rejected. On acceptance the candidate, as the filters left it, is in `candidate`.
+// hit.t is the walk's, in the lane's rescaled units; a t that is not finite in the ray's is no hit.
 template <class FilterCall>
 bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectContext* context, RTCRayN* ray,
-                       unsigned N, unsigned i, unsigned geomID, const detail::TriangleHit& h, unsigned primID,
-                       HitPacket& candidate) {
+                       unsigned N, unsigned i, unsigned geomID, const LaneRay& lane, const detail::TriangleHit& hit,
+                       unsigned primID, HitPacket& candidate) {
+  detail::TriangleHit h = hit;
+  h.t = lane.toRay(hit.t);
+  if (!(h.t < detail::kInf)) return false;
   RTCHitN* c = reinterpret_cast<RTCHitN*>(&candidate);
   writeHit(c, N, i, h, primID, geomID, context);
   int valid[kMaxPacket] = {};
@@ -139,12 +143,9 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
     if (args->valid[i] == 0) continue;
     const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
-      detail::TriangleHit candidateHit = h;
-      candidateHit.t = lane.toRay(h.t);
-      if (!(candidateHit.t < detail::kInf)) return tCur;
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID,
-                             candidateHit, primID, candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h,
+                             primID, candidate))
         return tCur;
       copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
@@ -165,12 +166,9 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
     if (args->valid[i] == 0) continue;
     const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
-      detail::TriangleHit candidateHit = h;
-      candidateHit.t = lane.toRay(h.t);
-      if (!(candidateHit.t < detail::kInf)) return tCur;
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID,
-                             candidateHit, primID, candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h,
+                             primID, candidate))
         return tCur;
       RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
