@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include <vector>
 
 namespace hfe::bench {
 
@@ -39,5 +40,14 @@ struct Record {
   double nsPerRay() const { return mraysMedian > 0 ? 1e3 / mraysMedian : 0; }
   double bytesPerSample() const { return double(embreeBytes + libraryBytes) / double(samples()); }
 };
+
+// The record of a terrain, ray set, method and thread count that has figures, or null.
+inline const Record* findRecord(const std::vector<Record>& rs, const std::string& terrain, const std::string& set,
+                                const std::string& method, int threads) {
+  for (const Record& r : rs)
+    if (r.terrain == terrain && r.raySet == set && r.method == method && r.threads == threads && r.error.empty())
+      return &r;
+  return nullptr;
+}
 
 }  // namespace hfe::bench

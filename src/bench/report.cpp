@@ -27,13 +27,6 @@ std::string fmt(const char* f, double v) {
 
 std::string mib(double bytes) { return fmt("%.1f", bytes / (1 << 20)); }
 
-const Record* find(const std::vector<Record>& rs, const std::string& terrain, const std::string& set,
-                   const std::string& method, int threads) {
-  for (const Record& r : rs)
-    if (r.terrain == terrain && r.raySet == set && r.method == method && r.threads == threads && r.error.empty())
-      return &r;
-  return nullptr;
-}
 
 std::vector<std::string> uniqueTerrains(const std::vector<Record>& rs) {
   std::vector<std::string> out;
@@ -49,7 +42,7 @@ const std::vector<std::string> kSweepSets{"camera", "random"};
 
 // Predicts whether a method fits at 8192^2 from its peak at 4096^2 (memory grows with the samples).
 std::string predictFit(const std::vector<Record>& rs, Method m, uint32_t side, int64_t limit) {
-  const Record* r = find(rs, "fbm4096", "camera", methodName(m), 1);
+  const Record* r = findRecord(rs, "fbm4096", "camera", methodName(m), 1);
   if (!r) return "";
   const double scale = double(side) * side / (4096.0 * 4096.0);
   const double need = double(r->embreePeakBytes + r->libraryBytes) * scale;
@@ -69,7 +62,7 @@ void throughputTable(std::ostream& md, const std::vector<Record>& rs, const std:
   for (const auto& m : methods) {
     md << "| " << m << " |";
     for (const auto& s : sets) {
-      const Record* r = find(rs, terrain, s, m, threads);
+      const Record* r = findRecord(rs, terrain, s, m, threads);
       if (!r) {
         md << " — |";
         continue;
@@ -197,7 +190,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
       for (const auto& m : methods) {
         Series s{m, {}};
         for (const auto& t : terrains)
-          if (const Record* r = find(records, t, set, m, 1); r && r->tracesSurface) {
+          if (const Record* r = findRecord(records, t, set, m, 1); r && r->tracesSurface) {
             const double frac = double(r->accuracy.hitMissDisagreements) / double(std::max<uint64_t>(1, r->rays));
             s.points.push_back({r->nsPerRay(), shadow ? std::max(frac, 1e-7) : std::max(r->accuracy.relDtP999, 1e-9)});
           }
@@ -272,8 +265,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   for (const std::string& t : {std::string("fbm1000"), std::string("fbm4096")})
     for (const std::string& s : {std::string("camera"), std::string("grazing"), std::string("random")})
       for (int th : config.run.threads) {
-        const Record *d = find(records, t, s, "dda", th), *b = find(records, t, s, "bvh", th),
-                     *g = find(records, t, s, "grid", th);
+        const Record *d = findRecord(records, t, s, "dda", th), *b = findRecord(records, t, s, "bvh", th),
+                     *g = findRecord(records, t, s, "grid", th);
         if (!d || !b || !g) continue;
         md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
            << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | "
@@ -285,8 +278,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   int losses = 0;
   for (const Record& r : records)
     if (r.method == "dda" && r.error.empty()) {
-      const Record *b = find(records, r.terrain, r.raySet, "bvh", r.threads),
-                   *g = find(records, r.terrain, r.raySet, "grid", r.threads);
+      const Record *b = findRecord(records, r.terrain, r.raySet, "bvh", r.threads),
+                   *g = findRecord(records, r.terrain, r.raySet, "grid", r.threads);
       std::string against;
       if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt("%.2f", r.ratioToBvh);
       if (g && r.ratioToGrid < 1)
@@ -314,7 +307,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   for (uint32_t side : kSweepSides)
     for (Method m : sweepMethods) {
       const std::string t = "fbm" + std::to_string(side);
-      const Record *c = find(sweep, t, "camera", methodName(m), 1), *r = find(sweep, t, "random", methodName(m), 1);
+      const Record *c = findRecord(sweep, t, "camera", methodName(m), 1), *r = findRecord(sweep, t, "random", methodName(m), 1);
       if (!c || !r) continue;
       md << "| " << side << " | " << methodName(m) << " | " << fmt("%.1f", c->nsPerRay()) << " | "
          << fmt("%.1f", r->nsPerRay()) << " | " << fmt("%.2f", c->buildSeconds) << " | "
@@ -351,7 +344,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
      << "| terrain | method | build s | Embree MiB | peak MiB | library MiB | bytes/sample |\n|---|---|---|---|---|---|---|\n";
   for (const std::string& t : terrains)
     for (const auto& m : methods) {
-      const Record* r = find(records, t, config.run.raySets[0], m, 1);
+      const Record* r = findRecord(records, t, config.run.raySets[0], m, 1);
       if (!r) continue;
       md << "| " << t << " | " << m << " | " << fmt("%.3f", r->buildSeconds) << " | " << mib(double(r->embreeBytes))
          << " | " << mib(double(r->embreePeakBytes)) << " | " << mib(double(r->libraryBytes)) << " | "
@@ -369,7 +362,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
     for (const std::string& s : config.run.raySets)
       for (const auto& m : methods) {
         if (m == "bvh") continue;
-        const Record* r = find(records, t, s, m, 1);
+        const Record* r = findRecord(records, t, s, m, 1);
         if (!r || !r->tracesSurface) continue;
         const Accuracy& a = r->accuracy;
         md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
@@ -390,7 +383,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& mo
   for (const std::string& t : terrains)
     for (const std::string& s : config.run.raySets)
       for (const std::string m : {"dda", "dda-nocellbounds", "dda-flat"}) {
-        const Record* r = find(records, t, s, m, 1);
+        const Record* r = findRecord(records, t, s, m, 1);
         if (!r || !r->hasStats) continue;
         md << "| " << t << " | " << s << " | " << m << " | " << fmt("%.3f", r->boxRays) << " | "
            << fmt("%.2f", r->cellsVisited) << " | " << fmt("%.2f", r->cellsPassed) << " | "

@@ -10,13 +10,6 @@ const std::vector<std::string> kTerrains{"fbm1000", "fbm4096", "puget1k", "land6
 const std::vector<std::string> kSets{"camera", "topdown", "grazing", "random", "shadow"};
 const std::vector<Method> kMethods{Method::Dda, Method::Bvh, Method::Grid, Method::Floor};
 
-const Record* find(const std::vector<Record>& rs, const std::string& terrain, const std::string& set,
-                   const std::string& method, int threads) {
-  for (const Record& r : rs)
-    if (r.terrain == terrain && r.raySet == set && r.method == method && r.threads == threads && r.error.empty())
-      return &r;
-  return nullptr;
-}
 
 std::string fmt(const char* f, double v) {
   char s[64];
@@ -79,10 +72,10 @@ std::vector<TargetRow> targetRows(const std::vector<Record>& records) {
         TargetRow row;
         row.terrain = terrain, row.raySet = set, row.threads = th;
         row.target = targetRatio(terrain, set);
-        const Record* d = find(records, terrain, set, "dda", th);
-        const Record* b = find(records, terrain, set, "bvh", th);
-        const Record* g = find(records, terrain, set, "grid", th);
-        const Record* f = find(records, terrain, set, "floor", th);
+        const Record* d = findRecord(records, terrain, set, "dda", th);
+        const Record* b = findRecord(records, terrain, set, "bvh", th);
+        const Record* g = findRecord(records, terrain, set, "grid", th);
+        const Record* f = findRecord(records, terrain, set, "floor", th);
         if (b) row.bvh = b->mraysMedian;
         if (g) row.grid = g->mraysMedian;
         if (f) row.floor = f->mraysMedian;
