@@ -220,7 +220,7 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
 // its 2x2 children's ranges above. Edge blocks may have fewer children.
 std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) {
   const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
-  const uint32_t cx = level > 1 ? g.blocksX[level - 1] : g.x.count, cy = level > 1 ? g.blocksY[level - 1] : g.y.count;
+  const uint32_t cx = g.blocksX[level - 1], cy = g.blocksY[level - 1];
   const uint32_t fanout = 1u << (g.shift[level] - g.shift[level - 1]);
   const uint32_t nx = g.x.count + 1;
   std::unique_ptr<float[]> ranges(new float[2 * size_t(bx) * by]);
@@ -278,6 +278,8 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   int top = 0;
   const int baseShift = options.finestBlockCells == 2 ? 1 : options.finestBlockCells == 4 ? 2 : 3;
   grid.shift[0] = 0;
+  grid.blocksX[0] = grid.x.count;
+  grid.blocksY[0] = grid.y.count;
   while (options.blockLevels && top + 1 < detail::kMaxLevels &&
          (detail::blockCount(grid.x, grid.shift[top]) > kTopBlocks || detail::blockCount(grid.y, grid.shift[top]) > kTopBlocks)) {
     ++top;

@@ -27,7 +27,7 @@ constexpr int kMaxLevels = 25;
 struct TraversalGrid {
   Axis x, y;                                      // the cells
   int shift[kMaxLevels];                          // a block of level l spans 2^shift[l] cells a side
-  uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // level l >= 1: blocks a side
+  uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // blocks (level 0: cells) a side
   const float* ranges[kMaxLevels];                // level l >= 1: 2 per block, row-major: min, max
   const float* heights;                           // nx*ny, row-major
   int top;                                        // the coarsest level (0: no blocks)
@@ -179,9 +179,8 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
         --level;
         const int bits = shift[level + 1] - shift[level];
         if (bits == 1) {
-          const uint32_t countX = level ? w.g.blocksX[level] : ax.count, countY = level ? w.g.blocksY[level] : ay.count;
-          i = childAt(ax, w.wx, i, shift[level], countX, t, tx, tx);
-          j = childAt(ay, w.wy, j, shift[level], countY, t, ty, ty);
+          i = childAt(ax, w.wx, i, shift[level], w.g.blocksX[level], t, tx, tx);
+          j = childAt(ay, w.wy, j, shift[level], w.g.blocksY[level], t, ty, ty);
         } else {  // only from the finest blocks to their cells
           i = cellAt(ax, w.wx, w.r.dir.x, i, bits, t, tx);
           j = cellAt(ay, w.wy, w.r.dir.y, j, bits, t, ty);
@@ -213,7 +212,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
     const int from = level;
     if (stepX) {
       i += uint32_t(w.wx.step);
-      if (i >= (level ? w.g.blocksX[level] : ax.count)) return WalkEnd::Done;  // unsigned: also below 0
+      if (i >= w.g.blocksX[level]) return WalkEnd::Done;  // unsigned: also below 0
       while (level < topLevel) {
         const int bits = shift[level + 1] - shift[level];
         const uint32_t mask = (1u << bits) - 1;
@@ -226,7 +225,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       if (level != from) ty = level > known ? w.wy.exitT(ay, j, shift[level]) : savedY[level];
     } else {
       j += uint32_t(w.wy.step);
-      if (j >= (level ? w.g.blocksY[level] : ay.count)) return WalkEnd::Done;
+      if (j >= w.g.blocksY[level]) return WalkEnd::Done;
       while (level < topLevel) {
         const int bits = shift[level + 1] - shift[level];
         const uint32_t mask = (1u << bits) - 1;
