@@ -1,9 +1,11 @@
 // Heightfield: validation, bounds and texture coordinates of the sampled terrain.
 #include <hfembree/hfembree.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace hfe {
 namespace {
@@ -14,7 +16,7 @@ std::string describeFloat(float f) {
   return s.str();
 }
 
-void validateGrid(uint32_t nx, uint32_t ny, const float* heights, const Placement& p) {
+void validateGrid(uint32_t nx, uint32_t ny, const void* heights, const Placement& p) {
   if (nx < 2 || ny < 2)
     throw Error("heightfield needs at least 2x2 samples, got nx=" + std::to_string(nx) +
                 " ny=" + std::to_string(ny));
@@ -71,6 +73,83 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
   heights_ = std::move(copy);
   zmin_ = lo;
   zmax_ = hi;
+}
+
+Heightfield::Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, const Quantization& quantization)
+    : Heightfield(nx, ny, samples, quantization, unitSquare(nx, ny)) {}
+
+Heightfield::Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, const Quantization& q,
+                         const Placement& placement)
+    : nx_(nx), ny_(ny), placement_(placement), quantization_(q) {
+  validateGrid(nx, ny, samples, placement);
+  if (!std::isfinite(q.offset) || !std::isfinite(q.scale) || !(q.scale > 0))
+    throw Error("heightfield quantization needs a finite offset and a finite scale > 0, got offset=" +
+                describeFloat(q.offset) + " scale=" + describeFloat(q.scale));
+  if (!std::isfinite(q.offset + q.scale * 65535.0f))
+    throw Error("heightfield quantization overflows float: offset=" + describeFloat(q.offset) +
+                " + scale=" + describeFloat(q.scale) + " * 65535");
+  const size_t n = size_t(nx) * ny;
+  std::shared_ptr<uint16_t[]> copy(new uint16_t[n]);
+  uint16_t lo = samples[0], hi = samples[0];
+  for (size_t k = 0; k < n; ++k) {
+    copy[k] = samples[k];
+    lo = std::min(lo, samples[k]);
+    hi = std::max(hi, samples[k]);
+  }
+  samples16_ = std::move(copy);
+  // The decoding is monotonic in q (scale > 0, both roundings monotonic).
+  zmin_ = q.offset + q.scale * float(lo);
+  zmax_ = q.offset + q.scale * float(hi);
+}
+
+// The one place a 16-bit sample becomes a height (traversal.h's Uint16Samples is the same expression,
+// also compiled with -ffp-contract=off).
+float Heightfield::decodedHeight(size_t k) const {
+  return quantization_.offset + quantization_.scale * float(samples16_[k]);
+}
+
+Heightfield quantizeHeights(const Heightfield& hf, const Quantization& q) {
+  if (hf.isQuantized() && hf.quantization().offset == q.offset && hf.quantization().scale == q.scale) return hf;
+  const uint32_t nx = hf.nx(), ny = hf.ny();
+  std::vector<uint16_t> samples(hf.sampleCount());
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i) {
+      const float h = hf.height(i, j);
+      const double n = std::nearbyint((double(h) - double(q.offset)) / double(q.scale));
+      const bool inRange = n >= 0 && n <= 65535;
+      if (!inRange || q.offset + q.scale * float(n) != h)
+        throw Error("heightfield sample (" + std::to_string(i) + ", " + std::to_string(j) + ") = " +
+                    describeFloat(h) + " is not offset + scale * n for an integer n in [0, 65535] (offset=" +
+                    describeFloat(q.offset) + ", scale=" + describeFloat(q.scale) + ")");
+      samples[size_t(j) * nx + i] = uint16_t(n);
+    }
+  return Heightfield(nx, ny, samples.data(), q, hf.placement());
+}
+
+Heightfield quantizeHeightsLossy(const Heightfield& hf, float* maxError) {
+  const uint32_t nx = hf.nx(), ny = hf.ny();
+  Quantization q{hf.minHeight(), 1.0f};
+  const float span = float((double(hf.maxHeight()) - double(hf.minHeight())) / 65535.0);
+  if (span > 0) q.scale = span;
+  std::vector<uint16_t> samples(hf.sampleCount());
+  double worst = 0;
+  for (uint32_t j = 0; j < ny; ++j)
+    for (uint32_t i = 0; i < nx; ++i) {
+      const float h = hf.height(i, j);
+      const double n = std::clamp(std::nearbyint((double(h) - double(q.offset)) / double(q.scale)), 0.0, 65535.0);
+      // Rounding of offset + scale * n may make a neighbour of n the nearer; take the best of the three.
+      uint16_t best = uint16_t(n);
+      double bestError = std::fabs(double(q.offset + q.scale * float(best)) - h);
+      for (const double m : {n - 1, n + 1}) {
+        if (m < 0 || m > 65535) continue;
+        const double e = std::fabs(double(q.offset + q.scale * float(m)) - h);
+        if (e < bestError) best = uint16_t(m), bestError = e;
+      }
+      samples[size_t(j) * nx + i] = best;
+      worst = std::max(worst, bestError);
+    }
+  if (maxError) *maxError = float(worst);
+  return Heightfield(nx, ny, samples.data(), q, hf.placement());
 }
 
 // The one place a vertex position is computed (the DDA's grid lines use the same expression, in dda.h,

@@ -17,6 +17,7 @@ namespace hfe {
 // Grants the geometry a share of the Heightfield's samples instead of a copy.
 struct HeightfieldAccess {
   static std::shared_ptr<const float[]> heights(const Heightfield& hf) { return hf.heights_; }
+  static std::shared_ptr<const uint16_t[]> samples16(const Heightfield& hf) { return hf.samples16_; }
 };
 
 namespace {
@@ -24,7 +25,11 @@ namespace {
 constexpr uint32_t kTopBlocks = 32;
 
 struct GeometryData {
+  // The samples, one of the two kinds (the other is null), as the callbacks of that kind read them.
   std::shared_ptr<const float[]> heights;
+  std::shared_ptr<const uint16_t[]> samples16;
+  detail::FloatSamples floatSamples{};
+  detail::Uint16Samples uint16Samples{};
   std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
   detail::TraversalGrid grid;
   detail::TraversalConfig config;
@@ -131,7 +136,15 @@ bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectConte
   return false;
 }
 
-template <bool kStats>
+template <class Samples>
+const Samples& samplesOf(const GeometryData* d) {
+  if constexpr (std::is_same_v<Samples, detail::FloatSamples>)
+    return d->floatSamples;
+  else
+    return d->uint16Samples;
+}
+
+template <bool kStats, class Samples>
 void intersectN(const RTCIntersectFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
@@ -150,12 +163,13 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
       copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
     };
-    detail::traverse<kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
+    detail::traverse<kStats>(d->grid, samplesOf<Samples>(d), d->config, lane.geom, lane.tnear, lane.tfar, counters,
+                             onHit);
   }
   addCounters(d, counters);
 }
 
-template <bool kStats>
+template <bool kStats, class Samples>
 void occludedN(const RTCOccludedFunctionNArguments* args) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
@@ -173,7 +187,8 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
       RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
     };
-    detail::traverse<kStats>(d->grid, d->config, lane.geom, lane.tnear, lane.tfar, counters, onHit);
+    detail::traverse<kStats>(d->grid, samplesOf<Samples>(d), d->config, lane.geom, lane.tnear, lane.tfar, counters,
+                             onHit);
   }
   addCounters(d, counters);
 }
@@ -218,7 +233,8 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
 
 // [min, max] of each block of a level: from the samples of its cells at level 1 (corners included), from
 // its 2x2 children's ranges above. Edge blocks may have fewer children.
-std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) {
+template <class Samples>
+std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, const Samples& samples, int level) {
   const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
   const uint32_t cx = g.blocksX[level - 1], cy = g.blocksY[level - 1];
   const uint32_t fanout = 1u << (g.shift[level] - g.shift[level - 1]);
@@ -231,7 +247,7 @@ std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) 
       if (level == 1) {
         for (uint32_t j = fanout * bj; j <= j1; ++j)
           for (uint32_t i = fanout * bi; i <= i1; ++i) {
-            const float h = g.heights[size_t(j) * nx + i];
+            const float h = samples.at(size_t(j) * nx + i);
             lo = std::fmin(lo, h), hi = std::fmax(hi, h);
           }
       } else {
@@ -246,6 +262,12 @@ std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, int level) 
       ranges[2 * (size_t(bj) * bx + bi) + 1] = hi;
     }
   return ranges;
+}
+
+template <class Samples>
+void setWalkCallbacks(RTCGeometry g, bool collectStats) {
+  rtcSetGeometryIntersectFunction(g, collectStats ? intersectN<true, Samples> : intersectN<false, Samples>);
+  rtcSetGeometryOccludedFunction(g, collectStats ? occludedN<true, Samples> : occludedN<false, Samples>);
 }
 
 GeometryData* dataOf(RTCGeometry geometry) {
@@ -263,9 +285,12 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
+  d->samples16 = HeightfieldAccess::samples16(hf);
+  d->floatSamples = {d->heights.get()};
+  d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
+  const bool quantized = hf.isQuantized();
   const Placement& p = hf.placement();
   detail::TraversalGrid& grid = d->grid;
-  grid.heights = d->heights.get();
   grid.x = detail::cellAxis(p.x0, p.dx, nx);
   grid.y = detail::cellAxis(p.y0, p.dy, ny);
   grid.zmin = hf.minHeight();
@@ -286,14 +311,14 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
     grid.shift[top] = top + baseShift - 1;
     grid.blocksX[top] = detail::blockCount(grid.x, grid.shift[top]);
     grid.blocksY[top] = detail::blockCount(grid.y, grid.shift[top]);
-    d->ranges[top] = blockRanges(grid, top);
+    d->ranges[top] = quantized ? blockRanges(grid, d->uint16Samples, top) : blockRanges(grid, d->floatSamples, top);
     grid.ranges[top] = d->ranges[top].get();
     rangeBytes += 2 * size_t(grid.blocksX[top]) * grid.blocksY[top] * sizeof(float);
   }
   grid.top = top;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
-  d->bytes = sizeof(GeometryData) + hf.sampleCount() * sizeof(float) + rangeBytes +
+  d->bytes = sizeof(GeometryData) + hf.sampleBytes() + rangeBytes +
              (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
@@ -304,12 +329,10 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   if (options.clipOnly) {
     rtcSetGeometryIntersectFunction(g, clipOnlyIntersectN);
     rtcSetGeometryOccludedFunction(g, clipOnlyOccludedN);
-  } else if (options.collectStats) {
-    rtcSetGeometryIntersectFunction(g, intersectN<true>);
-    rtcSetGeometryOccludedFunction(g, occludedN<true>);
+  } else if (quantized) {
+    setWalkCallbacks<detail::Uint16Samples>(g, options.collectStats);
   } else {
-    rtcSetGeometryIntersectFunction(g, intersectN<false>);
-    rtcSetGeometryOccludedFunction(g, occludedN<false>);
+    setWalkCallbacks<detail::FloatSamples>(g, options.collectStats);
   }
   rtcCommitGeometry(g);
   d.release();

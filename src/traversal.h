@@ -22,14 +22,25 @@ namespace hfe::detail {
 // doubling). More than enough levels for a side of 2^24 cells.
 constexpr int kMaxLevels = 25;
 
-// What the traversal reads: the heights, the cell axes, and per block level the blocks a side and the
+// The samples as the walk reads them, float or 16-bit. The 16-bit decoding is Heightfield's own expression
+// (heightfield.cpp), and this file too is compiled with -ffp-contract=off: bit-identical heights.
+struct FloatSamples {
+  const float* p;
+  HFE_INLINE float at(size_t k) const { return p[k]; }
+};
+struct Uint16Samples {
+  const uint16_t* p;
+  float offset, scale;
+  HFE_INLINE float at(size_t k) const { return offset + scale * float(p[k]); }
+};
+
+// What the walk reads besides the samples: the cell axes, and per block level the blocks a side and the
 // [min, max] of every block.
 struct TraversalGrid {
   Axis x, y;                                      // the cells
   int shift[kMaxLevels];                          // a block of level l spans 2^shift[l] cells a side
   uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // blocks (level 0: cells) a side
   const float* ranges[kMaxLevels];                // level l >= 1: 2 per block, row-major: min, max
-  const float* heights;                           // nx*ny, row-major
   int top;                                        // the coarsest level (0: no blocks)
   float zmin, zmax;
 };
@@ -239,13 +250,14 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   }
 }
 
-// Traces one ray; counters is a TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax)
+// Traces one ray over samples (FloatSamples or Uint16Samples, nx*ny row-major); counters is a
+// TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax)
 // is called for each candidate hit closer than the current tMax, nearest first within a cell, and
 // returns the new tMax: the hit's t if accepted, -inf to end the walk (occlusion), or tMax unchanged if a
 // filter rejected it.
-template <bool kStats, class Counters, class OnHit>
-void traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom& r, float tnear, float tfar,
-              Counters& counters, OnHit&& onHit) {
+template <bool kStats, class Samples, class Counters, class OnHit>
+void traverse(const TraversalGrid& g, const Samples& samples, const TraversalConfig& cfg, const RayGeom& r,
+              float tnear, float tfar, Counters& counters, OnHit&& onHit) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -261,8 +273,9 @@ void traverse(const TraversalGrid& g, const TraversalConfig& cfg, const RayGeom&
 
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     if constexpr (kStats) ++counters.cellsVisited;
-    const float* h = g.heights + size_t(j) * w.nx + i;
-    const float h00 = h[0], h10 = h[1], h01 = h[w.nx], h11 = h[w.nx + 1];
+    const size_t k00 = size_t(j) * w.nx + i;
+    const float h00 = samples.at(k00), h10 = samples.at(k00 + 1), h01 = samples.at(k00 + w.nx),
+                h11 = samples.at(k00 + w.nx + 1);
     if (cfg.cellBounds) {
       const float lo = minf(minf(h00, h10), minf(h01, h11)), hi = maxf(maxf(h00, h10), maxf(h01, h11));
       const RayHeights::Span z = w.rz.over(t0, t1);

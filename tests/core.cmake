@@ -15,3 +15,4 @@ hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreeme
 hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_watertight SOURCES test_watertight.cpp LIBS ${hfe_core_test_libs})
+hfe_add_test(test_quantized SOURCES test_quantized.cpp LIBS ${hfe_core_test_libs})

@@ -136,6 +136,25 @@ TEST_F(Agreement, Fbm1000WithSea) {
   checkTerrain("fbm1000sea", device_.get(), hf, 40000, 100);
 }
 
+// 16-bit heights: the mesh and the DDA decode the same samples, so the contract holds unchanged.
+TEST_F(Agreement, Fbm500Quantized16) {
+  const uint32_t n = 500;
+  const auto h = fbmHeights(n, n, 11, 150, 0.4f);
+  const Heightfield hf = quantizeHeightsLossy(Heightfield(n, n, h.data(), Placement{0, 0, 1, 1}));
+  ASSERT_TRUE(hf.isQuantized());
+  checkTerrain("fbm500q16", device_.get(), hf, 20000, 150);
+}
+
+// Integer heights as an SRTM tile has them (offset -500 m, 1 m steps), far from the origin.
+TEST_F(Agreement, Integer16FarFromOrigin) {
+  const uint32_t n = 200;
+  const auto h = fbmHeights(n, n, 12, 3000, 0.2f);
+  std::vector<uint16_t> q(h.size());
+  for (size_t k = 0; k < h.size(); ++k) q[k] = uint16_t(std::lround(h[k] + 3000));
+  const Heightfield hf(n, n, q.data(), Quantization{-3000, 1}, Placement{4.0e5f, -2.5e5f, 30, 30});
+  checkTerrain("int16far", device_.get(), hf, 12000, 160);
+}
+
 TEST_F(Agreement, FarFromOrigin) {
   const uint32_t n = 200;
   const auto h = fbmHeights(n, n, 11, 20, 0.2f);

@@ -219,6 +219,21 @@ TEST_F(Stability, HugeHeights1e6) {
   check("offset1e6", Heightfield(n, n, g.data(), Placement{0, 0, 1, 1}));
 }
 
+// The stiff cases with 16-bit heights: quantized on purpose, the surface is then the 16-bit one.
+TEST_F(Stability, Quantized16) {
+  const uint32_t n = 36;
+  std::vector<float> h(n * n);
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i) h[j * n + i] = float((i / 3 + j / 5) % 2) * 1e4f + float((i * 7 + j * 3) % 11);
+  check("cliffs1e4q16", quantizeHeightsLossy(Heightfield(n, n, h.data(), Placement{0, 0, 1, 1})));
+  std::vector<uint16_t> spike(33 * 33, 0);
+  spike[16 * 33 + 16] = 65535;
+  check("spikeq16", Heightfield(33, 33, spike.data(), Quantization{-1, 0.01f}, Placement{0, 0, 1, 1}));
+  auto g = fbmHeights(n, n, 8, 4);
+  for (float& v : g) v += 1e6f;
+  check("offset1e6q16", quantizeHeightsLossy(Heightfield(n, n, g.data(), Placement{0, 0, 1, 1})));
+}
+
 TEST_F(Stability, TinyRelief1e6) {
   const uint32_t n = 32;
   const auto h = fbmHeights(n, n, 9, 1e-6f);

@@ -37,6 +37,13 @@ struct Bounds {
 constexpr uint32_t kMaxSide = (1u << 24) - 1;
 constexpr uint64_t kMaxSamples = uint64_t(1) << 30;
 
+// 16-bit heights: sample q (0..65535) is the height offset + scale * q, that float expression evaluated
+// exactly so (a product rounded, then a sum rounded; never an FMA) by the library alone, for both
+// geometries. scale > 0 and offset finite, with offset + scale * 65535 finite.
+struct Quantization {
+  float offset = 0, scale = 1;
+};
+
 class Heightfield {
  public:
   // heights[j*nx + i] is the height of sample (i, j); nx, ny >= 2. Copies the samples.
@@ -44,6 +51,11 @@ class Heightfield {
   // dx = 1/(nx-1), dy = 1/(ny-1).
   Heightfield(uint32_t nx, uint32_t ny, const float* heights);
   Heightfield(uint32_t nx, uint32_t ny, const float* heights, const Placement& placement);
+  // The same with 16-bit samples (2 bytes a sample instead of 4): samples[j*nx + i] is sample (i, j),
+  // its height quantization.offset + quantization.scale * samples[j*nx + i]. Copies the samples.
+  Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, const Quantization& quantization);
+  Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, const Quantization& quantization,
+              const Placement& placement);
 
   uint32_t nx() const { return nx_; }
   uint32_t ny() const { return ny_; }
@@ -51,8 +63,19 @@ class Heightfield {
   uint64_t cellCount() const { return uint64_t(nx_ - 1) * (ny_ - 1); }
   uint32_t triangleCount() const { return uint32_t(2 * cellCount()); }
   const Placement& placement() const { return placement_; }
+  // Float heights, row-major; nullptr for a 16-bit heightfield (read height() or quantizedSamples()).
   const float* heights() const { return heights_.get(); }
-  float height(uint32_t i, uint32_t j) const { return heights_[size_t(j) * nx_ + i]; }
+  bool isQuantized() const { return samples16_ != nullptr; }
+  // 16-bit samples, row-major, and their quantization; nullptr (and {0, 1}) for a float heightfield.
+  const uint16_t* quantizedSamples() const { return samples16_.get(); }
+  const Quantization& quantization() const { return quantization_; }
+  // The height of sample (i, j), either storage: for 16 bits, decoded as the geometries decode it.
+  float height(uint32_t i, uint32_t j) const {
+    const size_t k = size_t(j) * nx_ + i;
+    return heights_ ? heights_[k] : decodedHeight(k);
+  }
+  // Bytes of the samples themselves: 4 or 2 a sample.
+  size_t sampleBytes() const { return size_t(sampleCount()) * (samples16_ ? sizeof(uint16_t) : sizeof(float)); }
   float minHeight() const { return zmin_; }
   float maxHeight() const { return zmax_; }
 
@@ -68,12 +91,26 @@ class Heightfield {
   void textureCoords(unsigned primID, float u, float v, float* s, float* t) const;
 
  private:
+  float decodedHeight(size_t k) const;  // out of line, for the same reason as vertex()
+
   uint32_t nx_, ny_;
   Placement placement_;
-  std::shared_ptr<const float[]> heights_;  // shared with the geometries made from it
+  // Exactly one of the two is set; shared with the geometries made from this heightfield.
+  std::shared_ptr<const float[]> heights_;
+  std::shared_ptr<const uint16_t[]> samples16_;
+  Quantization quantization_;
   float zmin_, zmax_;
   friend struct HeightfieldAccess;
 };
+
+// 16-bit heights from float ones, exactly: every height must be q.offset + q.scale * n for an integer n
+// in [0, 65535] (as Quantization defines it, bit for bit), else hfe::Error naming the first sample that
+// is not. Placement kept. A 16-bit heightfield is returned as is if its quantization is q.
+Heightfield quantizeHeights(const Heightfield& hf, const Quantization& q);
+// On purpose, lossy: offset = the lowest height, scale = (highest - lowest) / 65535 (a flat field: 1), each
+// sample the nearest n (clamped to [0, 65535]). *maxError, if given, receives the largest |new - old|
+// height over all samples.
+Heightfield quantizeHeightsLossy(const Heightfield& hf, float* maxError = nullptr);
 
 // Per-vertex shading normals, the original report's smooth shading: each sample keeps the average dpdu
 // and dpdv of its up to six adjacent triangles; a hit interpolates them with its barycentrics and crosses
