@@ -4,3 +4,8 @@ hfe_add_test(test_io_pbrt SOURCES test_io_pbrt.cpp LIBS hfembree_io hfembree_io_
 hfe_add_test(test_io_dem SOURCES test_io_dem.cpp LIBS hfembree_io)
 # The raster tests write their oracle files with OpenImageIO directly.
 hfe_add_test(test_io_raster SOURCES test_io_raster.cpp LIBS hfembree_io OpenImageIO::OpenImageIO)
+# Issue 9: SRTM mosaics (tiles written by the test; the shared tiles alone), the .hfe binary grid, and
+# 16-bit grids (the 16-bit images are written with OpenImageIO directly).
+hfe_add_test(test_io_mosaic SOURCES test_io_mosaic.cpp LIBS hfembree_io)
+hfe_add_test(test_io_binary SOURCES test_io_binary.cpp LIBS hfembree_io)
+hfe_add_test(test_io_16bit SOURCES test_io_16bit.cpp LIBS hfembree_io OpenImageIO::OpenImageIO)

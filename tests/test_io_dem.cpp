@@ -149,7 +149,8 @@ TEST(IoDem, SrtmVoidsInterpolateFromTheirEdges) {
       ASSERT_LE(h, 1838.0f);
     }
   EXPECT_EQ(filled, 6229u);
-  // A void with a valid 8-neighbour takes the mean of its valid neighbours on the first pass: check one.
+  // A void with a valid 8-neighbour takes the mean of its valid neighbours on the first pass, rounded to
+  // the tile's 1 m step so that the grid stays 16-bit: check one.
   for (size_t k = 0; k < raw.size(); ++k) {
     if (raw[k] != -32768) continue;
     const int r = int(k / 1201), c = int(k % 1201);
@@ -164,7 +165,7 @@ TEST(IoDem, SrtmVoidsInterpolateFromTheirEdges) {
         }
       }
     if (n == 0) continue;
-    EXPECT_FLOAT_EQ(g.height(uint32_t(c), uint32_t(1200 - r)), float(sum / n));
+    EXPECT_EQ(g.height(uint32_t(c), uint32_t(1200 - r)), float(std::lround(float(sum / n))));
     break;
   }
 }

@@ -8,11 +8,14 @@ add_library(hfembree_io
   pbrt_heightfield.cpp
   image_heightfield.cpp
   srtm_hgt.cpp
-  raw_float32.cpp)
+  srtm_mosaic.cpp
+  raw_float32.cpp
+  hfe_binary.cpp)
 add_library(hfembree::io ALIAS hfembree_io)
 set_target_properties(hfembree_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO)
-target_compile_options(hfembree_io PRIVATE -Wall -Wextra)
+# Dequantized 16-bit heights (offset + scale*q) must round as the core's do: no FMA contraction.
+target_compile_options(hfembree_io PRIVATE -ffp-contract=off -Wall -Wextra)
 
 # The pbrt lexer (pbrt_lexer.h) and the heightfield of a parsed parameter list (pbrt_heightfield.h) are
 # internal: not installed, reached by the tracer and the tests of this tree through this target.

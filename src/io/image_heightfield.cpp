@@ -29,17 +29,23 @@ std::optional<float> recordedFloat(const OIIO::ImageSpec& spec, const char* name
   return v;
 }
 
-// int16 images use SRTM's no-data value, -32768, for voids.
+// Integers are kept as integers (16-bit grids where they fit); uint32 may exceed int32 and is read as
+// float values, as before. int16 images use SRTM's no-data value, -32768, for voids.
 template <typename T>
 void readInteger(OIIO::ImageInput& in, const std::string& path, int channel, OIIO::TypeDesc type,
                  detail::RasterSamples& raster) {
-  std::vector<T> data(raster.values.size());
+  const size_t n = size_t(raster.width) * raster.height;
+  std::vector<T> data(n);
   if (!in.read_image(0, 0, channel, channel + 1, type, data.data()))
     throw Error(path + ": cannot read image data: " + in.geterror());
-  for (size_t k = 0; k < data.size(); ++k) raster.values[k] = float(data[k]);
+  if constexpr (std::is_same_v<T, uint32_t>) {
+    raster.values.assign(data.begin(), data.end());
+  } else {
+    raster.integers.assign(data.begin(), data.end());
+  }
   if constexpr (std::is_same_v<T, int16_t>) {
-    raster.isVoid.resize(data.size());
-    for (size_t k = 0; k < data.size(); ++k) raster.isVoid[k] = data[k] == std::numeric_limits<int16_t>::min();
+    raster.isVoid.resize(n);
+    for (size_t k = 0; k < n; ++k) raster.isVoid[k] = data[k] == std::numeric_limits<int16_t>::min();
   }
 }
 
@@ -50,19 +56,20 @@ std::string text9(float v) {
 }
 
 void checkWritable(const std::string& path, const HeightGrid& grid) {
-  if (grid.heights.size() != size_t(grid.nx) * grid.ny || grid.nx < 2 || grid.ny < 2)
+  const size_t n = size_t(grid.nx) * grid.ny;
+  if (grid.nx < 2 || grid.ny < 2 || (grid.heights.size() != n && !(grid.heights.empty() && grid.samples16.size() == n)))
     throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) +
-                " grid of " + std::to_string(grid.heights.size()) + " heights");
-  for (size_t k = 0; k < grid.heights.size(); ++k)
-    if (!std::isfinite(grid.heights[k]))
-      throw Error(path + ": height at i=" + std::to_string(k % grid.nx) + ", j=" + std::to_string(k / grid.nx) +
-                  " is not finite");
+                " grid of " + std::to_string(std::max(grid.heights.size(), grid.samples16.size())) + " heights");
+  for (uint32_t j = 0; j < grid.ny; ++j)
+    for (uint32_t i = 0; i < grid.nx; ++i)
+      if (!std::isfinite(grid.height(i, j)))
+        throw Error(path + ": height at i=" + std::to_string(i) + ", j=" + std::to_string(j) + " is not finite");
 }
 
 // Rows in raster order (row 0 = north = j = ny-1).
 template <typename T, typename F>
 std::vector<T> rasterRows(const HeightGrid& grid, F convert) {
-  std::vector<T> out(grid.heights.size());
+  std::vector<T> out(size_t(grid.nx) * grid.ny);
   for (uint32_t r = 0; r < grid.ny; ++r)
     for (uint32_t c = 0; c < grid.nx; ++c) out[size_t(r) * grid.nx + c] = convert(grid.height(c, grid.ny - 1 - r));
   return out;
@@ -99,7 +106,6 @@ HeightGrid loadImageHeightfield(const std::string& path, const RasterOptions& op
   detail::RasterSamples raster;
   raster.width = uint32_t(spec.width);
   raster.height = uint32_t(spec.height);
-  raster.values.resize(size_t(raster.width) * raster.height);
   // Integer types are read as their integers (OpenImageIO would normalise them to [0, 1] as floats).
   const OIIO::TypeDesc type = spec.channelformat(options.channel);
   switch (type.basetype) {
@@ -112,6 +118,7 @@ HeightGrid loadImageHeightfield(const std::string& path, const RasterOptions& op
     case OIIO::TypeDesc::HALF:
     case OIIO::TypeDesc::FLOAT:
     case OIIO::TypeDesc::DOUBLE:
+      raster.values.resize(size_t(raster.width) * raster.height);
       if (!in->read_image(0, 0, options.channel, options.channel + 1, OIIO::TypeDesc::FLOAT, raster.values.data()))
         throw Error(path + ": cannot read image data: " + in->geterror());
       break;
@@ -126,12 +133,22 @@ HeightGrid loadImageHeightfield(const std::string& path, const RasterOptions& op
 
 void writePng16(const std::string& path, const HeightGrid& grid) {
   checkWritable(path, grid);
-  const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
-  const float offset = *lo;
-  const float scale = *hi > *lo ? float((double(*hi) - double(*lo)) / 65535.0) : 1.0f;
-  const std::vector<uint16_t> data = rasterRows<uint16_t>(grid, [&](float h) {
-    return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l));
-  });
+  float offset, scale;
+  std::vector<uint16_t> data(size_t(grid.nx) * grid.ny);
+  if (grid.is16Bit()) {
+    // Already 16-bit: the samples and their quantization as they are, so the PNG reads back exactly.
+    offset = grid.quantization.offset;
+    scale = grid.quantization.scale;
+    for (uint32_t r = 0; r < grid.ny; ++r)
+      std::copy_n(&grid.samples16[size_t(grid.ny - 1 - r) * grid.nx], grid.nx, &data[size_t(r) * grid.nx]);
+  } else {
+    const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
+    offset = *lo;
+    scale = *hi > *lo ? float((double(*hi) - double(*lo)) / 65535.0) : 1.0f;
+    data = rasterRows<uint16_t>(grid, [&](float h) {
+      return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l));
+    });
+  }
   OIIO::ImageSpec spec(int(grid.nx), int(grid.ny), 1, OIIO::TypeDesc::UINT16);
   spec.attribute(kScaleAttr, text9(scale));
   spec.attribute(kOffsetAttr, text9(offset));

@@ -5,6 +5,7 @@
 
 #include "pbrt_lexer.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -93,9 +94,10 @@ struct FileCloser {
 
 void writePbrtHeightfield(const std::string& path, const HeightGrid& grid, const std::string& comment,
                           const std::string& shapeName) {
-  if (grid.heights.size() != size_t(grid.nx) * grid.ny || grid.nx < 2 || grid.ny < 2)
+  const size_t n = size_t(grid.nx) * grid.ny;
+  if (grid.nx < 2 || grid.ny < 2 || (grid.heights.size() != n && !(grid.heights.empty() && grid.samples16.size() == n)))
     throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) +
-                " heightfield of " + std::to_string(grid.heights.size()) + " heights");
+                " heightfield of " + std::to_string(std::max(grid.heights.size(), grid.samples16.size())) + " heights");
   std::string header;
   for (size_t b = 0; b < comment.size();) {
     const size_t e = std::min(comment.find('\n', b), comment.size());

@@ -1,5 +1,5 @@
-// Shared by the raster loaders (images, SRTM, raw): from raster order to a HeightGrid, with the checks
-// every format needs. Internal to hfembree_io.
+// Shared by the raster loaders (images, SRTM tiles and mosaics, raw): from raster order to a HeightGrid,
+// with the checks every format needs. Internal to hfembree_io.
 #pragma once
 
 #include <hfembree/io.h>
@@ -10,10 +10,12 @@
 
 namespace hfe::io::detail {
 
-// Samples as stored: values[r*width + c], row 0 north; isVoid is empty or flags the no-data samples.
+// Samples as stored, [r*width + c] with row 0 north: integer sources fill integers, float sources values
+// (one of the two is empty); isVoid is empty or flags the no-data samples.
 struct RasterSamples {
   uint32_t width = 0, height = 0;
   std::vector<float> values;
+  std::vector<int32_t> integers;
   std::vector<uint8_t> isVoid;
 };
 
@@ -21,11 +23,21 @@ struct RasterSamples {
 void checkRasterSize(const std::string& path, uint64_t width, uint64_t height);
 
 // Rows flipped (row r -> j = height-1-r), heights = value*scale + offset, voids handled by the policy,
-// every height checked finite (the error names the sample by column and row). dx, dy: the spacing.
+// every height checked finite (the error names the sample by column and row), 16-bit samples where the
+// integers fit (io.h, "16-bit samples"). dx, dy: the spacing.
 HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float scale, float offset, float dx,
                           float dy, const RasterOptions& options);
 
 // The whole file, or an hfe::Error naming it.
 std::vector<unsigned char> readFileBytes(const std::string& path);
+
+// SRTM: the side of a tile from its byte count (0 if it is not a tile's), the metres between samples
+// (dy, and dx at the given centre latitude, dx = dy without one), and the latitude of a tile's centre
+// from its standard name (N22W160: 22.5), if it has one.
+uint32_t srtmSide(uint64_t bytes);
+std::string srtmSizeError(const std::string& path, uint64_t bytes);
+void srtmSpacing(uint32_t side, std::optional<double> centreLatitude, const RasterOptions& options, float* dx,
+                 float* dy);
+std::optional<double> srtmCentreLatitude(const std::string& path);
 
 }  // namespace hfe::io::detail

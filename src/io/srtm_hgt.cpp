@@ -9,13 +9,37 @@
 
 namespace hfe::io {
 
-namespace {
+namespace detail {
 
+namespace {
 constexpr double kEarthRadius = 6371008.8;  // mean radius (IUGG), metres
 constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
-// The latitude of the tile's centre from a standard name such as N22W160 or s16e166, if it has one.
-std::optional<double> centreLatitude(const std::string& path) {
+uint32_t srtmSide(uint64_t bytes) {
+  if (bytes == uint64_t(2) * 1201 * 1201) return 1201;
+  if (bytes == uint64_t(2) * 3601 * 3601) return 3601;
+  return 0;
+}
+
+std::string srtmSizeError(const std::string& path, uint64_t bytes) {
+  return path + ": " + std::to_string(bytes) + " bytes is not an SRTM tile (" + std::to_string(2 * 1201 * 1201) +
+         " bytes for 1201x1201 SRTM-3, " + std::to_string(2 * 3601 * 3601) + " for 3601x3601 SRTM-1)";
+}
+
+void srtmSpacing(uint32_t side, std::optional<double> centreLatitude, const RasterOptions& options, float* dx,
+                 float* dy) {
+  if (options.spacing) {
+    *dx = *dy = *options.spacing;
+    return;
+  }
+  const double arcSeconds = side == 1201 ? 3 : 1;
+  const double ns = kEarthRadius * kPi / 180.0 * arcSeconds / 3600.0;
+  *dy = float(ns);
+  *dx = float(centreLatitude ? ns * std::cos(*centreLatitude * kPi / 180.0) : ns);
+}
+
+std::optional<double> srtmCentreLatitude(const std::string& path) {
   const std::string name = std::filesystem::path(path).stem().string();
   if (name.size() < 7) return {};
   const char ns = char(std::toupper(static_cast<unsigned char>(name[0])));
@@ -29,41 +53,23 @@ std::optional<double> centreLatitude(const std::string& path) {
   return (ns == 'N' ? lat : -lat) + 0.5;
 }
 
-}  // namespace
+}  // namespace detail
 
 HeightGrid loadSrtmHgt(const std::string& path, const RasterOptions& options) {
   const std::vector<unsigned char> bytes = detail::readFileBytes(path);
-  uint32_t side = 0;
-  double arcSeconds = 0;
-  if (bytes.size() == size_t(2) * 1201 * 1201) {
-    side = 1201;
-    arcSeconds = 3;
-  } else if (bytes.size() == size_t(2) * 3601 * 3601) {
-    side = 3601;
-    arcSeconds = 1;
-  } else {
-    throw Error(path + ": " + std::to_string(bytes.size()) + " bytes is not an SRTM tile (" +
-                std::to_string(2 * 1201 * 1201) + " bytes for 1201x1201 SRTM-3, " +
-                std::to_string(2 * 3601 * 3601) + " for 3601x3601 SRTM-1)");
-  }
+  const uint32_t side = detail::srtmSide(bytes.size());
+  if (!side) throw Error(detail::srtmSizeError(path, bytes.size()));
   detail::RasterSamples raster;
   raster.width = raster.height = side;
-  raster.values.resize(size_t(side) * side);
-  raster.isVoid.resize(raster.values.size());
-  for (size_t k = 0; k < raster.values.size(); ++k) {
+  raster.integers.resize(size_t(side) * side);
+  raster.isVoid.resize(raster.integers.size());
+  for (size_t k = 0; k < raster.integers.size(); ++k) {
     const int16_t v = int16_t(uint16_t(bytes[2 * k] << 8 | bytes[2 * k + 1]));
-    raster.values[k] = float(v);
+    raster.integers[k] = v;
     raster.isVoid[k] = v == -32768;
   }
   float dx, dy;
-  if (options.spacing) {
-    dx = dy = *options.spacing;
-  } else {
-    const double ns = kEarthRadius * kPi / 180.0 * arcSeconds / 3600.0;
-    const std::optional<double> lat = centreLatitude(path);
-    dy = float(ns);
-    dx = float(lat ? ns * std::cos(*lat * kPi / 180.0) : ns);
-  }
+  detail::srtmSpacing(side, detail::srtmCentreLatitude(path), options, &dx, &dy);
   return detail::gridFromRaster(path, std::move(raster), options.heightScale.value_or(1.0f),
                                 options.heightOffset.value_or(0.0f), dx, dy, options);
 }

@@ -1,0 +1,236 @@
+// hfembree's binary grid (.hfe): float32 and uint16 grids round trip bit for bit with their placement and
+// quantization, loadHeightGrid reads it by extension, and every malformed file (magic, version, sample
+// type, sizes against the file's length, NaN, placement, quantization) is an error naming the file.
+#include <hfembree/io.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using hfe::io::HeightGrid;
+
+namespace {
+
+fs::path tempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir =
+      fs::temp_directory_path() / ("hfe_test_io_binary_" + std::to_string(::getpid()) + "_" + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const hfe::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+HeightGrid floatGrid(uint32_t nx, uint32_t ny) {
+  HeightGrid g;
+  g.nx = nx;
+  g.ny = ny;
+  g.placement = {-1250.5f, 3.25f, 30.0f, 0.125f};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> d(-500, 4000);
+  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.heights.push_back(d(rng));
+  g.heights[3] = -0.0f;
+  g.heights[4] = 1e-42f;  // a denormal survives
+  return g;
+}
+
+HeightGrid grid16(uint32_t nx, uint32_t ny) {
+  HeightGrid g;
+  g.nx = nx;
+  g.ny = ny;
+  g.placement = {10, 20, 0.5f, 0.25f};
+  g.quantization = {-12.5f, 0.1f};
+  std::mt19937 rng(9);
+  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.samples16.push_back(uint16_t(rng()));
+  g.samples16[0] = 65535;
+  return g;
+}
+
+std::vector<unsigned char> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void writeBytes(const fs::path& p, const std::vector<unsigned char>& b) {
+  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+void putU32(std::vector<unsigned char>& b, size_t at, uint32_t v) {
+  for (int k = 0; k < 4; ++k) b[at + k] = static_cast<unsigned char>(v >> (8 * k));
+}
+void putF32(std::vector<unsigned char>& b, size_t at, float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  putU32(b, at, bits);
+}
+
+}  // namespace
+
+TEST(IoBinary, FloatGridRoundTripsBitForBit) {
+  const fs::path dir = tempDir();
+  const HeightGrid g = floatGrid(131, 77);
+  const std::string path = (dir / "g.hfe").string();
+  hfe::io::writeHfe(path, g);
+  EXPECT_EQ(fs::file_size(path), 64u + 4u * 131 * 77);
+  for (const HeightGrid& back : {hfe::io::loadHfe(path), hfe::io::loadHeightGrid(path)}) {
+    ASSERT_EQ(back.nx, g.nx);
+    ASSERT_EQ(back.ny, g.ny);
+    EXPECT_FALSE(back.is16Bit());
+    ASSERT_EQ(back.heights.size(), g.heights.size());
+    EXPECT_EQ(std::memcmp(back.heights.data(), g.heights.data(), 4 * g.heights.size()), 0);
+    EXPECT_EQ(back.placement.x0, g.placement.x0);
+    EXPECT_EQ(back.placement.y0, g.placement.y0);
+    EXPECT_EQ(back.placement.dx, g.placement.dx);
+    EXPECT_EQ(back.placement.dy, g.placement.dy);
+  }
+  // The header as documented: magic, version 1, type 1 (float32), nx, ny, length.
+  const std::vector<unsigned char> b = readBytes(path);
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data())), "HFEGRID");
+  EXPECT_EQ(b[8], 1);
+  EXPECT_EQ(b[12], 1);
+  EXPECT_EQ(b[16] | b[17] << 8, 131);
+  EXPECT_EQ(b[20], 77);
+  // Samples in grid order, row j = 0 first, little-endian.
+  float first;
+  std::memcpy(&first, &b[64], 4);
+  EXPECT_EQ(first, g.heights[0]);
+  fs::remove_all(dir);
+}
+
+TEST(IoBinary, Uint16GridRoundTripsWithItsQuantization) {
+  const fs::path dir = tempDir();
+  const HeightGrid g = grid16(64, 33);
+  const std::string path = (dir / "g.hfe").string();
+  hfe::io::writeHfe(path, g);
+  EXPECT_EQ(fs::file_size(path), 64u + 2u * 64 * 33);
+  const HeightGrid back = hfe::io::loadHfe(path);
+  ASSERT_TRUE(back.is16Bit());
+  EXPECT_EQ(back.samples16, g.samples16);
+  EXPECT_EQ(back.quantization.offset, -12.5f);
+  EXPECT_EQ(back.quantization.scale, 0.1f);
+  EXPECT_EQ(back.placement.dy, 0.25f);
+  // Float heights are the core's 16-bit heights, offset + scale * q.
+  ASSERT_EQ(back.heights.size(), g.samples16.size());
+  for (size_t k = 0; k < g.samples16.size(); ++k)
+    ASSERT_EQ(back.heights[k], -12.5f + 0.1f * float(g.samples16[k])) << k;
+  // Without float heights, and as a 16-bit heightfield.
+  hfe::io::RasterOptions compact;
+  compact.floatHeights = false;
+  const HeightGrid only16 = hfe::io::loadHeightGrid(path, compact);
+  EXPECT_TRUE(only16.heights.empty());
+  EXPECT_EQ(only16.height(5, 7), back.heights[7 * 64 + 5]);
+  const hfe::Heightfield hf = hfe::io::makeHeightfield(only16);
+  EXPECT_TRUE(hf.isQuantized());
+  EXPECT_EQ(hf.height(5, 7), back.heights[7 * 64 + 5]);
+  EXPECT_EQ(std::memcmp(hf.quantizedSamples(), g.samples16.data(), 2 * g.samples16.size()), 0);
+  // A 16-bit grid without floats writes as it was read.
+  const std::string again = (dir / "again.hfe").string();
+  hfe::io::writeHfe(again, only16);
+  EXPECT_EQ(readBytes(again), readBytes(path));
+  fs::remove_all(dir);
+}
+
+TEST(IoBinary, MalformedFilesAreNamed) {
+  const fs::path dir = tempDir();
+  const std::string path = (dir / "g.hfe").string();
+  hfe::io::writeHfe(path, floatGrid(16, 8));
+  const std::vector<unsigned char> good = readBytes(path);
+  const std::string bad = (dir / "bad.hfe").string();
+  auto expectError = [&](const std::vector<unsigned char>& bytes, const std::string& what) {
+    writeBytes(bad, bytes);
+    const std::string e = errorOf([&] { hfe::io::loadHfe(bad); });
+    EXPECT_NE(e.find(bad + ": "), std::string::npos) << e;
+    EXPECT_NE(e.find(what), std::string::npos) << e;
+  };
+  std::vector<unsigned char> b = good;
+  b[0] = 'X';
+  expectError(b, "not an .hfe file");
+  b = good;
+  putU32(b, 8, 2);
+  expectError(b, ".hfe version 2 is not supported");
+  b = good;
+  putU32(b, 12, 3);
+  expectError(b, "unknown sample type 3");
+  b = good;
+  b.resize(good.size() - 1);
+  expectError(b, "(truncated)");
+  b = good;
+  b.push_back(0);
+  expectError(b, "(trailing bytes)");
+  expectError({good.begin(), good.begin() + 10}, "shorter than an .hfe header");
+  b = good;
+  putU32(b, 16, 17);  // nx no longer matches the recorded length
+  expectError(b, "the header records 576 bytes, but 17x8 float32 samples take 608");
+  b = good;
+  putU32(b, 16, 1);
+  expectError(b, "1x8 is too small");
+  b = good;
+  putU32(b, 16, 1u << 20);
+  putU32(b, 20, 1u << 20);
+  expectError(b, "is larger than a heightfield may be");
+  b = good;
+  putF32(b, 64 + 4 * (3 * 16 + 5), NAN);
+  expectError(b, "the height at i=5, j=3 is NaN");
+  b = good;
+  putF32(b, 64 + 4 * 17, -INFINITY);
+  expectError(b, "the height at i=1, j=1 is infinite");
+  b = good;
+  putF32(b, 40, 0);
+  expectError(b, "is not finite with positive spacings");
+  b = good;
+  putF32(b, 52, 2);
+  expectError(b, "a float32 file must record offset 0 and scale 1");
+  b = good;
+  b[60] = 1;
+  expectError(b, "reserved header bytes are not zero");
+
+  hfe::io::writeHfe(path, grid16(16, 8));
+  b = readBytes(path);
+  putF32(b, 52, -1);
+  expectError(b, "quantization offset -12.5, scale -1 is not finite with a positive scale");
+  b = readBytes(path);
+  putF32(b, 48, 3e38f);
+  putF32(b, 52, 1e34f);
+  expectError(b, "offset + scale * 65535 finite");
+
+  EXPECT_NE(errorOf([&] { hfe::io::loadHfe((dir / "nothere.hfe").string()); }).find("cannot open file"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { hfe::io::loadHfe(dir.string()); }).find("is a directory"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(IoBinary, WriterRefusesWhatTheReaderWould) {
+  const fs::path dir = tempDir();
+  const std::string path = (dir / "w.hfe").string();
+  HeightGrid g = floatGrid(8, 4);
+  g.heights[9] = NAN;
+  EXPECT_NE(errorOf([&] { hfe::io::writeHfe(path, g); }).find("height at i=1, j=1 is not finite"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path));
+  g = floatGrid(8, 4);
+  g.heights.pop_back();
+  EXPECT_NE(errorOf([&] { hfe::io::writeHfe(path, g); }).find("cannot write a 8x4 grid of 31 samples"),
+            std::string::npos);
+  g = floatGrid(8, 4);
+  g.placement.dx = -1;
+  EXPECT_NE(errorOf([&] { hfe::io::writeHfe(path, g); }).find("positive spacings"), std::string::npos);
+  EXPECT_NE(errorOf([&] { hfe::io::writeHfe((dir / "no" / "such.hfe").string(), floatGrid(8, 4)); })
+                .find("cannot create file"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
