@@ -35,8 +35,10 @@ std::string formatBytes(double bytes) {
   char buf[32];
   if (bytes < 1024.0 * 1024.0)
     std::snprintf(buf, sizeof buf, "%.1f KiB", bytes / 1024.0);
-  else
+  else if (bytes < 1024.0 * 1024.0 * 1024.0)
     std::snprintf(buf, sizeof buf, "%.2f MiB", bytes / (1024.0 * 1024.0));
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
   return buf;
 }
 
@@ -143,25 +145,31 @@ int main(int argc, char** argv) {
       const Timed alt = buildAndRender(scene, other, settings);
       differing = countDifferingPixels(main.result.image, alt.result.image);
     }
+    const auto tWrite = Clock::now();
     writeImage(out.string(), main.result.image);
+    const double writeSeconds = seconds(tWrite, Clock::now());
 
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const BuildStats& s = main.stats;
-    const double total = parseSeconds + main.buildSeconds + main.renderSeconds;
+    const double total = parseSeconds + main.buildSeconds + main.renderSeconds + writeSeconds;
     const int pixelSamples = spp > 0 ? spp : scene.sampler.samplesPerPixel();
     std::printf("scene    %s: %dx%d, %d spp, %zu shapes (%d heightfields, %llu samples), %zu lights\n",
                 scenePath.c_str(), scene.film.xResolution, scene.film.yResolution, pixelSamples,
                 scene.shapes.size(), s.heightfields, (unsigned long long)s.heightfieldSamples, scene.lights.size());
     std::printf("accel    %s, shading %s, %d threads\n", accel.c_str(), shading.c_str(), threads > 0 ? threads : cores);
-    std::printf("time     %.3f s: parse %.3f s, build %.3f s, render %.3f s\n", total, parseSeconds,
-                main.buildSeconds, main.renderSeconds);
+    std::printf("time     %.3f s: parse %.3f s (heightfield files %.3f s), build %.3f s, render %.3f s, write %.3f s\n",
+                total, parseSeconds, scene.heightfieldFileSeconds, main.buildSeconds, main.renderSeconds,
+                writeSeconds);
     std::printf("rays     %llu, %.2f M rays/s\n", (unsigned long long)main.result.rays,
                 main.result.rays / std::max(main.renderSeconds, 1e-9) * 1e-6);
-    std::printf("memory   peak %s; heightfields %s (hfembree %s, normals %s, Embree %s)\n",
+    std::printf("memory   peak %s (process, getrusage); heightfields %s (hfembree %s = %.2f B/sample, normals %s, "
+                "Embree %s)\n",
                 formatBytes(double(usage.ru_maxrss) * 1024).c_str(),
                 formatBytes(double(s.hfeBytes + s.normalsBytes) + double(s.embreeHeightfieldBytes)).c_str(),
-                formatBytes(double(s.hfeBytes)).c_str(), formatBytes(double(s.normalsBytes)).c_str(),
+                formatBytes(double(s.hfeBytes)).c_str(),
+                s.heightfieldSamples ? double(s.hfeBytes) / double(s.heightfieldSamples) : 0.0,
+                formatBytes(double(s.normalsBytes)).c_str(),
                 formatBytes(double(s.embreeHeightfieldBytes)).c_str());
     if (differing)
       std::printf("compare  dda vs bvh: %zu of %zu pixels differ\n", *differing, main.result.image.pixels.size());

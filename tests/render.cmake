@@ -17,3 +17,5 @@ if(TARGET demo_data)
   add_dependencies(test_render_cli demo_data)
 endif()
 hfe_add_test(test_render_shading SOURCES test_render_shading.cpp LIBS hfembree_render)
+# The DEM shape (Shape "heightfield" "string filename"), against the same terrain given as Pz.
+hfe_add_test(test_render_dem SOURCES test_render_dem.cpp LIBS hfembree_render)

@@ -113,6 +113,7 @@ struct SceneDesc {
   std::vector<MaterialDesc> materials;  // materials[0] is pbrt's default: matte, Kd 0.5
   std::vector<LightDesc> lights;
   std::vector<ShapeDesc> shapes;
+  double heightfieldFileSeconds = 0;  // of the parse: reading heightfield files (Shape "filename")
 };
 
 }  // namespace hfe::render

@@ -8,6 +8,7 @@
 #include "pbrt_heightfield.h"
 #include "pbrt_lexer.h"
 
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -81,6 +82,25 @@ class Parser {
  private:
   enum class Phase { Options, World, Ended };
 
+  // Where a directive may appear: anywhere before WorldEnd (transforms, Include), only before WorldBegin
+  // (the options block), or only inside WorldBegin/WorldEnd.
+  enum class Where { Anywhere, Options, World };
+
+  // One directive being read: its name, line and file, and the include depth of that file.
+  struct Directive {
+    pbrt::Lexer& lex;
+    const std::string& name;
+    int line;
+    const fs::path& file;
+    int depth;
+    [[noreturn]] void error(const std::string& message) const { lex.error(line, message); }
+  };
+
+  struct Handler {
+    Where where;
+    void (Parser::*read)(const Directive&);
+  };
+
   // Returns the last line of the file.
   int parseFile(const fs::path& file, int depth) {
     pbrt::Lexer lex = pbrt::Lexer::fromFile(file.string());
@@ -89,18 +109,63 @@ class Parser {
       if (t.kind == pbrt::TokenKind::End) return t.line;
       if (t.kind != pbrt::TokenKind::Identifier)
         lex.error(t.line, "expected a directive, found " + describe(t));
-      directive(lex, std::string(t.text), t.line, file, depth);
+      const std::string name(t.text);
+      directive({lex, name, t.line, file, depth});
     }
   }
 
-  void requirePhase(pbrt::Lexer& lex, int line, const std::string& name, bool world) {
-    if (phase_ == Phase::Ended) lex.error(line, name + ": directive after WorldEnd");
-    if (world && phase_ != Phase::World) lex.error(line, name + ": not allowed before WorldBegin");
-    if (!world && phase_ != Phase::Options) lex.error(line, name + ": not allowed inside WorldBegin/WorldEnd");
+  void directive(const Directive& d) {
+    static const std::map<std::string, Handler, std::less<>> kHandlers = {
+        {"Identity", {Where::Anywhere, &Parser::identity}},
+        {"Translate", {Where::Anywhere, &Parser::translateDirective}},
+        {"Scale", {Where::Anywhere, &Parser::scaleDirective}},
+        {"Rotate", {Where::Anywhere, &Parser::rotateDirective}},
+        {"LookAt", {Where::Anywhere, &Parser::lookAtDirective}},
+        {"Transform", {Where::Anywhere, &Parser::transformDirective}},
+        {"ConcatTransform", {Where::Anywhere, &Parser::transformDirective}},
+        {"CoordinateSystem", {Where::Anywhere, &Parser::coordinateSystemDirective}},
+        {"CoordSysTransform", {Where::Anywhere, &Parser::coordSysTransform}},
+        {"Include", {Where::Anywhere, &Parser::include}},
+        {"WorldBegin", {Where::Options, &Parser::worldBegin}},
+        {"Film", {Where::Options, &Parser::film}},
+        {"Sampler", {Where::Options, &Parser::sampler}},
+        {"Camera", {Where::Options, &Parser::camera}},
+        {"PixelFilter", {Where::Options, &Parser::pixelFilter}},
+        {"SurfaceIntegrator", {Where::Options, &Parser::surfaceIntegrator}},
+        {"Accelerator", {Where::Options, &Parser::accelerator}},
+        {"WorldEnd", {Where::World, &Parser::worldEnd}},
+        {"AttributeBegin", {Where::World, &Parser::blockBegin}},
+        {"TransformBegin", {Where::World, &Parser::blockBegin}},
+        {"AttributeEnd", {Where::World, &Parser::blockEnd}},
+        {"TransformEnd", {Where::World, &Parser::blockEnd}},
+        {"ReverseOrientation", {Where::World, &Parser::reverseOrientation}},
+        {"Texture", {Where::World, &Parser::texture}},
+        {"Material", {Where::World, &Parser::materialDirective}},
+        {"MakeNamedMaterial", {Where::World, &Parser::makeNamedMaterial}},
+        {"NamedMaterial", {Where::World, &Parser::namedMaterial}},
+        {"LightSource", {Where::World, &Parser::light}},
+        {"Shape", {Where::World, &Parser::shape}},
+    };
+    const auto it = kHandlers.find(d.name);
+    if (it == kHandlers.end()) unknownDirective(d);
+    requirePhase(d, it->second.where);
+    (this->*it->second.read)(d);
   }
 
-  void requireNotEnded(pbrt::Lexer& lex, int line, const std::string& name) {
-    if (phase_ == Phase::Ended) lex.error(line, name + ": directive after WorldEnd");
+  [[noreturn]] static void unknownDirective(const Directive& d) {
+    static const std::set<std::string, std::less<>> kPbrtDirectives = {
+        "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",
+        "ObjectBegin", "ObjectEnd", "ObjectInstance", "Renderer", "TransformTimes", "VolumeIntegrator",
+        "Volume", "Integrator"};
+    if (kPbrtDirectives.count(d.name)) d.error(d.name + ": unsupported directive");
+    d.error("unknown directive " + inQuotes(d.name));
+  }
+
+  void requirePhase(const Directive& d, Where where) const {
+    if (phase_ == Phase::Ended) d.error(d.name + ": directive after WorldEnd");
+    if (where == Where::World && phase_ != Phase::World) d.error(d.name + ": not allowed before WorldBegin");
+    if (where == Where::Options && phase_ != Phase::Options)
+      d.error(d.name + ": not allowed inside WorldBegin/WorldEnd");
   }
 
   Vec3f readVec3(pbrt::Lexer& lex) {
@@ -108,138 +173,118 @@ class Parser {
     return {float(v[0]), float(v[1]), float(v[2])};
   }
 
-  void directive(pbrt::Lexer& lex, const std::string& name, int line, const fs::path& file, int depth) {
-    if (name == "Identity") {
-      requireNotEnded(lex, line, name);
-      ctm_ = Transform();
-    } else if (name == "Translate") {
-      requireNotEnded(lex, line, name);
-      ctm_ = ctm_ * translate(readVec3(lex));
-    } else if (name == "Scale") {
-      requireNotEnded(lex, line, name);
-      const Vec3f s = readVec3(lex);
-      ctm_ = ctm_ * scale(s.x, s.y, s.z);
-    } else if (name == "Rotate") {
-      requireNotEnded(lex, line, name);
-      const std::vector<double> v = pbrt::readNumbers(lex, 4);
-      const Vec3f axis{float(v[1]), float(v[2]), float(v[3])};
-      if (lengthSquared(axis) == 0) lex.error(line, "Rotate: the axis is zero");
-      ctm_ = ctm_ * rotate(float(v[0]), axis);
-    } else if (name == "LookAt") {
-      requireNotEnded(lex, line, name);
-      const std::vector<double> v = pbrt::readNumbers(lex, 9);
-      const Vec3f eye{float(v[0]), float(v[1]), float(v[2])}, look{float(v[3]), float(v[4]), float(v[5])},
-          up{float(v[6]), float(v[7]), float(v[8])};
-      if (lengthSquared(look - eye) == 0) lex.error(line, "LookAt: the eye and the look-at point coincide");
-      if (lengthSquared(up) == 0 || lengthSquared(cross(normalize(up), normalize(look - eye))) < 1e-12f)
-        lex.error(line, "LookAt: the up vector is zero or parallel to the viewing direction");
-      ctm_ = ctm_ * lookAt(eye, look, up);
-    } else if (name == "Transform" || name == "ConcatTransform") {
-      requireNotEnded(lex, line, name);
-      const std::vector<double> v = pbrt::readNumbers(lex, 16);
-      const Transform t(matrixFromPbrt(v.data()));
-      ctm_ = name == "Transform" ? t : ctm_ * t;
-    } else if (name == "CoordinateSystem") {
-      requireNotEnded(lex, line, name);
-      coordSystems_[std::string(lex.expectString())] = ctm_;
-    } else if (name == "CoordSysTransform") {
-      requireNotEnded(lex, line, name);
-      const std::string sys(lex.expectString());
-      const auto it = coordSystems_.find(sys);
-      if (it == coordSystems_.end()) lex.error(line, "CoordSysTransform: no coordinate system " + inQuotes(sys));
-      ctm_ = it->second;
-    } else if (name == "ReverseOrientation") {
-      // Flips surface normals; every surface here is two-sided for direct lighting, so there is nothing
-      // to record (pbrt-v2 renders the same image).
-      requirePhase(lex, line, name, true);
-    } else if (name == "WorldBegin") {
-      requirePhase(lex, line, name, false);
-      phase_ = Phase::World;
-      ctm_ = Transform();
-      coordSystems_["world"] = ctm_;
-    } else if (name == "WorldEnd") {
-      requirePhase(lex, line, name, true);
-      if (!stack_.empty())
-        lex.error(line, std::string("WorldEnd: ") + (stack_.back().attribute ? "AttributeBegin" : "TransformBegin") +
-                            " at " + stack_.back().where + " is not closed");
-      phase_ = Phase::Ended;
-    } else if (name == "AttributeBegin" || name == "TransformBegin") {
-      requirePhase(lex, line, name, true);
-      stack_.push_back({name == "AttributeBegin", ctm_, gs_, lex.location(line)});
-    } else if (name == "AttributeEnd" || name == "TransformEnd") {
-      requirePhase(lex, line, name, true);
-      const bool attribute = name == "AttributeEnd";
-      if (stack_.empty()) lex.error(line, name + " without a matching " + (attribute ? "AttributeBegin" : "TransformBegin"));
-      if (stack_.back().attribute != attribute)
-        lex.error(line, name + " closes the " + (attribute ? "TransformBegin" : "AttributeBegin") + " at " +
-                            stack_.back().where);
-      ctm_ = stack_.back().ctm;
-      if (attribute) gs_ = std::move(stack_.back().graphics);
-      stack_.pop_back();
-    } else if (name == "Include") {
-      requireNotEnded(lex, line, name);
-      const std::string included(lex.expectString());
-      if (depth + 1 > kMaxIncludeDepth) lex.error(line, "Include: nested too deeply (a cycle?)");
-      const fs::path resolved = resolve(included, file, lex, line, "Include");
-      parseFile(resolved, depth + 1);
-    } else if (name == "Film") {
-      requirePhase(lex, line, name, false);
-      film(lex, line);
-    } else if (name == "Sampler") {
-      requirePhase(lex, line, name, false);
-      sampler(lex, line);
-    } else if (name == "Camera") {
-      requirePhase(lex, line, name, false);
-      camera(lex, line);
-    } else if (name == "PixelFilter") {
-      requirePhase(lex, line, name, false);
-      pixelFilter(lex, line);
-    } else if (name == "SurfaceIntegrator") {
-      requirePhase(lex, line, name, false);
-      surfaceIntegrator(lex, line);
-    } else if (name == "Accelerator") {
-      // The acceleration structure is the command line's --accel; pbrt's choice has no effect on the image.
-      requirePhase(lex, line, name, false);
-      const std::string type(lex.expectString());
-      static const std::set<std::string> kKnown = {"bvh", "kdtree", "grid"};
-      ParamSet ps = readParams(lex, line, "Accelerator " + inQuotes(type));
-      if (!kKnown.count(type)) ps.error("unknown accelerator");
-      ps.checkAllUsed();
-    } else if (name == "Texture") {
-      requirePhase(lex, line, name, true);
-      texture(lex, line, file);
-    } else if (name == "Material") {
-      requirePhase(lex, line, name, true);
-      const std::string type(lex.expectString());
-      ParamSet ps = readParams(lex, line, "Material " + inQuotes(type));
-      gs_.material = material(type, ps);
-    } else if (name == "MakeNamedMaterial") {
-      requirePhase(lex, line, name, true);
-      const std::string matName(lex.expectString());
-      ParamSet ps = readParams(lex, line, "MakeNamedMaterial " + inQuotes(matName));
-      const std::string type = ps.getString("type", "");
-      if (type.empty()) ps.error("missing \"string type\"");
-      gs_.namedMaterials[matName] = material(type, ps);
-    } else if (name == "NamedMaterial") {
-      requirePhase(lex, line, name, true);
-      const std::string matName(lex.expectString());
-      const auto it = gs_.namedMaterials.find(matName);
-      if (it == gs_.namedMaterials.end()) lex.error(line, "NamedMaterial: no material named " + inQuotes(matName));
-      gs_.material = it->second;
-    } else if (name == "LightSource") {
-      requirePhase(lex, line, name, true);
-      light(lex, line);
-    } else if (name == "Shape") {
-      requirePhase(lex, line, name, true);
-      shape(lex, line);
-    } else {
-      static const std::set<std::string> kPbrtDirectives = {
-          "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",
-          "ObjectBegin", "ObjectEnd", "ObjectInstance", "Renderer", "TransformTimes", "VolumeIntegrator",
-          "Volume", "Integrator"};
-      if (kPbrtDirectives.count(name)) lex.error(line, name + ": unsupported directive");
-      lex.error(line, "unknown directive " + inQuotes(name));
-    }
+  // --- transforms and Include (anywhere before WorldEnd) ---
+
+  void identity(const Directive&) { ctm_ = Transform(); }
+
+  void translateDirective(const Directive& d) { ctm_ = ctm_ * translate(readVec3(d.lex)); }
+
+  void scaleDirective(const Directive& d) {
+    const Vec3f s = readVec3(d.lex);
+    ctm_ = ctm_ * scale(s.x, s.y, s.z);
+  }
+
+  void rotateDirective(const Directive& d) {
+    const std::vector<double> v = pbrt::readNumbers(d.lex, 4);
+    const Vec3f axis{float(v[1]), float(v[2]), float(v[3])};
+    if (lengthSquared(axis) == 0) d.error("Rotate: the axis is zero");
+    ctm_ = ctm_ * rotate(float(v[0]), axis);
+  }
+
+  void lookAtDirective(const Directive& d) {
+    const std::vector<double> v = pbrt::readNumbers(d.lex, 9);
+    const Vec3f eye{float(v[0]), float(v[1]), float(v[2])}, look{float(v[3]), float(v[4]), float(v[5])},
+        up{float(v[6]), float(v[7]), float(v[8])};
+    if (lengthSquared(look - eye) == 0) d.error("LookAt: the eye and the look-at point coincide");
+    if (lengthSquared(up) == 0 || lengthSquared(cross(normalize(up), normalize(look - eye))) < 1e-12f)
+      d.error("LookAt: the up vector is zero or parallel to the viewing direction");
+    ctm_ = ctm_ * lookAt(eye, look, up);
+  }
+
+  // Transform replaces the CTM, ConcatTransform multiplies it.
+  void transformDirective(const Directive& d) {
+    const std::vector<double> v = pbrt::readNumbers(d.lex, 16);
+    const Transform t(matrixFromPbrt(v.data()));
+    ctm_ = d.name == "Transform" ? t : ctm_ * t;
+  }
+
+  void coordinateSystemDirective(const Directive& d) { coordSystems_[std::string(d.lex.expectString())] = ctm_; }
+
+  void coordSysTransform(const Directive& d) {
+    const std::string sys(d.lex.expectString());
+    const auto it = coordSystems_.find(sys);
+    if (it == coordSystems_.end()) d.error("CoordSysTransform: no coordinate system " + inQuotes(sys));
+    ctm_ = it->second;
+  }
+
+  void include(const Directive& d) {
+    const std::string included(d.lex.expectString());
+    if (d.depth + 1 > kMaxIncludeDepth) d.error("Include: nested too deeply (a cycle?)");
+    parseFile(resolve(included, d.file, d.lex, d.line, "Include"), d.depth + 1);
+  }
+
+  // --- the world block and its attribute blocks ---
+
+  void worldBegin(const Directive&) {
+    phase_ = Phase::World;
+    ctm_ = Transform();
+    coordSystems_["world"] = ctm_;
+  }
+
+  void worldEnd(const Directive& d) {
+    if (!stack_.empty())
+      d.error(std::string("WorldEnd: ") + (stack_.back().attribute ? "AttributeBegin" : "TransformBegin") + " at " +
+              stack_.back().where + " is not closed");
+    phase_ = Phase::Ended;
+  }
+
+  void blockBegin(const Directive& d) {
+    stack_.push_back({d.name == "AttributeBegin", ctm_, gs_, d.lex.location(d.line)});
+  }
+
+  void blockEnd(const Directive& d) {
+    const bool attribute = d.name == "AttributeEnd";
+    if (stack_.empty()) d.error(d.name + " without a matching " + (attribute ? "AttributeBegin" : "TransformBegin"));
+    if (stack_.back().attribute != attribute)
+      d.error(d.name + " closes the " + (attribute ? "TransformBegin" : "AttributeBegin") + " at " +
+              stack_.back().where);
+    ctm_ = stack_.back().ctm;
+    if (attribute) gs_ = std::move(stack_.back().graphics);
+    stack_.pop_back();
+  }
+
+  // Flips surface normals; every surface here is two-sided for direct lighting, so there is nothing to
+  // record (pbrt-v2 renders the same image).
+  void reverseOrientation(const Directive&) {}
+
+  // The acceleration structure is the command line's --accel; pbrt's choice has no effect on the image.
+  void accelerator(const Directive& d) {
+    const std::string type(d.lex.expectString());
+    static const std::set<std::string> kKnown = {"bvh", "kdtree", "grid"};
+    ParamSet ps = readParams(d.lex, d.line, "Accelerator " + inQuotes(type));
+    if (!kKnown.count(type)) ps.error("unknown accelerator");
+    ps.checkAllUsed();
+  }
+
+  void materialDirective(const Directive& d) {
+    const std::string type(d.lex.expectString());
+    ParamSet ps = readParams(d.lex, d.line, "Material " + inQuotes(type));
+    gs_.material = material(type, ps);
+  }
+
+  void makeNamedMaterial(const Directive& d) {
+    const std::string matName(d.lex.expectString());
+    ParamSet ps = readParams(d.lex, d.line, "MakeNamedMaterial " + inQuotes(matName));
+    const std::string type = ps.getString("type", "");
+    if (type.empty()) ps.error("missing \"string type\"");
+    gs_.namedMaterials[matName] = material(type, ps);
+  }
+
+  void namedMaterial(const Directive& d) {
+    const std::string matName(d.lex.expectString());
+    const auto it = gs_.namedMaterials.find(matName);
+    if (it == gs_.namedMaterials.end()) d.error("NamedMaterial: no material named " + inQuotes(matName));
+    gs_.material = it->second;
   }
 
   // The first existing file among: next to the including file, next to the main scene, the search dirs.
@@ -264,7 +309,9 @@ class Parser {
     lex.error(line, what + ": cannot find " + inQuotes(name) + " (looked in " + looked + ")");
   }
 
-  void film(pbrt::Lexer& lex, int line) {
+  void film(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "Film " + inQuotes(type));
     if (type != "image") ps.error("unsupported film (only \"image\")");
@@ -282,7 +329,9 @@ class Parser {
     ps.checkAllUsed();
   }
 
-  void sampler(pbrt::Lexer& lex, int line) {
+  void sampler(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "Sampler " + inQuotes(type));
     SamplerDesc& s = scene_.sampler;
@@ -316,7 +365,9 @@ class Parser {
     ps.checkAllUsed();
   }
 
-  void camera(pbrt::Lexer& lex, int line) {
+  void camera(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "Camera " + inQuotes(type));
     if (type != "perspective") ps.error("unsupported camera (only \"perspective\")");
@@ -347,7 +398,9 @@ class Parser {
     ps.checkAllUsed();
   }
 
-  void pixelFilter(pbrt::Lexer& lex, int line) {
+  void pixelFilter(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "PixelFilter " + inQuotes(type));
     if (type != "box") ps.error("unsupported filter (only \"box\")");
@@ -356,7 +409,9 @@ class Parser {
     ps.checkAllUsed();
   }
 
-  void surfaceIntegrator(pbrt::Lexer& lex, int line) {
+  void surfaceIntegrator(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "SurfaceIntegrator " + inQuotes(type));
     // For point, spot and distant lights, whitted and directlighting compute the same image.
@@ -390,7 +445,10 @@ class Parser {
     return {it->second, {}};
   }
 
-  void texture(pbrt::Lexer& lex, int line, const fs::path& file) {
+  void texture(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
+    const fs::path& file = d.file;
     const std::string texName(lex.expectString());
     const std::string type(lex.expectString());
     const std::string cls(lex.expectString());
@@ -470,7 +528,9 @@ class Parser {
     return int(scene_.materials.size()) - 1;
   }
 
-  void light(pbrt::Lexer& lex, int line) {
+  void light(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "LightSource " + inQuotes(type));
     LightDesc l;
@@ -513,7 +573,9 @@ class Parser {
     scene_.lights.push_back(l);
   }
 
-  void shape(pbrt::Lexer& lex, int line) {
+  void shape(const Directive& d) {
+    pbrt::Lexer& lex = d.lex;
+    const int line = d.line;
     const std::string type(lex.expectString());
     ParamSet ps = readParams(lex, line, "Shape " + inQuotes(type));
     ShapeDesc s;
@@ -534,14 +596,7 @@ class Parser {
     if (type == "heightfield" || type == "heightfield2") {
       s.kind = ShapeKind::Heightfield;
       s.smoothByDefault = type == "heightfield2";
-      // hfe::io validates nu, nv and the Pz count and values ("file:line: heightfield ...").
-      const hfe::io::HeightGrid grid = hfe::io::heightGridFromPbrtParams(ps.params(), lex.filename(), line);
-      for (const char* n : {"nu", "nv", "Pz"}) ps.markUsed(n);
-      try {
-        s.heightfield = std::make_shared<const hfe::Heightfield>(hfe::io::makeHeightfield(grid));
-      } catch (const hfe::Error& e) {
-        ps.error(e.what());
-      }
+      heightfield(d, ps, s);
     } else if (type == "cylinder") {
       s.kind = ShapeKind::Cylinder;
       s.radius = ps.getFloat("radius", 1);
@@ -576,6 +631,45 @@ class Parser {
     }
     ps.checkAllUsed();
     scene_.shapes.push_back(std::move(s));
+  }
+
+  // A heightfield given inline (nu, nv, Pz, as pbrt) or read from a DEM file ("string filename": any format
+  // hfe::io reads, SRTM voids interpolated, 16-bit sources kept 16-bit), over the unit square; heights
+  // times "float heightscale".
+  void heightfield(const Directive& d, ParamSet& ps, ShapeDesc& s) {
+    const float heightScale = ps.getFloat("heightscale", 1);
+    if (!(std::isfinite(heightScale) && heightScale > 0))
+      ps.error(ps.lineOf("heightscale"), "heightscale must be finite and positive");
+    hfe::io::HeightGrid grid;
+    if (pbrt::findParam(ps.params(), "filename")) {
+      const std::string filename = ps.getString("filename", "");
+      if (filename.empty()) ps.error(ps.lineOf("filename"), "empty filename");
+      for (const char* n : {"nu", "nv", "Pz"})
+        if (pbrt::findParam(ps.params(), n))
+          ps.error(ps.lineOf(n), std::string("\"") + n + "\" is given with \"filename\": the samples come from one or the other");
+      const fs::path path = resolve(filename, d.file, d.lex, ps.lineOf("filename"), "Shape " + inQuotes(s.typeName));
+      hfe::io::RasterOptions options;
+      options.voids = hfe::io::VoidPolicy::Interpolate;
+      options.floatHeights = false;  // a 16-bit source stays 16-bit (and takes 2 bytes a sample here)
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        grid = hfe::io::loadHeightGrid(path.string(), options);
+      } catch (const hfe::Error& e) {
+        ps.error(ps.lineOf("filename"), e.what());
+      }
+      scene_.heightfieldFileSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      grid.placement = hfe::io::unitSquarePlacement(grid.nx, grid.ny);
+    } else {
+      // hfe::io validates nu, nv and the Pz count and values ("file:line: heightfield ...").
+      grid = hfe::io::heightGridFromPbrtParams(ps.params(), d.lex.filename(), d.line);
+      for (const char* n : {"nu", "nv", "Pz"}) ps.markUsed(n);
+    }
+    try {
+      hfe::io::scaleHeights(grid, heightScale);
+      s.heightfield = std::make_shared<const hfe::Heightfield>(hfe::io::makeHeightfield(grid));
+    } catch (const hfe::Error& e) {
+      ps.error(ps.lineOf("heightscale"), e.what());
+    }
   }
 
   void triangleMesh(ParamSet& ps, ShapeDesc& s) {
