@@ -42,6 +42,7 @@ if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
   find_package(TBB REQUIRED)  # the terrain generator, the tracer, the benchmark, the tests
 endif()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/HfeInternalHeaders.cmake)  # hfe_internal_headers()
 add_subdirectory(src)
 
 if(HFE_BUILD_TESTS)

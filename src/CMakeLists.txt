@@ -19,11 +19,13 @@ target_compile_options(hfembree PRIVATE -ffp-contract=off -Wall -Wextra)
 set_target_properties(hfembree PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The parts below are clients of the core through its public header; each folder owns its targets.
-# hfe_terrain (the fBm generator) serves the tools and the tests alike.
+# hfe_util (shared helpers) and hfe_terrain (the fBm generator) serve the tools and the tests alike; the
+# tools' mains in this folder are built by tools.cmake.
 if(HFE_BUILD_IO)
   add_subdirectory(io)
 endif()
 if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
+  add_subdirectory(util)
   add_subdirectory(terrain)
 endif()
 if(HFE_BUILD_TOOLS)
@@ -31,6 +33,7 @@ if(HFE_BUILD_TOOLS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
     add_subdirectory(bench)
   endif()
+  include(tools.cmake)
 endif()
 
 # The installed package: hfembree::hfembree (needs Embree), and the component io, hfembree::io (needs

@@ -5,11 +5,14 @@
 #include "record_output.h"
 #include "report.h"
 #include "targets.h"
+#include "util/memory_monitor.h"
+#include "util/shared_data.h"
+
+#include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -20,34 +23,6 @@ using namespace hfe::bench;
 
 namespace {
 
-const char* kUsage = R"(usage: hf_bench [options]
-  --quick              a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set
-  --report DIR         the full error-against-run-time report: DIR/report.md and its PNG plots
-  --targets            issue 8's traversal targets: fbm 1000^2 and 4096^2, puget1k, land64 and kauai-srtm;
-                       camera, topdown, grazing, random and shadow rays; dda, bvh, grid and floor; prints
-                       dda/bvh and dda/grid against the targets (--report has the same section)
-  --json FILE          every record as JSON (with the machine)
-  --csv FILE           every record as CSV
-  --terrain FILE       measure this file instead of the default terrains (repeatable)
-  --fbm N              measure an N x N fBm terrain instead of the default terrains (repeatable)
-  --scene FILE         also measure this pbrt scene's camera rays on its largest heightfield (repeatable;
-                       with --report it is rendered in the render-error part too)
-  -I DIR               folder for the scenes' includes (landsea-big needs a sea-l.pbrt: hf_terrain makes it)
-  --methods A,B,...    subset of: dda, dda-nocellbounds, dda-flat, dda-finest2, dda-finest4, bvh,
-                       bvh-compact, bvh-robust, bvh-high, grid, floor (the DDA geometry's callbacks reduced to the
-                       box clip: Embree's user-geometry cost)
-  --ray-sets A,B,...   subset of: camera, topdown, grazing, random, shadow, scene
-  --rays N             rays per set (default 65536; --quick 4096)
-  --repeats N          timed repeats per figure, at least 5 for the median (default 5)
-  --threads A,B,...    thread counts (default 1 and all cores)
-  --seed N             ray and terrain seed (default 1)
-  --shared DIR         the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)
-  --sweep-max N        --report: largest fBm side of the size sweep (default 8192)
-  --reference-spp N    --report: spp of the bvh reference renders (default 256)
-  --max-spp N          --report: largest spp measured, from 1 doubling (default 64)
-  --memory-limit GIB   refuse Embree allocations past this (default: 80% of physical memory)
-)";
-
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -56,116 +31,166 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
-long parseCount(const std::string& option, const std::string& value, long min, long max) {
-  char* end = nullptr;
-  const long v = std::strtol(value.c_str(), &end, 10);
-  if (value.empty() || *end || v < min || v > max)
-    throw hfe::Error(option + " wants an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                     "], got '" + value + "'");
-  return v;
-}
-
-fs::path sharedDir(const std::string& option) {
-  if (!option.empty()) return option;
-  if (const char* env = std::getenv("HFE_SHARED_DIR"); env && *env) return env;
-  return HFE_SHARED_DIR_DEFAULT;
-}
-
 int64_t physicalMemory() {
   const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && size > 0 ? int64_t(pages) * size : 0;
 }
 
+struct Options {
+  bool quick = false, targets = false;
+  std::string jsonPath, csvPath, reportDir, sharedOption, methods, raySets;
+  std::vector<std::string> terrainFiles, scenes, includeDirs;
+  std::vector<uint32_t> fbmSides;
+  std::vector<int> threads;
+  size_t rays = RunConfig().rays;
+  int repeats = RunConfig().repeats;
+  uint64_t seed = RunConfig().seed;
+  uint32_t sweepMax = 8192;
+  int referenceSpp = 256, maxSpp = 64;
+  int64_t memoryLimitGiB = 0;  // 0: 80 % of physical memory
+  bool raysGiven = false, methodsGiven = false, raySetsGiven = false;
+};
+
+// The command line into o; terrains keeps --terrain and --fbm in the order given. Returns false with the
+// exit code in *exitCode when the program must stop (help, or a usage error).
+bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terrains,
+               std::string* firstSelection, int* exitCode) {
+  CLI::App app{"Measures hfembree's DDA against Embree's own BVH and grid geometry on the same terrains and "
+               "rays: speed, memory, build time and accuracy.",
+               "hf_bench"};
+  // Options that choose what to run, which --targets fixes itself.
+  std::vector<const CLI::Option*> selection;
+  const auto chooses = [&](CLI::Option* opt) {
+    selection.push_back(opt);
+    return opt;
+  };
+  chooses(app.add_flag("--quick", o->quick,
+                       "a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set"));
+  chooses(app.add_option("--report", o->reportDir,
+                         "the full error-against-run-time report: DIR/report.md and its PNG plots"));
+  app.add_flag("--targets", o->targets,
+               "issue 8's traversal targets: fbm 1000^2 and 4096^2, puget1k, land64 and kauai-srtm; camera, "
+               "topdown, grazing, random and shadow rays; dda, bvh, grid and floor; prints dda/bvh and dda/grid "
+               "against the targets (--report has the same section)");
+  app.add_option("--json", o->jsonPath, "every record as JSON (with the machine)");
+  app.add_option("--csv", o->csvPath, "every record as CSV");
+  CLI::Option* terrain = chooses(
+      app.add_option("--terrain", o->terrainFiles, "measure this file instead of the default terrains (repeatable)")
+          ->allow_extra_args(false));
+  CLI::Option* fbm = chooses(
+      app.add_option("--fbm", o->fbmSides, "measure an N x N fBm terrain instead of the default terrains (repeatable)")
+          ->allow_extra_args(false)
+          ->check(CLI::Range(2, 32768)));
+  chooses(app.add_option("--scene", o->scenes,
+                         "also measure this pbrt scene's camera rays on its largest heightfield (repeatable; with "
+                         "--report it is rendered in the render-error part too)")
+              ->allow_extra_args(false));
+  app.add_option("-I", o->includeDirs,
+                 "folder for the scenes' includes (landsea-big needs a sea-l.pbrt: hf_terrain makes it)")
+      ->allow_extra_args(false);
+  std::string methodList;
+  for (Method m : allMethods()) methodList += (methodList.empty() ? "" : ", ") + methodName(m);
+  CLI::Option* methods = chooses(app.add_option("--methods", o->methods,
+                         "comma-separated subset of: " + methodList +
+                             " (floor: the DDA geometry's callbacks reduced to the box clip, Embree's user-geometry "
+                             "cost)")
+              ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
+  CLI::Option* raySets = chooses(app.add_option("--ray-sets", o->raySets,
+                         "comma-separated subset of: camera, topdown, grazing, random, shadow, scene")
+              ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
+  CLI::Option* rays =
+      app.add_option("--rays", o->rays, "rays per set (default 65536; --quick 4096)")->check(CLI::Range(1, 1 << 26));
+  app.add_option("--repeats", o->repeats, "timed repeats per figure, at least 5 for the median (default 5)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--threads", o->threads, "comma-separated thread counts (default 1 and all cores)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--seed", o->seed, "ray and terrain seed (default 1)")->check(CLI::Range(uint64_t(0), uint64_t(1) << 62));
+  app.add_option("--shared", o->sharedOption, "the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)");
+  app.add_option("--sweep-max", o->sweepMax, "--report: largest fBm side of the size sweep (default 8192)")
+      ->check(CLI::Range(64, 32768));
+  app.add_option("--reference-spp", o->referenceSpp, "--report: spp of the bvh reference renders (default 256)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--max-spp", o->maxSpp, "--report: largest spp measured, from 1 doubling (default 64)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--memory-limit", o->memoryLimitGiB,
+                 "refuse Embree allocations past this many GiB (default: 80% of physical memory)")
+      ->check(CLI::Range(int64_t(1), int64_t(1) << 20));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    *exitCode = app.exit(e);
+    return false;
+  }
+  size_t nextFile = 0, nextFbm = 0;
+  for (const CLI::Option* opt : app.parse_order()) {
+    if (opt == terrain) terrains->push_back(fileTerrain(o->terrainFiles[nextFile++]));
+    if (opt == fbm) terrains->push_back(fbmTerrain(o->fbmSides[nextFbm++]));
+    if (firstSelection->empty() && std::find(selection.begin(), selection.end(), opt) != selection.end())
+      *firstSelection = opt->get_name();
+  }
+  o->raysGiven = rays->count() > 0;
+  o->methodsGiven = methods->count() > 0;
+  o->raySetsGiven = raySets->count() > 0;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
+  std::vector<TerrainSpec> terrains;
+  std::string selection;  // the first option given that chooses what to run
+  if (int code = 0; !parseArgs(argc, argv, &o, &terrains, &selection, &code)) return code;
   try {
     std::string command = "hf_bench";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
-    bool quick = false, targets = false;
-    std::vector<std::string> selection;  // options that choose what to run, which --targets fixes itself
-    std::string jsonPath, csvPath, reportDir, sharedOption, scenePath;
-    std::vector<TerrainSpec> terrains;
-    std::vector<std::string> scenes;
-    std::vector<fs::path> includeDirs;
+    const std::vector<fs::path> includeDirs(o.includeDirs.begin(), o.includeDirs.end());
+    std::string scenePath;
     RunConfig config;
-    config.threads.clear();
-    config.memoryLimit = physicalMemory() / 10 * 8;
-    bool raysGiven = false;
-    uint32_t sweepMax = 8192;
-    int referenceSpp = 256, maxSpp = 64;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      const auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw hfe::Error(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--quick" || a == "--terrain" || a == "--fbm" || a == "--scene" || a == "--methods" ||
-          a == "--ray-sets" || a == "--report")
-        selection.push_back(a);
-      if (a == "--quick") quick = true;
-      else if (a == "--targets") targets = true;
-      else if (a == "--report") reportDir = value();
-      else if (a == "--json") jsonPath = value();
-      else if (a == "--csv") csvPath = value();
-      else if (a == "--terrain") terrains.push_back(fileTerrain(value()));
-      else if (a == "--fbm") terrains.push_back(fbmTerrain(uint32_t(parseCount(a, value(), 2, 32768))));
-      else if (a == "--scene") scenes.push_back(value());
-      else if (a == "-I") includeDirs.push_back(value());
-      else if (a == "--methods") {
-        config.methods.clear();
-        for (const auto& m : splitList(value())) config.methods.push_back(parseMethod(m));
-      } else if (a == "--ray-sets") {
-        config.raySets = splitList(value());
-        for (const auto& s : config.raySets)
-          if (std::find(allRaySets().begin(), allRaySets().end(), s) == allRaySets().end())
-            throw hfe::Error("unknown ray set '" + s + "' (camera, topdown, grazing, random, shadow, scene)");
-      } else if (a == "--rays") {
-        config.rays = size_t(parseCount(a, value(), 1, 1 << 26));
-        raysGiven = true;
-      } else if (a == "--repeats") config.repeats = int(parseCount(a, value(), 1, 1000));
-      else if (a == "--threads") {
-        for (const auto& t : splitList(value())) config.threads.push_back(int(parseCount(a, t, 1, 1024)));
-      } else if (a == "--seed") config.seed = uint64_t(parseCount(a, value(), 0, 1L << 62));
-      else if (a == "--shared") sharedOption = value();
-      else if (a == "--sweep-max") sweepMax = uint32_t(parseCount(a, value(), 64, 32768));
-      else if (a == "--reference-spp") referenceSpp = int(parseCount(a, value(), 1, 4096));
-      else if (a == "--max-spp") maxSpp = int(parseCount(a, value(), 1, 4096));
-      else if (a == "--memory-limit") config.memoryLimit = parseCount(a, value(), 1, 1 << 20) << 30;
-      else if (a == "--help" || a == "-h") {
-        std::cout << kUsage;
-        return 0;
-      } else throw hfe::Error("unknown option '" + a + "'\n" + kUsage);
+    config.threads = o.threads;
+    config.memoryLimit = o.memoryLimitGiB > 0 ? o.memoryLimitGiB << 30 : physicalMemory() / 10 * 8;
+    config.rays = o.rays;
+    config.repeats = o.repeats;
+    config.seed = o.seed;
+    if (o.methodsGiven) {
+      config.methods.clear();
+      for (const auto& m : splitList(o.methods)) config.methods.push_back(parseMethod(m));
     }
-    if (targets && !selection.empty())
-      throw hfe::Error("--targets runs its own terrains, ray sets and methods; it does not take " + selection.front() +
+    if (o.raySetsGiven) {
+      config.raySets = splitList(o.raySets);
+      for (const auto& s : config.raySets)
+        if (std::find(allRaySets().begin(), allRaySets().end(), s) == allRaySets().end())
+          throw hfe::Error("unknown ray set '" + s + "' (camera, topdown, grazing, random, shadow, scene)");
+    }
+    if (o.targets && !selection.empty())
+      throw hfe::Error("--targets runs its own terrains, ray sets and methods; it does not take " + selection +
                        " (--report has the targets section already)");
     if (config.methods.empty() || config.raySets.empty()) throw hfe::Error("no methods or no ray sets to run");
     const int cores = std::max(1, int(std::thread::hardware_concurrency()));
     if (config.threads.empty()) config.threads = cores > 1 ? std::vector<int>{1, cores} : std::vector<int>{1};
-    const fs::path shared = sharedDir(sharedOption);
-    const bool report = !reportDir.empty();
-    if (report && !scenes.empty()) scenePath = scenes.front();
-    if (report && scenes.size() > 1) throw hfe::Error("--report takes one --scene");
+    const fs::path shared = hfe::util::sharedDir(o.sharedOption, HFE_SHARED_DIR_DEFAULT);
+    const bool report = !o.reportDir.empty();
+    if (report && !o.scenes.empty()) scenePath = o.scenes.front();
+    if (report && o.scenes.size() > 1) throw hfe::Error("--report takes one --scene");
     if (!report)
-      for (const auto& s : scenes) terrains.push_back(sceneTerrain(s, includeDirs));
-    if (terrains.empty()) terrains = quick ? quickTerrains(shared) : defaultTerrains(shared);
-    if (!raysGiven && quick) config.rays = 4096;
+      for (const auto& s : o.scenes) terrains.push_back(sceneTerrain(s, includeDirs));
+    if (terrains.empty()) terrains = o.quick ? quickTerrains(shared) : defaultTerrains(shared);
+    if (!o.raysGiven && o.quick) config.rays = 4096;
     config.terrains = terrains;
     config.log = [](const std::string& s) { std::cerr << s << std::endl; };
     std::vector<std::string> missing;
-    if (targets) config = targetRun(config, shared, &missing);
+    if (o.targets) config = targetRun(config, shared, &missing);
     for (const std::string& m : missing) config.log("not measured: " + m);
 
     RTCDevice device = rtcNewDevice(nullptr);
     if (!device) throw hfe::Error("rtcNewDevice failed");
     int status = 0;
     {
-      MemoryMonitor monitor(device);
+      hfe::util::MemoryMonitor monitor(device);
       const Machine machine = describeMachine(device);
       if (report) {
-        ReportConfig rc{reportDir, shared, scenePath, command, machine, config, HF_TERRAIN_EXE,
-                        sweepMax, referenceSpp, maxSpp};
+        ReportConfig rc{o.reportDir, shared, scenePath, command, machine, config, o.sweepMax, o.referenceSpp, o.maxSpp};
         writeReport(rc, device, monitor);
       } else {
         const std::vector<Record> records = runBenchmark(config, device, monitor);
@@ -173,7 +198,7 @@ int main(int argc, char** argv) {
                   << ", Embree " << machine.embreeVersion << ", " << machine.date << ", load average "
                   << machine.loadAverage << "\n";
         nlohmann::ordered_json extra = nlohmann::ordered_json::object();
-        if (targets) {
+        if (o.targets) {
           const std::vector<TargetRow> rows = targetRows(records);
           writeTargetsTable(std::cout, rows);
           for (const std::string& m : missing) std::cout << "not measured: " << m << "\n";
@@ -181,8 +206,8 @@ int main(int argc, char** argv) {
         } else {
           writeTable(std::cout, records);
         }
-        if (!jsonPath.empty()) writeJson(jsonPath, machine, command, records, extra);
-        if (!csvPath.empty()) writeCsv(csvPath, records);
+        if (!o.jsonPath.empty()) writeJson(o.jsonPath, machine, command, records, extra);
+        if (!o.csvPath.empty()) writeCsv(o.csvPath, records);
       }
     }
     rtcReleaseDevice(device);

@@ -7,44 +7,19 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "fbm.h"
+#include "presets.h"
+#include "util/file_names.h"
 
 namespace {
 
 using hfe::terrain::FbmParams;
-
-struct Preset {
-  const char* name;
-  const char* what;
-  FbmParams params;
-};
-
-FbmParams makeParams(uint32_t side, int octaves, float frequency, float gain, float amplitude, float sea) {
-  FbmParams p;
-  p.nx = p.ny = side;
-  p.octaves = octaves;
-  p.baseFrequency = frequency;
-  p.gain = gain;
-  p.amplitude = amplitude;
-  p.seaFraction = sea;
-  return p;
-}
-
-// sea-l stands in for the CS348B sea-l.pbrt that landsea-big.pbrt includes (Scale 4 4 .04, mirror): the
-// role of sea.pbrt (about 3 waves across, heights of order +-0.5) at 1000x1000. Few octaves with a low
-// gain keep the slopes of the fine waves small, so the mirror reflects the land calmly, as in the
-// reference render of landsea-big.
-const Preset kPresets[] = {
-    {"sea-l", "1000x1000 gently rolling sea, heights -0.5..0.5", makeParams(1000, 4, 3, 0.35f, 0.5f, 0)},
-    {"land", "1000x1000 hills, heights -0.6..0.6 (as land.pbrt's)", makeParams(1000, 8, 3, 0.5f, 0.6f, 0)},
-    {"demo", "512x512 islands, 40% flat sea, peaks up to 1", makeParams(512, 8, 3, 0.5f, 1, 0.4f)},
-};
+using hfe::terrain::Preset;
 
 struct Options {
   FbmParams params;
@@ -56,7 +31,7 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
   CLI::App app{"Writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG or a float TIFF.", "hf_terrain"};
   std::string presetHelp = "start from a preset (explicit options override it):";
   std::vector<std::string> presetNames;
-  for (const Preset& p : kPresets) {
+  for (const Preset& p : hfe::terrain::presets()) {
     presetHelp += std::string("\n  ") + p.name + ": " + p.what;
     presetNames.emplace_back(p.name);
   }
@@ -77,8 +52,7 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
                  "(float32); image row 0 is north (+y)")
       ->required()
       ->check([](const std::string& path) {
-        std::string ext = std::filesystem::path(path).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        const std::string ext = hfe::util::lowerExtension(path);
         return ext == ".pbrt" || ext == ".png" || ext == ".tif" || ext == ".tiff"
                    ? std::string()
                    : "the output must end in .pbrt, .png, .tif or .tiff: " + path;
@@ -89,11 +63,10 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
     *exitCode = app.exit(e);
     return false;
   }
-  for (const Preset& p : kPresets)
-    if (preset == p.name) {
-      o->params = p.params;
-      o->presetName = p.name;
-    }
+  if (const Preset* p = hfe::terrain::findPreset(preset)) {
+    o->params = p->params;
+    o->presetName = p->name;
+  }
   FbmParams& p = o->params;
   if (*nx) p.nx = given.nx;
   if (*ny) p.ny = given.ny;
@@ -124,8 +97,7 @@ std::string describe(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   if (int code = 0; !parseArgs(argc, argv, &o, &code)) return code;
-  std::string ext = std::filesystem::path(o.output).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = hfe::util::lowerExtension(o.output);
   try {
     hfe::io::HeightGrid grid;
     grid.nx = o.params.nx;

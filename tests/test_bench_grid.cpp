@@ -110,7 +110,7 @@ TEST(BenchAccuracy, SharedEdgeIsExplainedAndFarTriangleIsNot) {
 TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
   const std::unique_ptr<Heightfield> hf = field(65, 65);
   Device d;
-  MemoryMonitor monitor(d.device);
+  util::MemoryMonitor monitor(d.device);
   const RaySet set = randomRays(*hf, 4000, 9);
   std::vector<Hit> ref;
   {

@@ -115,7 +115,7 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
 
 // Traces each set once through a statistics-collecting build of the DDA method and attaches the
 // per-ray averages to the method's records.
-void addStats(RTCDevice device, MemoryMonitor& monitor, const Terrain& terrain, Method method,
+void addStats(RTCDevice device, util::MemoryMonitor& monitor, const Terrain& terrain, Method method,
               const std::vector<RaySet>& sets, std::vector<Record>* records, size_t first) {
   BuiltMethod counting(device, monitor, *terrain.hf, method, true);
   std::vector<Hit> hits;
@@ -163,7 +163,7 @@ const std::vector<std::string>& allRaySets() {
   return sets;
 }
 
-std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, MemoryMonitor& monitor,
+std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor,
                                  std::vector<std::string>* descriptions) {
   if (config.threads.empty() || config.repeats < 1 || config.rays < 1)
     throw Error("benchmark needs at least one thread count, one repeat and one ray");

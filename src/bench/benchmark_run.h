@@ -34,7 +34,7 @@ struct RunConfig {
 // One record per terrain x ray set x method x thread count; methods that failed to build get one
 // record per ray set and thread count with the error. The reference is always built first.
 // descriptions, if given, receives each terrain's name and description (where it came from, its scale).
-std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, MemoryMonitor& monitor,
+std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor,
                                  std::vector<std::string>* descriptions = nullptr);
 
 }  // namespace hfe::bench

@@ -1,25 +1,10 @@
 #include "methods.h"
 
+#include "util/embree_error.h"
+
 #include <chrono>
 
 namespace hfe::bench {
-namespace {
-
-const char* embreeErrorName(RTCError e) {
-  switch (e) {
-    case RTC_ERROR_NONE: return "none";
-    case RTC_ERROR_UNKNOWN: return "unknown";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
-  }
-  return "?";
-}
-
-}  // namespace
-
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
       Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2, Method::DdaFinest4,
@@ -45,6 +30,12 @@ std::string methodName(Method m) {
   return "?";
 }
 
+std::vector<std::string> methodNames(const std::vector<Method>& ms) {
+  std::vector<std::string> out;
+  for (Method m : ms) out.push_back(methodName(m));
+  return out;
+}
+
 Method parseMethod(const std::string& name) {
   std::string valid;
   for (Method m : allMethods()) {
@@ -61,7 +52,7 @@ bool isDda(Method m) {
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
 
-BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightfield& hf, Method method,
+BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const Heightfield& hf, Method method,
                          bool collectStats)
     : method_(method) {
   rtcGetDeviceError(device);  // clear any earlier error so the one checked below is ours
@@ -121,7 +112,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightf
     monitor.clearRefused();
     release();
     throw Error("building " + methodName(method) + " on " + std::to_string(hf.nx()) + "x" +
-                std::to_string(hf.ny()) + " failed: Embree error " + embreeErrorName(e) +
+                std::to_string(hf.ny()) + " failed: Embree error " + util::embreeErrorName(e) +
                 (refused ? " (past the benchmark's memory limit)" : ""));
   }
 }

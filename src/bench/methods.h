@@ -1,7 +1,7 @@
 // The ways of tracing a heightfield that hf_bench compares, each built into its own Embree scene.
 #pragma once
 #include "grid_geometry.h"
-#include "memory_monitor.h"
+#include "util/memory_monitor.h"
 #include "rays.h"
 
 #include <hfembree/hfembree.h>
@@ -21,6 +21,7 @@ enum class Method {
 
 const std::vector<Method>& allMethods();
 std::string methodName(Method m);
+std::vector<std::string> methodNames(const std::vector<Method>& ms);
 // Parses a method name as methodName() writes it; throws hfe::Error naming the valid ones.
 Method parseMethod(const std::string& name);
 bool isDda(Method m);
@@ -33,7 +34,7 @@ class BuiltMethod {
  public:
   // Builds the method's geometry and scene on the device. collectStats applies to the DDA methods.
   // Throws hfe::Error when Embree fails (for example RTC_ERROR_OUT_OF_MEMORY past the monitor's limit).
-  BuiltMethod(RTCDevice device, MemoryMonitor& monitor, const Heightfield& hf, Method method,
+  BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const Heightfield& hf, Method method,
               bool collectStats = false);
   ~BuiltMethod();
   BuiltMethod(const BuiltMethod&) = delete;

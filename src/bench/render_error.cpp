@@ -1,7 +1,11 @@
 #include "render_error.h"
 
 #include <hfembree/hfembree.h>
+#include <hfembree/io.h>
 
+#include "fbm.h"
+#include "presets.h"
+#include "render/image_metrics.h"
 #include "render/render_scene.h"
 #include "render/scene_parser.h"
 #include "render/tile_renderer.h"
@@ -11,7 +15,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 namespace hfe::bench {
 namespace {
@@ -21,16 +24,9 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-RgbImage toRgb(const render::Image& image) {
-  RgbImage out{image.width, image.height, {}};
-  out.rgb.reserve(image.pixels.size() * 3);
-  for (const render::Rgb& p : image.pixels) out.rgb.insert(out.rgb.end(), {p.r, p.g, p.b});
-  return out;
-}
-
 // One build and render, timed apart (the parse is the same for every accel and is left out).
 RenderPoint renderOnce(const render::SceneDesc& scene, const std::string& name, const std::string& accel, int spp,
-                       RgbImage* image) {
+                       render::Image* image) {
   render::BuildOptions options;
   options.accel = accel == "bvh" ? render::Accel::Bvh : render::Accel::Dda;
   RenderPoint p;
@@ -43,35 +39,28 @@ RenderPoint renderOnce(const render::SceneDesc& scene, const std::string& name, 
   const auto t1 = Clock::now();
   const render::RenderResult result = render::renderImage(rs, settings);
   p.renderSeconds = since(t1);
-  *image = toRgb(result.image);
+  *image = result.image;
   return p;
 }
 
 }  // namespace
 
-fs::path ensureSeaStandIn(const fs::path& dir, const fs::path& generator) {
+fs::path ensureSeaStandIn(const fs::path& dir) {
   fs::create_directories(dir);
   const fs::path sea = dir / "sea-l.pbrt";
   if (fs::exists(sea)) return dir;
-  const std::string cmd = "'" + generator.string() + "' --preset sea-l -o '" + sea.string() + "' >'" +
-                          (dir / "sea-l.log").string() + "' 2>&1";
-  if (generator.empty() || std::system(cmd.c_str()) != 0)
-    throw Error("the sea-l stand-in for landsea-big could not be made: " + cmd);
-  return dir;
-}
-
-ImageError imageError(const RgbImage& a, const RgbImage& b) {
-  if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size())
-    throw Error("images differ in size: " + std::to_string(a.width) + "x" + std::to_string(a.height) + " and " +
-                std::to_string(b.width) + "x" + std::to_string(b.height));
-  if (a.rgb.empty()) throw Error("empty image");
-  double se = 0, rel = 0;
-  for (size_t n = 0; n < a.rgb.size(); ++n) {
-    const double d = double(a.rgb[n]) - double(b.rgb[n]);
-    se += d * d;
-    rel += d * d / (double(b.rgb[n]) * b.rgb[n] + 0.01);
+  const terrain::Preset* preset = terrain::findPreset("sea-l");
+  io::HeightGrid grid;
+  grid.nx = preset->params.nx;
+  grid.ny = preset->params.ny;
+  grid.heights = terrain::fbm(preset->params);
+  grid.placement = io::unitSquarePlacement(grid.nx, grid.ny);
+  try {
+    io::writePbrtHeightfield(sea.string(), grid, "hfe_terrain preset sea-l (hf_terrain --preset sea-l)");
+  } catch (const Error& e) {
+    throw Error(std::string("the sea-l stand-in for landsea-big could not be made: ") + e.what());
   }
-  return {std::sqrt(se / double(a.rgb.size())), rel / double(a.rgb.size())};
+  return dir;
 }
 
 RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
@@ -82,7 +71,7 @@ RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
   fs::create_directories(config.workDir);
 
   try {
-    ensureSeaStandIn(config.workDir, config.seaGenerator);
+    ensureSeaStandIn(config.workDir);
   } catch (const Error& e) {
     result.note += std::string("- ") + e.what() + "\n";
   }
@@ -99,12 +88,12 @@ RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
     try {
       const render::SceneDesc scene = render::parseScene(file, {config.workDir});
       config.log("  " + name + ": reference, bvh at " + std::to_string(config.referenceSpp) + " spp");
-      RgbImage reference, image;
+      render::Image reference, image;
       renderOnce(scene, name, "bvh", config.referenceSpp, &reference);
       for (const std::string& accel : result.accels)
         for (int spp : config.spp) {
           RenderPoint p = renderOnce(scene, name, accel, spp, &image);
-          const ImageError e = imageError(image, reference);
+          const render::ImageError e = render::imageError(image, reference);
           p.rmse = e.rmse, p.relMse = e.relMse;
           result.points.push_back(p);
         }

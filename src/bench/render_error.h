@@ -12,7 +12,6 @@ struct RenderErrorConfig {
   std::filesystem::path shared;      // for scenes/cs348b
   std::string extraScene;            // --scene: rendered too
   std::filesystem::path workDir;     // generated includes (landsea-big's sea-l.pbrt) go here
-  std::filesystem::path seaGenerator;  // hf_terrain, which makes the sea-l stand-in
   std::vector<int> spp{1, 2, 4, 8, 16, 32, 64};
   int referenceSpp = 256;
   int threads = 0;  // 0: all cores
@@ -35,19 +34,9 @@ struct RenderErrorResult {
 
 RenderErrorResult measureRenderError(const RenderErrorConfig& config);
 
-// Makes dir/sea-l.pbrt, the stand-in for landsea-big's missing 1000^2 sea, with `hf_terrain --preset
-// sea-l` unless it exists; returns its folder for the scene parser's includes. Throws hfe::Error on failure.
-std::filesystem::path ensureSeaStandIn(const std::filesystem::path& dir, const std::filesystem::path& generator);
-
-// RMSE and relMSE over pixels and RGB of a against reference b (same size, else hfe::Error); relMSE is
-// the mean of (a-b)^2 / (b^2 + 0.01), pbrt's and the denoising literature's relative error.
-struct ImageError {
-  double rmse, relMse;
-};
-struct RgbImage {
-  int width = 0, height = 0;
-  std::vector<float> rgb;  // 3 floats a pixel
-};
-ImageError imageError(const RgbImage& a, const RgbImage& b);
+// Makes dir/sea-l.pbrt, the stand-in for landsea-big's missing 1000^2 sea (hfe_terrain's preset sea-l,
+// as hf_terrain --preset sea-l writes it) unless it exists; returns dir for the scene parser's includes.
+// Throws hfe::Error on failure.
+std::filesystem::path ensureSeaStandIn(const std::filesystem::path& dir);
 
 }  // namespace hfe::bench

@@ -2,7 +2,7 @@
 #pragma once
 #include "benchmark_run.h"
 #include "machine.h"
-#include "memory_monitor.h"
+#include "util/memory_monitor.h"
 
 #include <embree3/rtcore.h>
 
@@ -18,13 +18,12 @@ struct ReportConfig {
   std::string command;  // as typed, written into the report
   Machine machine;
   RunConfig run;        // the main run (terrains, ray sets, methods, threads, repeats)
-  std::filesystem::path seaGenerator;  // hf_terrain, for landsea-big's sea-l stand-in
   uint32_t sweepMax = 8192;            // largest fBm side of the size sweep
   int referenceSpp = 256, maxSpp = 64;  // render-error part: reference and largest measured spp
 };
 
 // Runs the main benchmark, the size sweep and the render-error part, then writes DIR/report.md,
 // DIR/report.json, DIR/report.csv, DIR/data/ (the plotted numbers) and DIR/*.png.
-void writeReport(const ReportConfig& config, RTCDevice device, MemoryMonitor& monitor);
+void writeReport(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& monitor);
 
 }  // namespace hfe::bench

@@ -2,6 +2,7 @@
 
 #include "render/camera.h"
 #include "render/scene_parser.h"
+#include "util/rng.h"
 
 #include <cmath>
 
@@ -24,20 +25,14 @@ SceneTerrain sceneCameraRays(const std::string& file, const std::vector<std::fil
   // A grid of gx x gy raster cells with the film's aspect, one jittered ray in each.
   const double cells = double(count);
   const int gx = std::max(1, int(std::lround(std::sqrt(cells * w / h)))), gy = std::max(1, int(cells / gx));
-  uint64_t state = seed * 0x9e3779b97f4a7c15ull + 1;
-  const auto uniform = [&state] {  // splitmix64, as rays.cpp
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
+  util::SplitMix64 rng(seed * util::kSplitMix64Gamma + 1);
   SceneTerrain out;
   out.camera.name = "scene";
   out.camera.rays.reserve(size_t(gx) * gy);
   for (int y = 0; y < gy; ++y)
     for (int x = 0; x < gx; ++x) {
       render::Vec3f o, d;
-      camera.generateRay(float((x + uniform()) * w / gx), float((y + uniform()) * h / gy), &o, &d);
+      camera.generateRay(float((x + rng.uniform()) * w / gx), float((y + rng.uniform()) * h / gy), &o, &d);
       const render::Vec3f oo = worldToObject.point(o), od = worldToObject.vector(d);
       out.camera.rays.push_back({{oo.x, oo.y, oo.z}, 0.0f, {od.x, od.y, od.z}, __builtin_inff()});
     }

@@ -2,17 +2,13 @@
 
 #include <hfembree/io.h>
 
+#include "util/file_names.h"
+
 #include <algorithm>
 #include <filesystem>
 
 namespace hfe::bench {
 namespace {
-
-std::string lowerExtension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
-}
 
 // Scales x, y and z alike so that the longer side spans [0, 1] from the origin: the aspect and the
 // slopes stay those of the data.
@@ -34,7 +30,7 @@ void reliefTenth(io::HeightGrid* g) {
 }  // namespace
 
 Terrain loadTerrainFile(const TerrainSpec& spec) {
-  const std::string ext = lowerExtension(spec.path);
+  const std::string ext = util::lowerExtension(spec.path);
   Terrain t;
   t.name = spec.name;
   io::HeightGrid g;

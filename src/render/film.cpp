@@ -4,20 +4,15 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "util/file_names.h"
+
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 
 namespace hfe::render {
 
 namespace {
-
-std::string extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
-}
 
 uint8_t toSrgb8(float v) {
   if (!(v > 0)) return 0;  // NaN too
@@ -28,12 +23,12 @@ uint8_t toSrgb8(float v) {
 }  // namespace
 
 bool isSupportedOutput(const std::string& path) {
-  const std::string e = extension(path);
+  const std::string e = util::lowerExtension(path);
   return e == ".exr" || e == ".png";
 }
 
 void writeImage(const std::string& path, const Image& image) {
-  const bool png = extension(path) == ".png";
+  const bool png = util::lowerExtension(path) == ".png";
   if (!isSupportedOutput(path)) throw Error(path + ": unsupported output format (use .exr or .png)");
   auto out = OIIO::ImageOutput::create(path);
   if (!out) throw Error(path + ": cannot write: " + OIIO::geterror());

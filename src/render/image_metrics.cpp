@@ -47,6 +47,23 @@ ImageDifference compareImages(const Image& a, const Image& b, float offThreshold
   return r;
 }
 
+ImageError imageError(const Image& a, const Image& b) {
+  requireSameSize(a, b);
+  if (a.pixels.empty()) throw Error("empty image");
+  double se = 0, rel = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const float p[3] = {a.pixels[i].r, a.pixels[i].g, a.pixels[i].b};
+    const float q[3] = {b.pixels[i].r, b.pixels[i].g, b.pixels[i].b};
+    for (int c = 0; c < 3; ++c) {
+      const double d = double(p[c]) - double(q[c]);
+      se += d * d;
+      rel += d * d / (double(q[c]) * q[c] + 0.01);
+    }
+  }
+  const double n = 3.0 * double(a.pixels.size());
+  return {std::sqrt(se / n), rel / n};
+}
+
 size_t countDifferingPixels(const Image& a, const Image& b) {
   requireSameSize(a, b);
   size_t n = 0;

@@ -1,4 +1,5 @@
-// How far two renders of the same view are apart, as the tests and --compare-accel report it.
+// How far two renders of the same view are apart, as the tests, --compare-accel and hf_bench --report
+// measure it.
 #pragma once
 
 #include "film.h"
@@ -18,6 +19,14 @@ struct ImageDifference {
 // Compares a and b (same size, else hfe::Error) over the pixels where mask is non-zero (all if empty).
 ImageDifference compareImages(const Image& a, const Image& b, float offThreshold = 0.05f,
                               const std::vector<uint8_t>& mask = {});
+
+// RMSE and relMSE over the pixels and channels of a against the reference b (same size, else hfe::Error;
+// unclamped values). relMSE is the mean of (a-b)^2 / (b^2 + 0.01), pbrt's and the denoising literature's
+// relative error.
+struct ImageError {
+  double rmse = 0, relMse = 0;
+};
+ImageError imageError(const Image& a, const Image& b);
 
 // Pixels whose values differ at all (bit for bit).
 size_t countDifferingPixels(const Image& a, const Image& b);

@@ -1,5 +1,9 @@
 #include "render_scene.h"
 
+#include "util/embree_error.h"
+#include "util/memory_monitor.h"
+#include "util/vec3d.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,13 +13,8 @@ namespace hfe::render {
 
 namespace {
 
-struct Vec3d {
-  double x, y, z;
-};
-Vec3d operator-(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3d cross(Vec3d a, Vec3d b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-Vec3d toDouble(hfe::Vec3 v) { return {v.x, v.y, v.z}; }
+using util::toDouble;
+using util::Vec3d;
 
 // The world ray in an affine object space, in double (the ray parameter t is the same in both spaces).
 void objectRay(const Transform& objectToWorld, const Ray& ray, Vec3d* o, Vec3d* d) {
@@ -72,8 +71,8 @@ RenderScene::RenderScene(const SceneDesc& scene, const BuildOptions& options)
   textures_ = std::make_unique<TextureSet>(scene.textures);
   stats_.textureBytes = textures_->imageBytes();
   device_ = rtcNewDevice(nullptr);
-  if (!device_) throw Error("cannot create the Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
-  rtcSetDeviceMemoryMonitorFunction(device_, memoryMonitor, this);
+  if (!device_) throw Error("cannot create the Embree device: " + util::embreeErrorName(rtcGetDeviceError(nullptr)));
+  memory_ = std::make_unique<util::MemoryMonitor>(device_);
   try {
     scene_ = rtcNewScene(device_);
     for (const ShapeDesc& s : scene.shapes) {
@@ -96,7 +95,7 @@ RenderScene::RenderScene(const SceneDesc& scene, const BuildOptions& options)
     release();
     throw;
   }
-  stats_.embreeBytes = embreeBytes_.load();
+  stats_.embreeBytes = memory_->current();
 }
 
 RenderScene::~RenderScene() { release(); }
@@ -105,21 +104,17 @@ void RenderScene::release() {
   if (scene_) rtcReleaseScene(scene_);
   for (RTCScene s : childScenes_) rtcReleaseScene(s);
   for (RTCGeometry g : ddaGeometries_) hfe::releaseHeightfieldGeometry(g);
+  memory_.reset();  // it unregisters itself from the device, which must still be alive
   if (device_) rtcReleaseDevice(device_);
   scene_ = nullptr, device_ = nullptr;
   childScenes_.clear(), ddaGeometries_.clear();
 }
 
-bool RenderScene::memoryMonitor(void* self, ssize_t bytes, bool) {
-  static_cast<RenderScene*>(self)->embreeBytes_ += int64_t(bytes);
-  return true;
-}
-
 void RenderScene::checkDevice(const ShapeDesc* s) const {
   const RTCError e = rtcGetDeviceError(device_);
   if (e == RTC_ERROR_NONE) return;
-  throw Error((s ? s->location.str() + ": Shape \"" + s->typeName + "\": " : std::string()) + "Embree error " +
-              std::to_string(int(e)));
+  throw Error((s ? s->location.str() + ": Shape \"" + s->typeName + "\": " : std::string()) + "Embree error: " +
+              util::embreeErrorName(e));
 }
 
 unsigned RenderScene::addInstance(RTCScene child, const Transform& objectToWorld) {
@@ -142,7 +137,7 @@ void RenderScene::addHeightfield(const ShapeDesc& s, ShapeData* d) {
   d->heightfield = &hf;
   const bool smooth = options_.shading == ShadingMode::Smooth ||
                       (options_.shading == ShadingMode::Auto && s.smoothByDefault);
-  const int64_t before = embreeBytes_.load();
+  const int64_t before = memory_->current();
   RTCScene child = rtcNewScene(device_);
   childScenes_.push_back(child);
   RTCGeometry g;
@@ -164,7 +159,7 @@ void RenderScene::addHeightfield(const ShapeDesc& s, ShapeData* d) {
   rtcAttachGeometry(child, g);
   if (options_.accel == Accel::Bvh) rtcReleaseGeometry(g);
   rtcCommitScene(child);
-  stats_.embreeHeightfieldBytes += embreeBytes_.load() - before;
+  stats_.embreeHeightfieldBytes += memory_->current() - before;
   ++stats_.heightfields;
   stats_.heightfieldSamples += hf.sampleCount();
   addInstance(child, s.objectToWorld);

@@ -11,9 +11,12 @@
 
 #include <embree3/rtcore.h>
 
-#include <atomic>
 #include <memory>
 #include <vector>
+
+namespace hfe::util {
+class MemoryMonitor;
+}
 
 namespace hfe::render {
 
@@ -66,7 +69,6 @@ class RenderScene {
 
  private:
   struct ShapeData;
-  static bool memoryMonitor(void* self, ssize_t bytes, bool post);
   void addHeightfield(const ShapeDesc& s, ShapeData* d);
   void addQuadric(const ShapeDesc& s, ShapeData* d);
   void addTriangleMesh(const ShapeDesc& s, ShapeData* d);
@@ -84,7 +86,7 @@ class RenderScene {
   std::vector<RTCGeometry> ddaGeometries_;  // released with hfe::releaseHeightfieldGeometry, last
   std::vector<std::unique_ptr<ShapeData>> shapes_;
   std::vector<int> shapeOfTopGeometry_;  // top-level geomID (instance or mesh) -> index into shapes_
-  std::atomic<int64_t> embreeBytes_{0};
+  std::unique_ptr<util::MemoryMonitor> memory_;  // Embree's allocations on device_
   BuildStats stats_;
 };
 

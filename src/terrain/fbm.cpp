@@ -6,6 +6,8 @@
 
 #include <hfembree/hfembree.h>
 
+#include "util/rng.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -17,15 +19,10 @@ namespace hfe::terrain {
 
 namespace {
 
-// splitmix64's finaliser: a fast, well-mixed 64-bit hash.
-uint64_t mix(uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
+using util::splitMix64Mix;
 
 uint64_t hashLattice(uint64_t octaveKey, int64_t ix, int64_t iy) {
-  return mix(octaveKey ^ mix(uint64_t(ix) * 0x9e3779b97f4a7c15ull + uint64_t(iy)));
+  return splitMix64Mix(octaveKey ^ splitMix64Mix(uint64_t(ix) * util::kSplitMix64Gamma + uint64_t(iy)));
 }
 
 // Eight unit gradients: the axes and the diagonals (1/sqrt 2 written out, not computed).
@@ -88,10 +85,10 @@ std::vector<float> fbm(const FbmParams& p) {
   std::vector<Octave> octaves(p.octaves);
   double frequency = p.baseFrequency, amplitude = 1;
   for (int o = 0; o < p.octaves; ++o) {
-    const uint64_t key = mix(p.seed * 0xd1b54a32d192ed03ull + uint64_t(o) + 1);
+    const uint64_t key = splitMix64Mix(p.seed * 0xd1b54a32d192ed03ull + uint64_t(o) + 1);
     // A per-octave shift of the lattice in [0, 1024): no octave is pinned to zero at the grid's corner.
-    const double offX = double(mix(key ^ 1) >> 11) * 0x1p-53 * 1024;
-    const double offY = double(mix(key ^ 2) >> 11) * 0x1p-53 * 1024;
+    const double offX = double(splitMix64Mix(key ^ 1) >> 11) * 0x1p-53 * 1024;
+    const double offY = double(splitMix64Mix(key ^ 2) >> 11) * 0x1p-53 * 1024;
     octaves[o] = {key, frequency, amplitude, offX, offY};
     frequency *= p.lacunarity;
     amplitude *= p.gain;

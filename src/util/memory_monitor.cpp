@@ -1,6 +1,6 @@
 #include "memory_monitor.h"
 
-namespace hfe::bench {
+namespace hfe::util {
 
 MemoryMonitor::MemoryMonitor(RTCDevice device) : device_(device) {
   rtcSetDeviceMemoryMonitorFunction(device_, &MemoryMonitor::callback, this);
@@ -22,4 +22,4 @@ bool MemoryMonitor::callback(void* self, ssize_t bytes, bool post) {
   return true;
 }
 
-}  // namespace hfe::bench
+}  // namespace hfe::util

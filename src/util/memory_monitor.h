@@ -5,7 +5,7 @@
 #include <atomic>
 #include <cstdint>
 
-namespace hfe::bench {
+namespace hfe::util {
 
 // Registers itself on the device; keeps the current and the peak byte count. It can also refuse
 // allocations past a limit, which makes Embree fail with RTC_ERROR_OUT_OF_MEMORY instead of the
@@ -31,4 +31,4 @@ class MemoryMonitor {
   std::atomic<bool> refused_{false};
 };
 
-}  // namespace hfe::bench
+}  // namespace hfe::util

@@ -1,0 +1,231 @@
+// hf_bench --report, writing: report.md, one function per section.
+#include "record_output.h"
+#include "report_data.h"
+#include "targets.h"
+
+#include <algorithm>
+
+namespace hfe::bench {
+
+namespace {
+
+std::string mib(double bytes) { return fmt("%.1f", bytes / (1 << 20)); }
+
+void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& data, const std::string& endLoad,
+                double wallSeconds) {
+  const Machine& mc = config.machine;
+  md << "# hf_bench report\n\n"
+     << "**Machine:** " << mc.cpuModel << ", " << mc.cores << " cores, " << mc.memory << ", " << mc.os << "; "
+     << mc.compiler << "; Embree " << mc.embreeVersion << ". **Date:** " << mc.date << ". Load average "
+     << "(1, 5, 15 min) at the start " << mc.loadAverage << ", at the end " << endLoad
+     << ": other work on the machine slows the figures down.\n\n"
+     << "**Command:** `" << config.command << "` (regenerate everything, this file included, with "
+     << "`scripts/bench-report.sh`). Wall time " << fmt("%.0f", wallSeconds) << " s: main run "
+     << fmt("%.0f", data.mainSeconds) << " s, size sweep " << fmt("%.0f", data.sweepSeconds) << " s, renders "
+     << fmt("%.0f", data.renderSeconds) << " s.\n\n"
+     << "Every method traces the same rays through Embree (`rtcIntersect1`, `rtcOccluded1` for shadow rays) on "
+     << "the same threads; " << config.run.rays << " rays per set (shadow: one per camera hit), "
+     << config.run.repeats << " timed repeats after one untimed pass, median [min, max] in Mrays/s, "
+     << "×bvh = ratio to bvh's median in the same run. Embree builds on all cores.\n\n";
+}
+
+void writeHeadline(std::ostream& md, const ReportConfig& config, const std::vector<Record>& records) {
+  md << "## Headline: dda against bvh and grid\n\n"
+     << "dda/bvh and dda/grid are medians over the interleaved rounds of the ratio within a round. Bytes per "
+        "height sample as held after the build.\n\n"
+     << "| terrain | rays | thr | dda Mrays/s | bvh | grid | dda/bvh | dda/grid | B/sample dda | bvh | grid |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& t : {std::string("fbm1000"), std::string("fbm4096")})
+    for (const std::string& s : {std::string("camera"), std::string("grazing"), std::string("random")})
+      for (int th : config.run.threads) {
+        const Record *d = findRecord(records, t, s, "dda", th), *b = findRecord(records, t, s, "bvh", th),
+                     *g = findRecord(records, t, s, "grid", th);
+        if (!d || !b || !g) continue;
+        md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
+           << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | "
+           << fmt("%.2f", d->ratioToBvh) << " | " << fmt("%.2f", d->ratioToGrid)
+           << " | " << fmt("%.1f", d->bytesPerSample()) << " | " << fmt("%.1f", b->bytesPerSample()) << " | "
+           << fmt("%.1f", g->bytesPerSample()) << " |\n";
+      }
+  md << "\n### Where dda is slower than bvh or grid\n\n";
+  int losses = 0;
+  for (const Record& r : records)
+    if (r.method == "dda" && r.error.empty()) {
+      const Record *b = findRecord(records, r.terrain, r.raySet, "bvh", r.threads),
+                   *g = findRecord(records, r.terrain, r.raySet, "grid", r.threads);
+      std::string against;
+      if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt("%.2f", r.ratioToBvh);
+      if (g && r.ratioToGrid < 1)
+        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.ratioToGrid);
+      if (against.empty()) continue;
+      md << "- " << r.terrain << ", " << r.raySet << " rays, " << r.threads << " thread(s): " << against << "\n";
+      ++losses;
+    }
+  if (!losses) md << "- nowhere in this run.\n";
+  md << "\n";
+}
+
+void writeCostVsSize(std::ostream& md, const ReportData& data) {
+  md << "## Cost against terrain size\n\n![ns per ray and bytes per sample against N](cost_vs_size.png)\n\n"
+     << "fBm terrains, 1 thread. ";
+  if (data.notFit.empty()) md << "Every method fitted at every size.\n\n";
+  else {
+    md << "Did not fit, failed or not run:\n\n";
+    for (const auto& n : data.notFit) md << "- " << n << "\n";
+    md << "\n";
+  }
+  md << "| N | method | camera ns/ray | random ns/ray | build s | bytes/sample |\n|---|---|---|---|---|---|\n";
+  for (uint32_t side : kSweepSides)
+    for (Method m : kSweepMethods) {
+      const std::string t = "fbm" + std::to_string(side);
+      const Record *c = findRecord(data.sweep, t, "camera", methodName(m), 1),
+                   *r = findRecord(data.sweep, t, "random", methodName(m), 1);
+      if (!c || !r) continue;
+      md << "| " << side << " | " << methodName(m) << " | " << fmt("%.1f", c->nsPerRay()) << " | "
+         << fmt("%.1f", r->nsPerRay()) << " | " << fmt("%.2f", c->buildSeconds) << " | "
+         << fmt("%.1f", c->bytesPerSample()) << " |\n";
+    }
+}
+
+void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
+  md << "\n## Render error against render time\n\n";
+  if (render.points.empty()) {
+    md << render.note << "\n\n";
+    return;
+  }
+  md << "![render error against render time](render_error_vs_time.png)\n\n" << render.note << "\n\n"
+     << "| scene | accel | spp | build s | render s | RMSE | relMSE |\n|---|---|---|---|---|---|---|\n";
+  for (const RenderPoint& p : render.points)
+    md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.buildSeconds) << " | "
+       << fmt("%.3f", p.renderSeconds) << " | " << fmt("%.3e", p.rmse) << " | " << fmt("%.3e", p.relMse) << " |\n";
+}
+
+void throughputTable(std::ostream& md, const std::vector<Record>& rs, const std::string& terrain,
+                     const std::vector<std::string>& sets, const std::vector<std::string>& methods, int threads) {
+  md << "| method |";
+  for (const auto& s : sets) md << " " << s << " |";
+  md << "\n|---|";
+  for (size_t n = 0; n < sets.size(); ++n) md << "---|";
+  md << "\n";
+  for (const auto& m : methods) {
+    md << "| " << m << " |";
+    for (const auto& s : sets) {
+      const Record* r = findRecord(rs, terrain, s, m, threads);
+      if (!r) {
+        md << " — |";
+        continue;
+      }
+      md << " " << fmt("%.2f", r->mraysMedian) << " [" << fmt("%.2f", r->mraysMin) << ", " << fmt("%.2f", r->mraysMax)
+         << "] ×" << fmt("%.2f", r->ratioToBvh) << " |";
+    }
+    md << "\n";
+  }
+}
+
+void writeThroughput(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  md << "\n## Throughput by terrain\n\nMrays/s, median [min, max] ×bvh.\n\n";
+  for (const std::string& t : data.terrains()) {
+    const Record* any = nullptr;
+    for (const Record& r : data.records)
+      if (r.terrain == t) any = &r;
+    md << "### " << t << " (" << any->nx << "×" << any->ny << ")\n\n";
+    for (int th : config.run.threads) {
+      md << th << " thread(s):\n\n";
+      throughputTable(md, data.records, t, config.run.raySets, methodNames(config.run.methods), th);
+      md << "\n";
+    }
+  }
+}
+
+void writeBuildAndMemory(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  md << "## Build time and memory\n\nEmbree bytes are what its device memory monitor counted as retained after "
+        "the commit (the triangle and grid buffers are Embree's own), peak is the highest during the build; "
+        "library bytes are hfe::heightfieldGeometryBytes (heights and cell ranges, held by the DDA geometry). "
+        "bytes/sample = (Embree + library) / samples.\n\n"
+     << "| terrain | method | build s | Embree MiB | peak MiB | library MiB | bytes/sample |\n|---|---|---|---|---|---|---|\n";
+  for (const std::string& t : data.terrains())
+    for (const auto& m : methodNames(config.run.methods)) {
+      const Record* r = findRecord(data.records, t, config.run.raySets[0], m, 1);
+      if (!r) continue;
+      md << "| " << t << " | " << m << " | " << fmt("%.3f", r->buildSeconds) << " | " << mib(double(r->embreeBytes))
+         << " | " << mib(double(r->embreePeakBytes)) << " | " << mib(double(r->libraryBytes)) << " | "
+         << fmt("%.1f", r->bytesPerSample()) << " |\n";
+    }
+}
+
+void writeAccuracy(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  md << "\n## Accuracy against bvh\n\nhit/miss: one hits (or is occluded) and the other not, as a count and a "
+        "fraction of the rays. primID: both hit but different triangles, not explained by a shared edge or "
+        "vertex (the reference's hit point more than 1/1000 of a cell from the other triangle), count and "
+        "fraction of the rays both hit; shared: those explained. |dt|/t over the rays both hit. floor is left "
+        "out: it hits nothing by design.\n\n"
+     << "| terrain | rays | method | hit/miss | primID | shared | max \\|dt\\|/t | 99.9% \\|dt\\|/t |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& t : data.terrains())
+    for (const std::string& s : config.run.raySets)
+      for (const auto& m : methodNames(config.run.methods)) {
+        if (m == "bvh") continue;
+        const Record* r = findRecord(data.records, t, s, m, 1);
+        if (!r || !r->tracesSurface) continue;
+        const Accuracy& a = r->accuracy;
+        md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
+           << fmt("%.1e", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
+           << a.primIDUnexplained << " (" << fmt("%.1e", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit)))
+           << ") | " << a.primIDExplained << " | " << fmt("%.1e", a.relDtMax) << " | " << fmt("%.1e", a.relDtP999) << " |\n";
+      }
+}
+
+void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  md << "\n## DDA statistics per ray\n\nAveraged over the rays whose segment overlapped the field's box (box "
+        "rays, as a fraction of the set). Triangle tests count each triangle, two per cell tested. The original "
+        "report measured, on landsea-big, 9.75 cells visited and 1.01 entries into the two-triangle test per "
+        "box-hitting ray, with a flat DDA (no blocks) and cell bounds: compare its cells with dda-flat's "
+        "cells visited and its entries with cells passed, on the landsea-big scene rays (the scene's own "
+        "camera over the 1000² sea stand-in; the original counted the 64² land's rays too). Blocks: those "
+        "whose range the walk tested, per hierarchy level, finest first.\n\n"
+     << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests | blocks |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& t : data.terrains())
+    for (const std::string& s : config.run.raySets)
+      for (const std::string m : {"dda", "dda-nocellbounds", "dda-flat"}) {
+        const Record* r = findRecord(data.records, t, s, m, 1);
+        if (!r || !r->hasStats) continue;
+        md << "| " << t << " | " << s << " | " << m << " | " << fmt("%.3f", r->boxRays) << " | "
+           << fmt("%.2f", r->cellsVisited) << " | " << fmt("%.2f", r->cellsPassed) << " | "
+           << fmt("%.2f", r->triangleTests) << " | "
+           << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited)) << " |\n";
+      }
+}
+
+void writeTerrains(std::ostream& md, const ReportData& data) {
+  md << "\n## Terrains\n\n";
+  if (!data.sceneNote.empty()) md << "landsea-big's camera rays were not measured: " << data.sceneNote << "\n\n";
+  md << "Every terrain lies on the unit square (its longer side spans [0, 1]).\n\n";
+  for (const std::string& d : data.descriptions) md << "- " << d << "\n";
+  md << "- fbm64 … fbm512 and fbm8192 (size sweep only): fBm as above at those sizes.\n";
+  md << "\nRay sets: camera = a 4:3 pinhole view, 50° wide, from just outside the south edge about 14° down; "
+        "topdown = a 40° view straight down from 1.5 sides above; grazing = from just above the surface, "
+        "1–3° above the horizon, random azimuth; random = origins above the surface, directions uniform on the "
+        "sphere; shadow = from each camera hit (bvh's) toward a point light west of the field.\n";
+}
+
+}  // namespace
+
+void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const ReportData& data,
+                         const std::string& endLoadAverage, double wallSeconds) {
+  writeIntro(md, config, data, endLoadAverage, wallSeconds);
+  writeHeadline(md, config, data.records);
+  writeTargetsMarkdown(md, targetRows(data.records));
+  md << "\n## Geometric error against time per ray\n\n![geometric error against ns per ray](geometric_error_vs_time.png)\n\n"
+     << "One point per terrain. bvh is the reference, so its error is 0 and sits on the floor, as does every "
+        "method that agrees with it exactly.\n\n";
+  writeCostVsSize(md, data);
+  writeRenderError(md, data.render);
+  writeThroughput(md, config, data);
+  writeBuildAndMemory(md, config, data);
+  writeAccuracy(md, config, data);
+  writeDdaStatistics(md, config, data);
+  writeTerrains(md, data);
+}
+
+}  // namespace hfe::bench
