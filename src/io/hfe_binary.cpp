@@ -154,7 +154,7 @@ HeightGrid loadHfe(const std::string& path, const RasterOptions& options) {
 
   if (type == kFloat32) {
     if (q.offset != 0 || q.scale != 1) throw Error(path + ": a float32 file must record offset 0 and scale 1");
-    grid.heights.resize(n);
+    detail::resizeSamples(grid.heights, n);
     if (!readAll(f.get(), grid.heights.data(), n, 4)) throw Error(path + ": read error");
     const auto bad = std::find_if(grid.heights.begin(), grid.heights.end(), [](float v) { return !std::isfinite(v); });
     if (bad != grid.heights.end())
@@ -164,10 +164,10 @@ HeightGrid loadHfe(const std::string& path, const RasterOptions& options) {
   }
   checkQuantization(path, q);
   grid.quantization = q;
-  grid.samples16.resize(n);
+  detail::resizeSamples(grid.samples16, n);
   if (!readAll(f.get(), grid.samples16.data(), n, 2)) throw Error(path + ": read error");
   if (options.floatHeights) {
-    grid.heights.resize(n);
+    detail::resizeSamples(grid.heights, n);
     for (size_t k = 0; k < n; ++k) grid.heights[k] = q.offset + q.scale * float(grid.samples16[k]);
   }
   return grid;

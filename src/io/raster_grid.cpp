@@ -8,6 +8,8 @@
 #include <fstream>
 #include <optional>
 
+#include <sys/mman.h>
+
 namespace hfe::io::detail {
 
 namespace {
@@ -95,7 +97,7 @@ std::optional<HeightGrid> grid16(const std::string& path, RasterSamples& raster,
   grid.nx = nx;
   grid.ny = ny;
   grid.quantization = q;
-  grid.samples16.resize(v.size());
+  resizeSamples(grid.samples16, v.size());
   const bool interpolate = voids && options.voids == VoidPolicy::Interpolate;
   std::vector<float> values;  // the samples as floats, for the interpolation
   std::vector<uint8_t> known;
@@ -120,7 +122,7 @@ std::optional<HeightGrid> grid16(const std::string& path, RasterSamples& raster,
   raster.integers = {};
   raster.isVoid = {};
   if (options.floatHeights) {
-    grid.heights.resize(grid.samples16.size());
+    resizeSamples(grid.heights, grid.samples16.size());
     for (size_t k = 0; k < grid.samples16.size(); ++k) grid.heights[k] = q.offset + q.scale * float(grid.samples16[k]);
   }
   return grid;
@@ -156,7 +158,7 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
   grid.ny = ny;
   grid.placement.dx = dx;
   grid.placement.dy = dy;
-  grid.heights.resize(size_t(nx) * ny);
+  resizeSamples(grid.heights, size_t(nx) * ny);
   std::vector<uint8_t> known;
   if (voids) known.assign(grid.heights.size(), 1);
   for (uint32_t r = 0; r < ny; ++r) {
@@ -181,6 +183,21 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
   if (voids && options.voids == VoidPolicy::Interpolate) interpolateVoids(path, grid.heights, known, nx, ny);
   return grid;
 }
+
+template <typename T>
+void resizeSamples(std::vector<T>& v, size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  const uintptr_t huge = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
+  const uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + n) & ~(huge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
+#endif
+  v.resize(n);
+}
+template void resizeSamples(std::vector<float>&, size_t);
+template void resizeSamples(std::vector<uint16_t>&, size_t);
+template void resizeSamples(std::vector<int32_t>&, size_t);
 
 std::vector<unsigned char> readFileBytes(const std::string& path) {
   std::error_code ec;

@@ -28,6 +28,12 @@ void checkRasterSize(const std::string& path, uint64_t width, uint64_t height);
 HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float scale, float offset, float dx,
                           float dy, const RasterOptions& options);
 
+// v resized to n value-initialised elements; for large n, first asks Linux for transparent huge pages
+// (madvise, a hint). On a VM every TLB miss on a 4 KiB page costs a nested page walk: reading a 16385^2
+// float32 .hfe into the grid took 14 s with small pages and 6 s with huge ones on the 2-core test VM.
+template <typename T>
+void resizeSamples(std::vector<T>& v, size_t n);
+
 // The whole file, or an hfe::Error naming it.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
