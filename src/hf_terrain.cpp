@@ -1,4 +1,4 @@
-// hf_terrain: writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG or a float TIFF.
+// hf_terrain: writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG, a float TIFF or a binary .hfe grid.
 //
 //   hf_terrain --preset sea-l -o sea-l.pbrt
 //   hf_terrain --nx 512 --ny 256 --seed 7 --sea-fraction 0.3 -o islands.png
@@ -48,14 +48,14 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
   CLI::Option* amplitude = app.add_option("--amplitude", given.amplitude, "heights span [-A, A] before the sea");
   CLI::Option* sea = app.add_option("--sea-fraction", given.seaFraction, "fraction of samples flattened to sea level, in [0, 1)");
   app.add_option("-o,--output", o->output,
-                 "OUT.pbrt (unit square, pbrt order), OUT.png (16-bit, scale recorded in the file) or OUT.tif "
-                 "(float32); image row 0 is north (+y)")
+                 "OUT.pbrt (unit square, pbrt order), OUT.png (16-bit, scale recorded in the file), OUT.tif "
+                 "(float32; image row 0 is north, +y) or OUT.hfe (hfembree's binary float32 grid, fast to read)")
       ->required()
       ->check([](const std::string& path) {
         const std::string ext = hfe::util::lowerExtension(path);
-        return ext == ".pbrt" || ext == ".png" || ext == ".tif" || ext == ".tiff"
+        return ext == ".pbrt" || ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".hfe"
                    ? std::string()
-                   : "the output must end in .pbrt, .png, .tif or .tiff: " + path;
+                   : "the output must end in .pbrt, .png, .tif, .tiff or .hfe: " + path;
       });
   try {
     app.parse(argc, argv);
@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
     const std::string command = describe(o);
     if (ext == ".pbrt") hfe::io::writePbrtHeightfield(o.output, grid, "written by: " + command);
     else if (ext == ".png") hfe::io::writePng16(o.output, grid);
+    else if (ext == ".hfe") hfe::io::writeHfe(o.output, grid);
     else hfe::io::writeFloatTiff(o.output, grid);
     const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
     std::fprintf(stderr, "hf_terrain: wrote %s: %ux%u, heights %g..%g (%s)\n", o.output.c_str(), grid.nx, grid.ny,

@@ -30,7 +30,7 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
 
 // v resized to n value-initialised elements; for large n, first asks Linux for transparent huge pages
 // (madvise, a hint). On a VM every TLB miss on a 4 KiB page costs a nested page walk: reading a 16385^2
-// float32 .hfe into the grid took 14 s with small pages and 6 s with huge ones on the 2-core test VM.
+// float32 .hfe into the grid took 9.6 s with small pages and 5.7 s with huge ones on the 2-core test VM.
 template <typename T>
 void resizeSamples(std::vector<T>& v, size_t n);
 
