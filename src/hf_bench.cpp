@@ -39,15 +39,14 @@ int64_t physicalMemory() {
 struct Options {
   bool quick = false, targets = false;
   std::string jsonPath, csvPath, reportDir, sharedOption, methods, raySets;
-  std::vector<std::string> terrainFiles, scenes, includeDirs;
-  std::vector<uint32_t> fbmSides;
+  std::vector<std::string> terrainFiles, fbmSizes, scenes, includeDirs;
   std::vector<int> threads;
   size_t rays = RunConfig().rays;
   int repeats = RunConfig().repeats;
   uint64_t seed = RunConfig().seed;
   uint32_t sweepMax = 8192;
   int referenceSpp = 256, maxSpp = 64;
-  int64_t memoryLimitGiB = 0;  // 0: 80 % of physical memory
+  double memoryLimitGiB = 0;  // 0: 80 % of physical memory
   bool raysGiven = false, methodsGiven = false, raySetsGiven = false;
 };
 
@@ -78,9 +77,10 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
       app.add_option("--terrain", o->terrainFiles, "measure this file instead of the default terrains (repeatable)")
           ->allow_extra_args(false));
   CLI::Option* fbm = chooses(
-      app.add_option("--fbm", o->fbmSides, "measure an N x N fBm terrain instead of the default terrains (repeatable)")
-          ->allow_extra_args(false)
-          ->check(CLI::Range(2, 32768)));
+      app.add_option("--fbm", o->fbmSizes,
+                     "measure an fBm terrain of N x N (or NXxNY, e.g. 16385x32769) samples instead of the default "
+                     "terrains (repeatable)")
+          ->allow_extra_args(false));
   chooses(app.add_option("--scene", o->scenes,
                          "also measure this pbrt scene's camera rays on its largest heightfield (repeatable; with "
                          "--report it is rendered in the render-error part too)")
@@ -107,15 +107,18 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
       ->check(CLI::Range(1, 1024));
   app.add_option("--seed", o->seed, "ray and terrain seed (default 1)")->check(CLI::Range(uint64_t(0), uint64_t(1) << 62));
   app.add_option("--shared", o->sharedOption, "the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)");
-  app.add_option("--sweep-max", o->sweepMax, "--report: largest fBm side of the size sweep (default 8192)")
-      ->check(CLI::Range(64, 32768));
+  app.add_option("--sweep-max", o->sweepMax,
+                 "--report: largest fBm side of the size sweep, which goes 64^2 ... 8192^2, 16385^2, 16385x32769 "
+                 "(default 8192)")
+      ->check(CLI::Range(64, 32769));
   app.add_option("--reference-spp", o->referenceSpp, "--report: spp of the bvh reference renders (default 256)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--max-spp", o->maxSpp, "--report: largest spp measured, from 1 doubling (default 64)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--memory-limit", o->memoryLimitGiB,
-                 "refuse Embree allocations past this many GiB (default: 80% of physical memory)")
-      ->check(CLI::Range(int64_t(1), int64_t(1) << 20));
+                 "GiB the process may use (default: 80% of physical memory): a method whose estimated build peak "
+                 "would take it past that is skipped, not attempted, and its records say what it would need")
+      ->check(CLI::Range(0.01, 1e6));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -125,7 +128,13 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   size_t nextFile = 0, nextFbm = 0;
   for (const CLI::Option* opt : app.parse_order()) {
     if (opt == terrain) terrains->push_back(fileTerrain(o->terrainFiles[nextFile++]));
-    if (opt == fbm) terrains->push_back(fbmTerrain(o->fbmSides[nextFbm++]));
+    if (opt == fbm) try {
+        terrains->push_back(parseFbmSize(o->fbmSizes[nextFbm++]));
+      } catch (const hfe::Error& e) {
+        std::cerr << "hf_bench: " << e.what() << "\n";
+        *exitCode = 1;
+        return false;
+      }
     if (firstSelection->empty() && std::find(selection.begin(), selection.end(), opt) != selection.end())
       *firstSelection = opt->get_name();
   }
@@ -149,7 +158,8 @@ int main(int argc, char** argv) {
     std::string scenePath;
     RunConfig config;
     config.threads = o.threads;
-    config.memoryLimit = o.memoryLimitGiB > 0 ? o.memoryLimitGiB << 30 : physicalMemory() / 10 * 8;
+    config.memoryLimit =
+        o.memoryLimitGiB > 0 ? int64_t(o.memoryLimitGiB * double(int64_t(1) << 30)) : physicalMemory() / 10 * 8;
     config.rays = o.rays;
     config.repeats = o.repeats;
     config.seed = o.seed;
@@ -205,6 +215,7 @@ int main(int argc, char** argv) {
           extra["targets"] = targetsJson(rows);
         } else {
           writeTable(std::cout, records);
+          writeTerrainSummary(std::cout, records);
         }
         if (!o.jsonPath.empty()) writeJson(o.jsonPath, machine, command, records, extra);
         if (!o.csvPath.empty()) writeCsv(o.csvPath, records);

@@ -1,5 +1,6 @@
-# hf_bench: its grid geometry and accuracy measure against Embree's triangle BVH, and a --quick run whose
-# JSON is checked for shape and sane accuracy (never for speed).
+# hf_bench: its grid geometry and accuracy measure against Embree's triangle BVH, a --quick run whose
+# JSON is checked for shape and sane accuracy (never for speed), and small command-line cases (dda16,
+# the memory skip, --fbm sizes).
 if(TARGET hfe_bench)
   find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev, for reading the JSON back
   hfe_add_test(test_bench_grid SOURCES test_bench_grid.cpp LIBS hfe_bench embree)
@@ -7,4 +8,7 @@ if(TARGET hfe_bench)
   hfe_add_test(test_bench_quick SOURCES test_bench_quick.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bench_quick PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
   add_dependencies(test_bench_quick hf_bench)
+  hfe_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS hfembree_io nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_bench_cli PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
+  add_dependencies(test_bench_cli hf_bench)
 endif()

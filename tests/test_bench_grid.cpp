@@ -118,8 +118,10 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_GT(bvh.embreeBytes(), int64_t(hf->triangleCount()) * 12) << "the monitor must see the index buffer";
     traceRays(bvh.scene(), set, 2, &ref);
   }
+  // dda16 traces the field's 16-bit heights (quantized on purpose: a step is 1/65535 of the relief).
+  const Heightfield hf16 = quantizeHeightsLossy(*hf);
   for (Method m : allMethods()) {
-    const BuiltMethod built(d.device, monitor, *hf, m);
+    const BuiltMethod built(d.device, monitor, m == Method::Dda16 ? hf16 : *hf, m);
     std::vector<Hit> hits;
     traceRays(built.scene(), set, 2, &hits);
     built.toPbrtPrimIDs(&hits);
@@ -133,8 +135,28 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_LE(a.hitMissDisagreements, 2u) << methodName(m);
     EXPECT_LE(a.primIDUnexplained, 2u) << methodName(m);
     EXPECT_GT(a.bothHit, 1000u) << methodName(m);
-    if (isDda(m)) EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * sizeof(float))) << methodName(m);
+    if (isDda(m))
+      EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (m == Method::Dda16 ? 2 : 4))) << methodName(m);
   }
+}
+
+TEST(BenchMethods, Dda16NeedsSixteenBitHeights) {
+  const std::unique_ptr<Heightfield> hf = field(17, 17);
+  Device d;
+  util::MemoryMonitor monitor(d.device);
+  EXPECT_THROW(BuiltMethod(d.device, monitor, *hf, Method::Dda16), Error);
+}
+
+TEST(BenchMethods, MemoryEstimatesScaleWithTheSamples) {
+  // bvh's ~164 B/sample held (more at its build peak), grid's ~30, the DDA's hierarchy alone (its heights
+  // are the terrain's own).
+  const MemoryEstimate bvh = estimateMemory(Method::Bvh, 1000000), grid = estimateMemory(Method::Grid, 1000000),
+                       dda = estimateMemory(Method::Dda, 1000000);
+  EXPECT_NEAR(bvh.heldPerSample, 164, 5);
+  EXPECT_GE(bvh.peakPerSample, bvh.heldPerSample);
+  EXPECT_EQ(bvh.peakBytes, bvh.peakPerSample * 1e6);
+  EXPECT_NEAR(grid.heldPerSample, 30, 3);
+  EXPECT_LT(dda.peakPerSample, 0.5);
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
   }
   EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
   for (const char* m :
-       {"dda", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid", "floor"})
+       {"dda", "dda16", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid", "floor"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(threads.count(1));
   EXPECT_EQ(seen.size(), terrains.size() * sets.size() * methods.size() * threads.size());
@@ -90,8 +90,17 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     const double bytes = mem.at("embree_bytes").get<double>() + mem.at("library_bytes").get<double>();
     EXPECT_GT(bytes, 0) << id;
     EXPECT_NEAR(mem.at("bytes_per_sample").get<double>(), bytes / r.at("samples").get<double>(), 1e-6) << id;
-    // Every method stores at least the heights: 4 bytes a sample.
-    EXPECT_GE(mem.at("bytes_per_sample").get<double>(), 4.0) << id;
+    // Every method stores at least the heights: 4 bytes a sample, 2 for dda16's 16-bit ones.
+    EXPECT_GE(mem.at("bytes_per_sample").get<double>(), r.at("method") == "dda16" ? 2.0 : 4.0) << id;
+    // The 2.5 B/sample for 16-bit heights, on all but tiny fields (whose fixed costs dominate).
+    if (r.at("method") == "dda16" && r.at("samples").get<double>() >= 128 * 128)
+      EXPECT_LE(mem.at("bytes_per_sample").get<double>(), 2.5) << id;
+    EXPECT_GT(r.at("terrain_s").get<double>(), 0) << id;
+    EXPECT_GT(r.at("peak_process_bytes").get<double>(), bytes) << id;
+    // Beside dda, the ratio to it, median within the range of the rounds.
+    const json& toDda = r.at("ratio_to_dda");
+    EXPECT_LE(toDda.at("min").get<double>(), toDda.at("median").get<double>()) << id;
+    EXPECT_LE(toDda.at("median").get<double>(), toDda.at("max").get<double>()) << id;
     EXPECT_GE(r.at("build_s").get<double>(), 0) << id;
     EXPECT_EQ(r.at("samples").get<uint64_t>(), r.at("nx").get<uint64_t>() * r.at("ny").get<uint64_t>()) << id;
     // floor and grid run beside every method: each has its median per-round difference and ratio to them.
@@ -108,10 +117,11 @@ TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
     // floor hits nothing by design: marked so, with no accuracy figures for a summary to count.
     EXPECT_EQ(r.at("traces_surface").get<bool>(), method != "floor") << id;
     if (method == "floor") {
-      EXPECT_TRUE(r.at("accuracy_vs_bvh").is_null()) << id;
+      EXPECT_TRUE(r.at("accuracy").is_null()) << id;
       continue;
     }
-    const json& a = r.at("accuracy_vs_bvh");
+    const json& a = r.at("accuracy");
+    EXPECT_EQ(a.at("reference"), "bvh") << id;
     const uint64_t rays = a.at("rays"), both = a.at("both_hit"), hm = a.at("hit_miss_disagreements");
     EXPECT_EQ(rays, r.at("rays").get<uint64_t>()) << id;
     EXPECT_LE(both + hm, rays) << id;
@@ -125,12 +135,41 @@ TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
       EXPECT_EQ(max, 0.0) << id;
       continue;
     }
-    // Every method traces the same triangles: disagreements are rounding on edges, and rare.
-    EXPECT_LE(a.at("hit_miss_fraction").get<double>(), 2e-3) << id;
-    EXPECT_LE(a.at("primid_unexplained_fraction").get<double>(), 2e-3) << id;
-    EXPECT_LT(p999, 1e-4) << id;
+    if (method == "dda16") {
+      // A surface moved by up to half a step (1/131070 of the relief): rays that start just above it, or
+      // graze it, meet it at a visibly different t; misses and other triangles stay rare.
+      EXPECT_LE(a.at("hit_miss_fraction").get<double>(), 1e-2) << id;
+      EXPECT_LE(a.at("primid_unexplained_fraction").get<double>(), 1e-2) << id;
+      EXPECT_LT(p999, 1e-2) << id;
+    } else {
+      // Every other method traces the same triangles: disagreements are rounding on edges, and rare.
+      EXPECT_LE(a.at("hit_miss_fraction").get<double>(), 2e-3) << id;
+      EXPECT_LE(a.at("primid_unexplained_fraction").get<double>(), 2e-3) << id;
+      EXPECT_LT(p999, 1e-4) << id;
+    }
     if (r.at("ray_set") != "shadow") EXPECT_GT(both, rays / 20) << id << ": too few hits to judge accuracy";
   }
+}
+
+TEST_F(BenchQuick, Dda16HeightsAreWithinHalfAStepOfTheFloatTerrain) {
+  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  int fbm = 0;
+  for (const json& r : doc_.at("records")) {
+    const json& h = r.at("heights");
+    if (r.at("method") != "dda16") {
+      EXPECT_TRUE(h.at("exact").get<bool>());
+      EXPECT_EQ(h.at("max_error").get<double>(), 0.0);
+      continue;
+    }
+    // fBm and land64 are float data: quantized on purpose, to the nearest of 65536 steps over the relief
+    // (plus the rounding of the decoding).
+    EXPECT_FALSE(h.at("exact").get<bool>());
+    const double error = h.at("max_error"), step = h.at("step");
+    EXPECT_GT(error, 0);
+    EXPECT_LE(error, 0.5 * step * (1 + 1e-3) + 1e-8);
+    fbm += r.at("terrain") == "fbm128";
+  }
+  EXPECT_GT(fbm, 0);
 }
 
 TEST_F(BenchQuick, DdaStatisticsArePlausible) {

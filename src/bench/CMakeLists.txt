@@ -8,6 +8,7 @@ add_library(hfe_bench STATIC
   machine.cpp
   methods.cpp
   plots.cpp
+  process_memory.cpp
   rays.cpp
   record_output.cpp
   render_error.cpp

@@ -1,9 +1,12 @@
 #include "benchmark_run.h"
 
+#include "process_memory.h"
 #include "trace.h"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace hfe::bench {
@@ -63,7 +66,8 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
       if (built[m]->method() == method) return int(m);
     return -1;
   };
-  const int bvh = indexOf(Method::Bvh), grid = indexOf(Method::Grid), floor = indexOf(Method::Floor);
+  const int bvh = indexOf(Method::Bvh), grid = indexOf(Method::Grid), floor = indexOf(Method::Floor),
+            dda = indexOf(Method::Dda);
   for (size_t s = 0; s < sets.size(); ++s) {
     // The untimed first pass warms the caches and gives the hits the accuracy is judged on.
     std::vector<Accuracy> accuracy;
@@ -75,13 +79,14 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
     const double rays = double(sets[s].rays.size());
     for (int threads : config.threads) {
       std::vector<std::vector<double>> mrays(built.size()), ratio(built.size()), ratioGrid(built.size()),
-          aboveFloor(built.size());
+          ratioDda(built.size()), aboveFloor(built.size());
       for (int r = 0; r < config.repeats; ++r) {
         for (size_t m = 0; m < built.size(); ++m)
           mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits) * 1e-6);
         for (size_t m = 0; m < built.size(); ++m) {
           if (bvh >= 0) ratio[m].push_back(mrays[m].back() / mrays[size_t(bvh)].back());
           if (grid >= 0) ratioGrid[m].push_back(mrays[m].back() / mrays[size_t(grid)].back());
+          if (dda >= 0) ratioDda[m].push_back(mrays[m].back() / mrays[size_t(dda)].back());
           if (floor >= 0) aboveFloor[m].push_back(1e3 / mrays[m].back() - 1e3 / mrays[size_t(floor)].back());
         }
       }
@@ -99,6 +104,10 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
         rec.mraysMedian = t.median, rec.mraysMin = t.min, rec.mraysMax = t.max;
         if (bvh >= 0) rec.ratioToBvh = summarize(ratio[m]).median;
         if (grid >= 0) rec.ratioToGrid = summarize(ratioGrid[m]).median;
+        if (dda >= 0) {
+          const Timing d = summarize(ratioDda[m]);
+          rec.ratioToDda = d.median, rec.ratioToDdaMin = d.min, rec.ratioToDdaMax = d.max;
+        }
         rec.hasFloor = floor >= 0;
         if (rec.hasFloor) rec.nsAboveFloor = summarize(aboveFloor[m]).median;
         rec.buildSeconds = b.buildSeconds();
@@ -115,9 +124,9 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
 
 // Traces each set once through a statistics-collecting build of the DDA method and attaches the
 // per-ray averages to the method's records.
-void addStats(RTCDevice device, util::MemoryMonitor& monitor, const Terrain& terrain, Method method,
+void addStats(RTCDevice device, util::MemoryMonitor& monitor, const Heightfield& hf, Method method,
               const std::vector<RaySet>& sets, std::vector<Record>* records, size_t first) {
-  BuiltMethod counting(device, monitor, *terrain.hf, method, true);
+  BuiltMethod counting(device, monitor, hf, method, true);
   std::vector<Hit> hits;
   for (const RaySet& set : sets) {
     counting.resetStats();
@@ -139,21 +148,66 @@ void addStats(RTCDevice device, util::MemoryMonitor& monitor, const Terrain& ter
   }
 }
 
-void failedRecords(const Terrain& terrain, Method method, const std::vector<RaySet>& sets,
-                   const RunConfig& config, const std::string& error, std::vector<Record>* out) {
-  for (const RaySet& set : sets)
+// One record per ray set and thread count saying why the method has no figures.
+void failedRecords(const std::string& terrain, uint32_t nx, uint32_t ny, Method method,
+                   const std::vector<std::pair<std::string, size_t>>& sets, const RunConfig& config,
+                   const std::string& error, std::vector<Record>* out) {
+  for (const auto& [name, rays] : sets)
     for (int threads : config.threads) {
       Record rec;
-      rec.terrain = terrain.name;
-      rec.nx = terrain.hf->nx(), rec.ny = terrain.hf->ny();
-      rec.raySet = set.name;
-      rec.rays = set.rays.size();
+      rec.terrain = terrain;
+      rec.nx = nx, rec.ny = ny;
+      rec.raySet = name;
+      rec.rays = rays;
       rec.method = methodName(method);
       rec.threads = threads;
       rec.tracesSurface = tracesSurface(method);
       rec.error = error;
       out->push_back(rec);
     }
+}
+
+std::vector<std::pair<std::string, size_t>> setSizes(const std::vector<RaySet>& sets) {
+  std::vector<std::pair<std::string, size_t>> out;
+  for (const RaySet& s : sets) out.push_back({s.name, s.rays.size()});
+  return out;
+}
+
+std::string seconds(double s) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.2f s", s);
+  return out;
+}
+
+// Bytes as GiB with two decimals.
+std::string inGiB(double bytes) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.2f GiB", bytes / double(int64_t(1) << 30));
+  return s;
+}
+
+// Empty if a build needing `bytes` at its peak fits beside what the process holds, else why not.
+std::string memoryShortfall(const RunConfig& config, double bytes) {
+  const int64_t held = residentBytes(), available = availableBytes();
+  if (config.memoryLimit > 0 && double(held) + bytes > double(config.memoryLimit))
+    return "the process holds " + inGiB(double(held)) + " of the " + inGiB(double(config.memoryLimit)) +
+           " limit (--memory-limit)";
+  // Other work on the machine holds memory too: leave it a tenth of what is free.
+  if (available > 0 && bytes > 0.9 * double(available))
+    return "the system has only " + inGiB(double(available)) + " available";
+  return "";
+}
+
+// Empty if the method fits (see memoryShortfall), else the skipped records' reason with the estimate.
+std::string skipReason(const RunConfig& config, Method method, uint64_t samples, MemoryEstimate* estimate) {
+  *estimate = estimateMemory(method, samples);
+  const std::string why = memoryShortfall(config, estimate->peakBytes);
+  if (why.empty()) return "";
+  char perSample[96];
+  std::snprintf(perSample, sizeof perSample, "%.0f B/sample at its build peak, %.0f held after", estimate->peakPerSample,
+                estimate->heldPerSample);
+  return "skipped, not attempted: needs about " + inGiB(estimate->peakBytes) + " (" + perSample +
+         ", measured on fBm 4096²; " + inGiB(estimate->heldBytes) + " held) and " + why;
 }
 
 }  // namespace
@@ -168,59 +222,139 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
   if (config.threads.empty() || config.repeats < 1 || config.rays < 1)
     throw Error("benchmark needs at least one thread count, one repeat and one ray");
   monitor.setLimit(config.memoryLimit);
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  std::vector<std::pair<std::string, size_t>> namedSets;
+  for (const std::string& s : config.raySets) namedSets.push_back({s, 0});
   std::vector<Record> records;
   for (const TerrainSpec& spec : config.terrains) {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
+    const size_t first = records.size();
+    resetPeakResident();
+    if (spec.path.empty() && spec.scene.empty()) {
+      // The fBm generator holds 16 bytes a sample (doubles, floats, the sea quantile's copy), then the
+      // heightfield copies the floats: a terrain past the budget is not generated at all.
+      const double need = 20.0 * double(spec.nx) * double(spec.ny);
+      if (const std::string why = memoryShortfall(config, need); !why.empty()) {
+        const std::string error = "terrain not generated: its fBm needs about " + inGiB(need) + " and " + why;
+        config.log("terrain " + spec.name + ": " + error);
+        for (Method m : config.methods) failedRecords(spec.name, spec.nx, spec.ny, m, namedSets, config, error, &records);
+        continue;
+      }
+    }
     const Terrain terrain = loadTerrain(spec, config.rays, config.seed);
+    const double terrainSeconds = since(start);
     const Heightfield& hf = *terrain.hf;
-    config.log("terrain " + terrain.name + ": " + terrain.description);
+    config.log("terrain " + terrain.name + ": " + terrain.description + " (" + seconds(terrainSeconds) + ")");
     if (descriptions)
       descriptions->push_back(terrain.name + " (" + std::to_string(hf.nx()) + "×" + std::to_string(hf.ny()) +
                               "): " + terrain.description);
     // The reference: its hits are what every method is compared with, and it makes the shadow rays.
     // Every method stays built until the terrain is done, for the interleaved repeats.
     std::vector<std::unique_ptr<BuiltMethod>> owned;
-    std::vector<RaySet> sets;
-    std::vector<std::vector<Hit>> reference;
-    try {
-      owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, config.reference));
-    } catch (const Error& e) {
-      config.log("  reference " + methodName(config.reference) + " failed, terrain skipped: " + e.what());
-      for (Method m : config.methods) failedRecords(terrain, m, {}, config, e.what(), &records);
-      continue;
-    }
-    config.log("  " + methodName(config.reference) + ": built in " + std::to_string(owned[0]->buildSeconds()) + " s");
-    sets = makeRaySets(config, terrain, owned[0]->scene());
-    reference.resize(sets.size());
-    for (size_t s = 0; s < sets.size(); ++s) traceRays(owned[0]->scene(), sets[s], config.threads.back(), &reference[s]);
-    std::vector<const BuiltMethod*> built;
-    for (Method method : config.methods) {
-      if (method == config.reference) {
-        built.push_back(owned[0].get());
+    std::string referenceNote;
+    std::map<Method, std::string> buildErrors;  // candidates that failed, not built twice
+    for (Method candidate : {config.reference, Method::Grid, Method::Dda}) {
+      if (!owned.empty()) break;
+      MemoryEstimate estimate;
+      if (std::string why = skipReason(config, candidate, hf.sampleCount(), &estimate); !why.empty()) {
+        referenceNote += "  reference " + methodName(candidate) + ": " + why + "\n";
         continue;
       }
       try {
-        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, method));
+        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, candidate));
+      } catch (const Error& e) {
+        referenceNote += "  reference " + methodName(candidate) + ": " + e.what() + "\n";
+        buildErrors[candidate] = e.what();
+      }
+    }
+    if (!referenceNote.empty()) config.log(referenceNote.substr(0, referenceNote.size() - 1));
+    if (owned.empty()) {
+      config.log("  no reference could be built, terrain skipped");
+      for (Method m : config.methods)
+        failedRecords(terrain.name, hf.nx(), hf.ny(), m, namedSets, config, "no reference could be built", &records);
+      continue;
+    }
+    const Method reference = owned[0]->method();
+    config.log("  reference " + methodName(reference) + ": built in " + seconds(owned[0]->buildSeconds()));
+    const std::vector<RaySet> sets = makeRaySets(config, terrain, owned[0]->scene());
+    std::vector<std::vector<Hit>> referenceHits(sets.size());
+    for (size_t s = 0; s < sets.size(); ++s)
+      traceRays(owned[0]->scene(), sets[s], config.threads.back(), &referenceHits[s]);
+    // dda16's heightfield, kept for its statistics build (the geometry shares its samples anyway).
+    SixteenBitTerrain sixteen;
+    std::string sixteenError;
+    if (std::find(config.methods.begin(), config.methods.end(), Method::Dda16) != config.methods.end()) try {
+        sixteen = sixteenBitTerrain(terrain);
+        char line[160];
+        std::snprintf(line, sizeof line, "  16-bit heights: %s, largest error %.3g, step %.3g (%.2f s)",
+                      sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError,
+                      sixteen.hf->quantization().scale, sixteen.seconds);
+        config.log(line);
+      } catch (const Error& e) {
+        sixteenError = e.what();
+      }
+    const auto fieldFor = [&](Method m) -> const Heightfield& { return m == Method::Dda16 ? *sixteen.hf : hf; };
+    std::vector<const BuiltMethod*> built;
+    for (Method method : config.methods) {
+      if (method == reference) {
+        built.push_back(owned[0].get());
+        continue;
+      }
+      if (method == Method::Dda16 && !sixteen.hf) {
+        config.log("  dda16: 16-bit heights: " + sixteenError);
+        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config,
+                      "16-bit heights: " + sixteenError, &records);
+        continue;
+      }
+      MemoryEstimate estimate;
+      if (const std::string why = skipReason(config, method, hf.sampleCount(), &estimate); !why.empty()) {
+        config.log("  " + methodName(method) + ": " + why);
+        const size_t from = records.size();
+        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, why, &records);
+        for (size_t n = from; n < records.size(); ++n)
+          records[n].skipped = true, records[n].neededBytes = estimate.peakBytes,
+          records[n].neededHeldBytes = estimate.heldBytes;
+        continue;
+      }
+      if (const auto failed = buildErrors.find(method); failed != buildErrors.end()) {
+        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, failed->second, &records);
+        continue;
+      }
+      try {
+        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, fieldFor(method), method));
         built.push_back(owned.back().get());
-        config.log("  " + methodName(method) + ": built in " + std::to_string(owned.back()->buildSeconds()) + " s");
+        config.log("  " + methodName(method) + ": built in " + seconds(owned.back()->buildSeconds()));
       } catch (const Error& e) {
         config.log("  " + methodName(method) + ": " + e.what());
-        failedRecords(terrain, method, sets, config, e.what(), &records);
+        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, e.what(), &records);
       }
     }
     const size_t measured = records.size();
-    measure(config, terrain, built, sets, reference, &records);
+    measure(config, terrain, built, sets, referenceHits, &records);
     owned.clear();  // before the statistics builds, which need memory of their own
     if (config.ddaStats)
       for (Method method : config.methods)
-        if (isDda(method)) try {
-            addStats(device, monitor, terrain, method, sets, &records, measured);
+        if (isDda(method) && (method != Method::Dda16 || sixteen.hf)) try {
+            addStats(device, monitor, fieldFor(method), method, sets, &records, measured);
           } catch (const Error& e) {
             config.log("  " + methodName(method) + " statistics: " + e.what());
           }
-    config.log("  " + terrain.name + " done in " +
-               std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()) +
-               " s");
+    const int64_t peak = peakResidentBytes();
+    for (size_t n = first; n < records.size(); ++n) {
+      Record& r = records[n];
+      r.reference = methodName(reference);
+      r.terrainSeconds = terrainSeconds;
+      r.peakProcessBytes = peak;
+      if (r.method == methodName(Method::Dda16) && sixteen.hf) {
+        r.exactHeights = sixteen.exact;
+        r.maxHeightError = sixteen.maxError;
+        r.heightStep = sixteen.hf->quantization().scale;
+        r.quantizeSeconds = sixteen.seconds;
+      }
+    }
+    config.log("  " + terrain.name + " done in " + seconds(since(start)) + ", peak process memory " +
+               inGiB(double(peak)));
   }
   return records;
 }

@@ -24,15 +24,20 @@ struct RunConfig {
   int repeats = 5;
   uint64_t seed = 1;
   bool ddaStats = true;
-  // Embree bytes one method may hold; a build past it is recorded as not fitting. 0: no limit.
+  // The process's memory budget in bytes (0: none). A method whose estimated build peak (estimateMemory),
+  // added to what the process holds, passes it, or passes what the system has available, is not
+  // attempted: its records say skipped, with the estimate. Embree allocations past it are refused too,
+  // should an estimate fall short. An fBm terrain that cannot be generated within it is not generated.
   int64_t memoryLimit = 0;
-  // The method every other is compared with; bvh unless it does not fit (the size sweep's 8192^2).
+  // The method every other is compared with, over the float terrain; where it does not fit, grid, and
+  // where neither fits, dda (all three trace the same triangles). Records name the one used.
   Method reference = Method::Bvh;
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };
 
-// One record per terrain x ray set x method x thread count; methods that failed to build get one
-// record per ray set and thread count with the error. The reference is always built first.
+// One record per terrain x ray set x method x thread count; methods that failed to build or were
+// skipped get one record per ray set and thread count with the reason. The reference is always built
+// first; dda16 traces the terrain's 16-bit heights (sixteenBitTerrain), every other method its floats.
 // descriptions, if given, receives each terrain's name and description (where it came from, its scale).
 std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor,
                                  std::vector<std::string>* descriptions = nullptr);

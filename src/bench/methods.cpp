@@ -7,7 +7,8 @@
 namespace hfe::bench {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,       Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2, Method::DdaFinest4,
+      Method::Dda,       Method::Dda16,           Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2,
+      Method::DdaFinest4,
       Method::Bvh,       Method::BvhCompact,      Method::BvhRobust, Method::BvhHigh,    Method::Grid,
       Method::Floor};
   return methods;
@@ -16,6 +17,7 @@ const std::vector<Method>& allMethods() {
 std::string methodName(Method m) {
   switch (m) {
     case Method::Dda: return "dda";
+    case Method::Dda16: return "dda16";
     case Method::DdaNoCellBounds: return "dda-nocellbounds";
     case Method::DdaFlat: return "dda-flat";
     case Method::DdaFinest2: return "dda-finest2";
@@ -46,11 +48,32 @@ Method parseMethod(const std::string& name) {
 }
 
 bool isDda(Method m) {
-  return m == Method::Dda || m == Method::DdaNoCellBounds || m == Method::DdaFlat || m == Method::DdaFinest2 ||
+  return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNoCellBounds || m == Method::DdaFlat || m == Method::DdaFinest2 ||
          m == Method::DdaFinest4;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
+
+MemoryEstimate estimateMemory(Method m, uint64_t samples) {
+  MemoryEstimate e;
+  switch (m) {
+    case Method::Bvh:
+    case Method::BvhRobust: e = {163, 227}; break;
+    case Method::BvhHigh: e = {163, 291}; break;
+    case Method::BvhCompact: e = {101, 101}; break;
+    case Method::Grid: e = {30.4, 32.4}; break;
+    case Method::DdaFinest2: e = {2.7, 2.7}; break;
+    case Method::DdaFinest4: e = {0.7, 0.7}; break;
+    case Method::DdaFlat: e = {0, 0}; break;
+    case Method::Floor:
+    case Method::Dda:
+    case Method::Dda16:
+    case Method::DdaNoCellBounds: e = {0.17, 0.17}; break;
+  }
+  e.heldBytes = e.heldPerSample * double(samples);
+  e.peakBytes = e.peakPerSample * double(samples);
+  return e;
+}
 
 BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const Heightfield& hf, Method method,
                          bool collectStats)
@@ -58,12 +81,15 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
   rtcGetDeviceError(device);  // clear any earlier error so the one checked below is ours
   const int64_t before = monitor.current();
   monitor.resetPeak();
+  if (method == Method::Dda16 && !hf.isQuantized())
+    throw Error("dda16 traces a 16-bit heightfield, got float heights (make it with sixteenBitTerrain)");
   const auto start = std::chrono::steady_clock::now();
   scene_ = rtcNewScene(device);
   RTCGeometry geometry = nullptr;
   try {
     switch (method) {
       case Method::Dda:
+      case Method::Dda16:
       case Method::DdaNoCellBounds:
       case Method::DdaFlat:
       case Method::DdaFinest2:

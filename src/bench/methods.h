@@ -14,8 +14,9 @@
 
 namespace hfe::bench {
 
+// dda16 is dda over the terrain's 16-bit heights (BuiltMethod takes a 16-bit heightfield for it).
 enum class Method {
-  Dda, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
+  Dda, Dda16, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
   Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor
 };
 
@@ -29,10 +30,20 @@ bool isDda(Method m);
 // and hits nothing, so its hits are not compared with the reference's.
 bool tracesSurface(Method m);
 
+// What building a method over `samples` height samples adds to the process, from the bytes a sample
+// measured on fBm 4096^2 (docs/BENCHMARKS.md): held after the build, and at the build's peak. The DDA
+// methods share the heightfield's samples, so theirs is the hierarchy (and the floor's, nothing more).
+struct MemoryEstimate {
+  double heldPerSample = 0, peakPerSample = 0;
+  double heldBytes = 0, peakBytes = 0;
+};
+MemoryEstimate estimateMemory(Method m, uint64_t samples);
+
 // One method's committed scene over one heightfield, with what it cost to build.
 class BuiltMethod {
  public:
   // Builds the method's geometry and scene on the device. collectStats applies to the DDA methods.
+  // dda16 needs a 16-bit hf (sixteenBitTerrain), the others take the float terrain.
   // Throws hfe::Error when Embree fails (for example RTC_ERROR_OUT_OF_MEMORY past the monitor's limit).
   BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const Heightfield& hf, Method method,
               bool collectStats = false);

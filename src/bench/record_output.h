@@ -13,6 +13,9 @@
 namespace hfe::bench {
 
 void writeTable(std::ostream& out, const std::vector<Record>& records);
+// Per terrain: its size, generation or load time, peak process memory and reference; per method its build
+// time and bytes a sample (dda16: its height error), or why it has no figures.
+void writeTerrainSummary(std::ostream& out, const std::vector<Record>& records);
 // Blocks tested per ray by hierarchy level, finest first: "3.1/1.2/0.4" (empty without levels).
 std::string blockVisits(const std::vector<double>& perLevel);
 // {"machine": {...}, "command": ..., each member of extra (such as "targets"), "records": [one object per

@@ -13,8 +13,10 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 namespace hfe::bench {
 namespace {
@@ -32,7 +34,7 @@ RenderPoint renderOnce(const render::SceneDesc& scene, const std::string& name, 
   RenderPoint p;
   p.scene = name, p.accel = accel, p.spp = spp;
   const auto t0 = Clock::now();
-  const render::RenderScene rs(scene, options);
+  const render::RenderScene rs(scene, options);  // dda16: scene has 16-bit heights (sixteenBitScene)
   p.buildSeconds = since(t0);
   render::RenderSettings settings;
   settings.samplesPerPixel = spp;
@@ -41,6 +43,21 @@ RenderPoint renderOnce(const render::SceneDesc& scene, const std::string& name, 
   p.renderSeconds = since(t1);
   *image = result.image;
   return p;
+}
+
+// The scene with 16-bit heights: each float heightfield quantized on purpose (a 16-bit one is kept).
+render::SceneDesc sixteenBitScene(const render::SceneDesc& scene, double* maxError, double* relief) {
+  render::SceneDesc out = scene;
+  *maxError = 0, *relief = 0;
+  for (render::ShapeDesc& s : out.shapes) {
+    if (s.kind != render::ShapeKind::Heightfield || !s.heightfield) continue;
+    *relief = std::max(*relief, double(s.heightfield->maxHeight()) - double(s.heightfield->minHeight()));
+    if (s.heightfield->isQuantized()) continue;
+    float error = 0;
+    s.heightfield = std::make_shared<const Heightfield>(quantizeHeightsLossy(*s.heightfield, &error));
+    *maxError = std::max(*maxError, double(error));
+  }
+  return out;
 }
 
 }  // namespace
@@ -65,7 +82,7 @@ fs::path ensureSeaStandIn(const fs::path& dir) {
 
 RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
   RenderErrorResult result;
-  result.accels = {"dda", "bvh"};
+  result.accels = {"dda", "dda16", "bvh"};
   const int threads = config.threads > 0 ? config.threads : tbb::info::default_concurrency();
   const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
   fs::create_directories(config.workDir);
@@ -88,15 +105,29 @@ RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
     try {
       const render::SceneDesc scene = render::parseScene(file, {config.workDir});
       config.log("  " + name + ": reference, bvh at " + std::to_string(config.referenceSpp) + " spp");
-      render::Image reference, image;
+      double maxHeightError = 0, relief = 0;
+      const render::SceneDesc scene16 = sixteenBitScene(scene, &maxHeightError, &relief);
+      render::Image reference, image, floatImage;
       renderOnce(scene, name, "bvh", config.referenceSpp, &reference);
-      for (const std::string& accel : result.accels)
-        for (int spp : config.spp) {
-          RenderPoint p = renderOnce(scene, name, accel, spp, &image);
+      std::vector<RenderPoint> points;
+      // By spp, dda first: dda16's image is compared with dda's at the same spp as it is made.
+      for (int spp : config.spp)
+        for (const std::string& accel : result.accels) {
+          RenderPoint p = renderOnce(accel == "dda16" ? scene16 : scene, name, accel, spp, &image);
           const render::ImageError e = render::imageError(image, reference);
           p.rmse = e.rmse, p.relMse = e.relMse;
-          result.points.push_back(p);
+          points.push_back(p);
+          if (accel == "dda") floatImage = image;
+          if (accel != "dda16") continue;
+          const render::ImageError f = render::imageError(image, floatImage);
+          result.sixteenBit.push_back({name, spp, maxHeightError, relief, f.rmse, f.relMse,
+                                       render::countDifferingPixels(image, floatImage),
+                                       size_t(image.width) * size_t(image.height)});
         }
+      // The table and the plots read the points by accel.
+      for (const std::string& accel : result.accels)
+        for (const RenderPoint& p : points)
+          if (p.accel == accel) result.points.push_back(p);
       result.scenes.push_back(name);
     } catch (const Error& e) {
       result.note += "- " + name + " not measured: " + e.what() + "\n";

@@ -1,5 +1,6 @@
 // Render error against render time: each scene rendered by the tracer (hfembree_render, in process)
-// with each accel at 1..64 spp, compared with a high-spp bvh render of the same scene.
+// with each accel at 1..64 spp, compared with a high-spp bvh render of the same scene; and the image
+// error of 16-bit heights against float ones.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -26,9 +27,22 @@ struct RenderPoint {
   double seconds() const { return buildSeconds + renderSeconds; }
 };
 
+// A scene rendered with 16-bit heights (dda16: every heightfield through quantizeHeightsLossy, or kept
+// where it is 16-bit already) against the same scene with float heights (dda), at the same spp: the
+// renderer's samples depend only on the pixel, so the difference is the quantization's alone.
+struct SixteenBitImageError {
+  std::string scene;
+  int spp = 0;
+  double maxHeightError = 0;  // largest over the scene's heightfields, in their object space
+  double relief = 0;          // the largest of their height ranges, in the same units
+  double rmse = 0, relMse = 0;
+  size_t differingPixels = 0, pixels = 0;
+};
+
 struct RenderErrorResult {
-  std::vector<std::string> scenes, accels;
+  std::vector<std::string> scenes, accels;  // accels: dda, dda16 (16-bit heights), bvh
   std::vector<RenderPoint> points;
+  std::vector<SixteenBitImageError> sixteenBit;
   std::string note;  // how it was measured, and any scene that could not be
 };
 

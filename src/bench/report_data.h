@@ -12,9 +12,15 @@
 
 namespace hfe::bench {
 
-// The size sweep: fBm fields from 64^2 to 8192^2 on the camera and random rays, one thread, with these
-// methods. The main run's fBm rows are reused for the sizes it has.
-extern const std::vector<uint32_t> kSweepSides;
+// The size sweep: fBm fields from 64^2 to 16385 x 32769 on the camera and random rays, one thread, with
+// these methods (those that do not fit skipped, with what they would need). The main run's fBm rows are
+// reused for the sizes it has.
+struct SweepSize {
+  uint32_t nx, ny;
+  std::string name() const { return fbmTerrain(nx, ny).name; }
+  std::string label() const;  // "4096²", "16385×32769"
+};
+extern const std::vector<SweepSize> kSweepSizes;
 extern const std::vector<std::string> kSweepSets;
 extern const std::vector<Method> kSweepMethods;
 
@@ -25,6 +31,7 @@ struct ReportData {
   std::string sceneNote;                  // why landsea-big's camera rays were not measured, if they were not
   std::vector<Record> sweep;              // the size sweep, reused main-run rows included
   std::vector<std::string> notFit;        // sweep sizes and methods that did not fit, failed or were not run
+  uint32_t sweepMax = 0;                  // the sweep's largest side, as asked
   RenderErrorResult render;
   double mainSeconds = 0, sweepSeconds = 0, renderSeconds = 0;
 

@@ -65,26 +65,132 @@ void writeHeadline(std::ostream& md, const ReportConfig& config, const std::vect
   md << "\n";
 }
 
-void writeCostVsSize(std::ostream& md, const ReportData& data) {
-  md << "## Cost against terrain size\n\n![ns per ray and bytes per sample against N](cost_vs_size.png)\n\n"
-     << "fBm terrains, 1 thread. ";
+// dda16 beside dda on the main run's terrains: memory, build, height error, speed and hits.
+void writeSixteenBit(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  md << "## 16-bit heights: dda16 against dda\n\n"
+     << "dda16 is dda over the same terrain stored as 16-bit heights: exact where the source's samples are "
+        "integers (puget1k and kauai-srtm, 16-bit PNG and SRTM: their own samples with the scaled quantization, "
+        "so the surface is the float one bit for bit), otherwise quantized on purpose with "
+        "`hfe::quantizeHeightsLossy` (offset = lowest height, step = relief / 65535, nearest step). Max height "
+        "error: the largest |16-bit − float| height over all samples. The accuracy of dda16 is, like every "
+        "method's, against bvh over the *float* terrain (grid or dda where bvh does not fit, see the reference "
+        "column of the size sweep), so it shows what the quantization changes in the hits. dda16/dda: median of "
+        "the per-round ratios of Mrays/s, [min, max] over the rounds.\n\n"
+     << "| terrain | heights | max height error | step | B/sample dda | dda16 | build s dda | dda16 | quantize s |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  const std::string firstSet = config.run.raySets.empty() ? "camera" : config.run.raySets[0];
+  std::vector<double> ratios;
+  for (const std::string& t : data.terrains()) {
+    const Record *d = findRecord(data.records, t, firstSet, "dda", 1), *q = findRecord(data.records, t, firstSet, "dda16", 1);
+    if (!d || !q) continue;
+    md << "| " << t << " | " << (q->exactHeights ? "exact" : "lossy") << " | " << fmt("%.2e", q->maxHeightError)
+       << " | " << fmt("%.2e", q->heightStep) << " | " << fmt("%.2f", d->bytesPerSample()) << " | "
+       << fmt("%.2f", q->bytesPerSample()) << " | " << fmt("%.3f", d->buildSeconds) << " | "
+       << fmt("%.3f", q->buildSeconds) << " | " << fmt("%.3f", q->quantizeSeconds) << " |\n";
+  }
+  md << "\n| terrain | rays | thr | dda Mrays/s | dda16 | dda16/dda [min, max] | dda16 hit/miss | dda hit/miss | "
+        "dda16 max \\|Δt\\|/t |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& t : data.terrains())
+    for (const std::string& s : config.run.raySets)
+      for (int th : config.run.threads) {
+        const Record *d = findRecord(data.records, t, s, "dda", th), *q = findRecord(data.records, t, s, "dda16", th);
+        if (!d || !q) continue;
+        ratios.push_back(q->ratioToDda);
+        md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
+           << fmt("%.2f", q->mraysMedian) << " | " << fmt("%.3f", q->ratioToDda) << " [" << fmt("%.3f", q->ratioToDdaMin)
+           << ", " << fmt("%.3f", q->ratioToDdaMax) << "] | " << q->accuracy.hitMissDisagreements << " | "
+           << d->accuracy.hitMissDisagreements << " | " << fmt("%.1e", q->accuracy.relDtMax) << " |\n";
+      }
+  if (!ratios.empty()) {
+    std::sort(ratios.begin(), ratios.end());
+    md << "\ndda16/dda over these " << ratios.size() << " rows: lowest " << fmt("%.3f", ratios.front()) << ", median "
+       << fmt("%.3f", ratios[ratios.size() / 2]) << ", highest " << fmt("%.3f", ratios.back()) << ".\n";
+  }
+  md << "\n";
+}
+
+std::string gibText(double bytes) { return fmt("%.2f", bytes / double(int64_t(1) << 30)); }
+
+// Camera-ray throughput at 16385^2 against 1000^2, one thread: the issue asks for at most 1.5x.
+void writeLargeThroughputCheck(std::ostream& md, const ReportData& data) {
+  for (const char* m : {"dda", "dda16"}) {
+    const Record *small = findRecord(data.sweep, "fbm1000", "camera", m, 1),
+                 *large = findRecord(data.sweep, "fbm16385", "camera", m, 1);
+    md << "- " << m << ": ";
+    if (!small || !large) {
+      md << "not measured at both 1000² and 16385² (--sweep-max " << data.sweepMax << ").\n";
+      continue;
+    }
+    const double ratio = small->mraysMedian / large->mraysMedian;
+    md << fmt("%.2f", small->mraysMedian) << " [" << fmt("%.2f", small->mraysMin) << ", " << fmt("%.2f", small->mraysMax)
+       << "] Mrays/s at 1000², " << fmt("%.2f", large->mraysMedian) << " [" << fmt("%.2f", large->mraysMin) << ", "
+       << fmt("%.2f", large->mraysMax) << "] at 16385²: 1000² is " << fmt("%.2f", ratio) << "× as fast (from "
+       << fmt("%.2f", small->mraysMin / large->mraysMax) << " to " << fmt("%.2f", small->mraysMax / large->mraysMin)
+       << "× over the repeats' ranges); target at most 1.5×: " << (ratio <= 1.5 ? "met" : "**missed**") << ".\n";
+  }
+}
+
+void writeCostVsSize(std::ostream& md, const ReportConfig& config, const ReportData& data) {
+  std::vector<SweepSize> sizes;
+  for (const SweepSize& s : kSweepSizes)
+    if (std::max(s.nx, s.ny) <= data.sweepMax) sizes.push_back(s);
+  md << "## Cost against terrain size\n\n![ns per ray and bytes per sample against the samples](cost_vs_size.png)\n\n"
+     << "fBm terrains from " << sizes.front().label() << " to " << sizes.back().label() << " (--sweep-max "
+     << data.sweepMax << "), 1 thread, camera and random rays, " << config.run.rays << " each, " << config.run.repeats
+     << " repeats. A method that does not fit is not attempted: its need (the bytes a sample it took at its build "
+        "peak on fBm 4096², times the samples) beside what the process held would pass the memory limit ("
+     << gibText(double(config.run.memoryLimit)) << " GiB, hf_bench --memory-limit; default 80% of physical memory), "
+        "or what the machine had available. ";
   if (data.notFit.empty()) md << "Every method fitted at every size.\n\n";
   else {
-    md << "Did not fit, failed or not run:\n\n";
+    md << "Skipped, failed or not run:\n\n";
     for (const auto& n : data.notFit) md << "- " << n << "\n";
     md << "\n";
   }
-  md << "| N | method | camera ns/ray | random ns/ray | build s | bytes/sample |\n|---|---|---|---|---|---|\n";
-  for (uint32_t side : kSweepSides)
+  md << "Per size: terrain s = generating the fBm and making its float heightfield; quantize s = making dda16's "
+        "16-bit heights from it (quantizeHeightsLossy), with their largest height error against the float heights "
+        "and the quantization step (the terrains span about ±0.05 in height, 1 in x); peak = the process's resident "
+        "memory over the whole size (VmHWM, reset at its start; terrain, rays and every method built); accuracy "
+        "reference = the method the others' hits are compared with (bvh where it fits, else grid, else dda).\n\n"
+     << "| size | samples | terrain s | quantize s | dda16 max height error (step) | peak GiB | reference |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const SweepSize& size : sizes) {
+    const Record* any = nullptr;
+    for (const Record& r : data.sweep)
+      if (r.terrain == size.name()) {
+        any = &r;
+        break;
+      }
+    if (!any) continue;
+    const Record* d16 = findRecord(data.sweep, size.name(), "camera", "dda16", 1);
+    md << "| " << size.label() << " | " << fmt("%.0f", double(any->samples())) << " | "
+       << fmt("%.2f", any->terrainSeconds) << " | " << (d16 ? fmt("%.2f", d16->quantizeSeconds) : "—") << " | "
+       << (d16 ? fmt("%.2e", d16->maxHeightError) + " (" + fmt("%.2e", d16->heightStep) + ")" : "—") << " | "
+       << gibText(double(any->peakProcessBytes)) << " | " << (any->reference.empty() ? "—" : any->reference) << " |\n";
+  }
+  md << "\n| size | method | camera Mrays/s [min, max] | camera ns/ray | random ns/ray | build s | bytes/sample |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const SweepSize& size : sizes)
     for (Method m : kSweepMethods) {
-      const std::string t = "fbm" + std::to_string(side);
-      const Record *c = findRecord(data.sweep, t, "camera", methodName(m), 1),
-                   *r = findRecord(data.sweep, t, "random", methodName(m), 1);
-      if (!c || !r) continue;
-      md << "| " << side << " | " << methodName(m) << " | " << fmt("%.1f", c->nsPerRay()) << " | "
-         << fmt("%.1f", r->nsPerRay()) << " | " << fmt("%.2f", c->buildSeconds) << " | "
-         << fmt("%.1f", c->bytesPerSample()) << " |\n";
+      const std::string t = size.name(), name = methodName(m);
+      const Record *c = findRecord(data.sweep, t, "camera", name, 1), *r = findRecord(data.sweep, t, "random", name, 1);
+      if (!c || !r) {
+        for (const Record& x : data.sweep)
+          if (x.terrain == t && x.method == name && x.raySet == "camera" && x.skipped) {
+            md << "| " << size.label() << " | " << name << " | skipped: needs about " << gibText(x.neededBytes)
+               << " GiB at its build peak (" << gibText(x.neededHeldBytes) << " held) | | | | |\n";
+            break;
+          }
+        continue;
+      }
+      md << "| " << size.label() << " | " << name << " | " << fmt("%.2f", c->mraysMedian) << " ["
+         << fmt("%.2f", c->mraysMin) << ", " << fmt("%.2f", c->mraysMax) << "] | " << fmt("%.1f", c->nsPerRay())
+         << " | " << fmt("%.1f", r->nsPerRay()) << " | " << fmt("%.2f", c->buildSeconds) << " | "
+         << fmt("%.2f", c->bytesPerSample()) << " |\n";
     }
+  md << "\nCamera rays at 16385² against 1000² (1 thread; 1000² from the main run):\n\n";
+  writeLargeThroughputCheck(md, data);
+  md << "\n";
 }
 
 void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
@@ -98,6 +204,18 @@ void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
   for (const RenderPoint& p : render.points)
     md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.buildSeconds) << " | "
        << fmt("%.3f", p.renderSeconds) << " | " << fmt("%.3e", p.rmse) << " | " << fmt("%.3e", p.relMse) << " |\n";
+  if (render.sixteenBit.empty()) return;
+  md << "\n### Image error of 16-bit heights against float\n\n"
+     << "dda16 here renders the scene with every heightfield quantized on purpose (`hfe::quantizeHeightsLossy`), "
+        "and is compared with dda's render of the float scene at the same spp. The renderer's samples depend only "
+        "on the pixel, so the whole difference is the quantization's. Max height error and relief in the "
+        "heightfields' object space (before the scene's transforms).\n\n"
+     << "| scene | spp | max height error | relief | RMSE vs float | relMSE vs float | pixels differing |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const SixteenBitImageError& e : render.sixteenBit)
+    md << "| " << e.scene << " | " << e.spp << " | " << fmt("%.2e", e.maxHeightError) << " | " << fmt("%.3g", e.relief)
+       << " | " << fmt("%.3e", e.rmse) << " | " << fmt("%.3e", e.relMse) << " | " << e.differingPixels << " of "
+       << e.pixels << " |\n";
 }
 
 void throughputTable(std::ostream& md, const std::vector<Record>& rs, const std::string& terrain,
@@ -149,8 +267,17 @@ void writeBuildAndMemory(std::ostream& md, const ReportConfig& config, const Rep
       if (!r) continue;
       md << "| " << t << " | " << m << " | " << fmt("%.3f", r->buildSeconds) << " | " << mib(double(r->embreeBytes))
          << " | " << mib(double(r->embreePeakBytes)) << " | " << mib(double(r->libraryBytes)) << " | "
-         << fmt("%.1f", r->bytesPerSample()) << " |\n";
+         << fmt("%.2f", r->bytesPerSample()) << " |\n";
     }
+  md << "\nPer terrain, generating or loading it (its float heightfield made) and the process's peak resident "
+        "memory while it was measured (VmHWM, reset at its start; every method built side by side):\n\n";
+  for (const std::string& t : data.terrains())
+    for (const Record& r : data.records)
+      if (r.terrain == t) {
+        md << "- " << t << ": " << fmt("%.2f", r.terrainSeconds) << " s, peak " << mib(double(r.peakProcessBytes))
+           << " MiB\n";
+        break;
+      }
 }
 
 void writeAccuracy(std::ostream& md, const ReportConfig& config, const ReportData& data) {
@@ -202,7 +329,8 @@ void writeTerrains(std::ostream& md, const ReportData& data) {
   if (!data.sceneNote.empty()) md << "landsea-big's camera rays were not measured: " << data.sceneNote << "\n\n";
   md << "Every terrain lies on the unit square (its longer side spans [0, 1]).\n\n";
   for (const std::string& d : data.descriptions) md << "- " << d << "\n";
-  md << "- fbm64 … fbm512 and fbm8192 (size sweep only): fBm as above at those sizes.\n";
+  md << "- fbm64 … fbm512, fbm8192, fbm16385 and fbm16385x32769 (size sweep only, up to --sweep-max): fBm as "
+        "above at those sizes, the longer side on [0, 1].\n";
   md << "\nRay sets: camera = a 4:3 pinhole view, 50° wide, from just outside the south edge about 14° down; "
         "topdown = a 40° view straight down from 1.5 sides above; grazing = from just above the surface, "
         "1–3° above the horizon, random azimuth; random = origins above the surface, directions uniform on the "
@@ -216,10 +344,11 @@ void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const Rep
   writeIntro(md, config, data, endLoadAverage, wallSeconds);
   writeHeadline(md, config, data.records);
   writeTargetsMarkdown(md, targetRows(data.records));
+  writeSixteenBit(md, config, data);
   md << "\n## Geometric error against time per ray\n\n![geometric error against ns per ray](geometric_error_vs_time.png)\n\n"
      << "One point per terrain. bvh is the reference, so its error is 0 and sits on the floor, as does every "
         "method that agrees with it exactly.\n\n";
-  writeCostVsSize(md, data);
+  writeCostVsSize(md, config, data);
   writeRenderError(md, data.render);
   writeThroughput(md, config, data);
   writeBuildAndMemory(md, config, data);

@@ -33,24 +33,25 @@ void plotGeometricError(const ReportConfig& config, const ReportData& data) {
   renderPlots(config.dir, "geometric_error_vs_time", panels, 3, 1500, 900);
 }
 
-// The size sweep: ns per ray for each sweep set, and bytes per sample, against the side.
+// The size sweep: ns per ray for each sweep set, and bytes per sample, against the samples.
 void plotCostVsSize(const ReportConfig& config, const ReportData& data) {
   // value(r): the figure plotted for a sweep record of the given set.
   const auto panel = [&](Plot p, const std::string& set, double (Record::*value)() const) {
     for (Method m : kSweepMethods) {
       Series s{methodName(m), {}};
       for (const Record& r : data.sweep)
-        if (r.raySet == set && r.method == methodName(m) && r.error.empty()) s.points.push_back({double(r.nx), (r.*value)()});
+        if (r.raySet == set && r.method == methodName(m) && r.error.empty())
+          s.points.push_back({double(r.samples()), (r.*value)()});
       p.series.push_back(s);
     }
     return p;
   };
   std::vector<Plot> panels;
   for (const std::string& set : kSweepSets)
-    panels.push_back(panel({set + " rays: ns per ray against size (1 thread)", "samples per side N", "ns per ray", true,
+    panels.push_back(panel({set + " rays: ns per ray against size (1 thread)", "height samples (nx*ny)", "ns per ray", true,
                             true, true, false, {}},
                            set, &Record::nsPerRay));
-  panels.push_back(panel({"memory per height sample", "samples per side N", "bytes per sample", true, true, true, false, {}},
+  panels.push_back(panel({"memory per height sample", "height samples (nx*ny)", "bytes per sample", true, true, true, false, {}},
                          kSweepSets[0], &Record::bytesPerSample));
   renderPlots(config.dir, "cost_vs_size", panels, 3, 1500, 450);
 }

@@ -9,9 +9,15 @@ namespace hfe::bench {
 
 namespace fs = std::filesystem;
 
-const std::vector<uint32_t> kSweepSides{64, 128, 256, 512, 1000, 2048, 4096, 8192};
+const std::vector<SweepSize> kSweepSizes{{64, 64},     {128, 128},   {256, 256},     {512, 512},   {1000, 1000},
+                                          {2048, 2048}, {4096, 4096}, {8192, 8192},   {16385, 16385},
+                                          {16385, 32769}};
 const std::vector<std::string> kSweepSets{"camera", "random"};
-const std::vector<Method> kSweepMethods{Method::Dda, Method::Bvh, Method::BvhCompact, Method::Grid};
+const std::vector<Method> kSweepMethods{Method::Dda, Method::Dda16, Method::Bvh, Method::BvhCompact, Method::Grid};
+
+std::string SweepSize::label() const {
+  return nx == ny ? std::to_string(nx) + "²" : std::to_string(nx) + "×" + std::to_string(ny);
+}
 
 std::string fmt(const char* f, double v) {
   char s[64];
@@ -40,18 +46,6 @@ namespace {
 // Generated inputs (the 1000^2 sea-l stand-in, 10 MB of text) stay out of the report's folder.
 fs::path scratchDir() { return fs::temp_directory_path() / "hf_bench_report"; }
 
-// Predicts whether a method fits at 8192^2 from its peak at 4096^2 (memory grows with the samples).
-std::string predictFit(const std::vector<Record>& rs, Method m, uint32_t side, int64_t limit) {
-  const Record* r = findRecord(rs, "fbm4096", "camera", methodName(m), 1);
-  if (!r) return "";
-  const double scale = double(side) * side / (4096.0 * 4096.0);
-  const double need = double(r->embreePeakBytes + r->libraryBytes) * scale;
-  if (limit > 0 && need > double(limit))
-    return "did not fit: needs about " + fmt("%.1f", need / (1u << 30)) + " GiB at its build peak (scaled from 4096^2), limit " +
-           fmt("%.1f", double(limit) / (1u << 30)) + " GiB";
-  return "";
-}
-
 // The main run, with landsea-big's own camera rays over its 1000^2 sea (the original report's case).
 void runMain(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& monitor, ReportData* data) {
   config.run.log("== main run");
@@ -68,33 +62,27 @@ void runMain(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& 
   data->records = runBenchmark(mainRun, device, monitor, &data->descriptions);
 }
 
-// One size of the sweep that the main run did not measure: the methods that fit, and a note for the others.
-void runSweepSize(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& monitor, uint32_t side,
+// One size of the sweep that the main run did not measure. runBenchmark skips the methods that do not
+// fit, with what they would need; the report lists them.
+void runSweepSize(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& monitor, const SweepSize& size,
                   ReportData* data) {
   RunConfig rc = config.run;
-  rc.terrains = {fbmTerrain(side)};
+  rc.terrains = {fbmTerrain(size.nx, size.ny)};
   rc.raySets = kSweepSets;
   rc.threads = {1};
   rc.ddaStats = false;
   rc.methods.clear();
   for (Method m : kSweepMethods) {
-    if (side > 4096 && m == Method::BvhCompact) {
-      data->notFit.push_back("bvh-compact at " + std::to_string(side) + "²: not run, to keep the report under 30 minutes");
+    if (size.nx > 4096 && m == Method::BvhCompact) {
+      data->notFit.push_back("bvh-compact at " + size.label() + ": not run, to keep the report's run time down");
       continue;
     }
-    const std::string why = side > 4096 ? predictFit(data->records, m, side, config.run.memoryLimit) : "";
-    if (why.empty()) rc.methods.push_back(m);
-    else data->notFit.push_back(methodName(m) + " at " + std::to_string(side) + "²: " + why);
-  }
-  if (std::find(rc.methods.begin(), rc.methods.end(), Method::Bvh) == rc.methods.end()) rc.reference = Method::Grid;
-  if (std::find(rc.methods.begin(), rc.methods.end(), rc.reference) == rc.methods.end()) {
-    data->notFit.push_back("the whole " + std::to_string(side) + "² size: neither bvh nor grid fits");
-    return;
+    rc.methods.push_back(m);
   }
   for (const Record& r : runBenchmark(rc, device, monitor)) {
     data->sweep.push_back(r);
     if (!r.error.empty() && r.raySet == kSweepSets[0])
-      data->notFit.push_back(r.method + " at " + std::to_string(side) + "²: " + r.error);
+      data->notFit.push_back(r.method + " at " + size.label() + ": " + r.error);
   }
 }
 
@@ -102,11 +90,12 @@ void runSweep(const ReportConfig& config, RTCDevice device, util::MemoryMonitor&
   config.run.log("== size sweep");
   std::set<std::string> mainTerrains;
   for (const Record& r : data->records) mainTerrains.insert(r.terrain);
-  for (uint32_t side : kSweepSides) {
-    if (side > config.sweepMax) continue;
-    const std::string name = "fbm" + std::to_string(side);
+  data->sweepMax = config.sweepMax;
+  for (const SweepSize& size : kSweepSizes) {
+    if (std::max(size.nx, size.ny) > config.sweepMax) continue;
+    const std::string name = size.name();
     if (!mainTerrains.count(name)) {
-      runSweepSize(config, device, monitor, side, data);
+      runSweepSize(config, device, monitor, size, data);
       continue;
     }
     for (const Record& r : data->records)

@@ -39,7 +39,17 @@ SceneTerrain sceneCameraRays(const std::string& file, const std::vector<std::fil
   out.terrain.name = std::filesystem::path(file).stem().string();
   out.terrain.description = file + ": the largest heightfield (" + largest->location.str() +
                             "), in its object space, with the scene camera's rays";
-  out.terrain.hf = std::make_unique<Heightfield>(*largest->heightfield);
+  const Heightfield& hf = *largest->heightfield;
+  if (!hf.isQuantized()) {
+    out.terrain.hf = std::make_unique<Heightfield>(hf);
+    return out;
+  }
+  // A 16-bit heightfield (a DEM file): the float terrain of its heights, exactly, and its quantization.
+  std::vector<float> heights(hf.sampleCount());
+  for (uint32_t j = 0; j < hf.ny(); ++j)
+    for (uint32_t i = 0; i < hf.nx(); ++i) heights[size_t(j) * hf.nx() + i] = hf.height(i, j);
+  out.terrain.hf = std::make_unique<Heightfield>(hf.nx(), hf.ny(), heights.data(), hf.placement());
+  out.terrain.quantization = hf.quantization();
   return out;
 }
 

@@ -11,20 +11,32 @@ namespace hfe::bench {
 namespace {
 
 // Scales x, y and z alike so that the longer side spans [0, 1] from the origin: the aspect and the
-// slopes stay those of the data.
+// slopes stay those of the data. A 16-bit grid stays 16-bit (io::scaleHeights scales its quantization).
 void toUnitSquare(io::HeightGrid* g) {
   const double ex = double(g->nx - 1) * g->placement.dx, ey = double(g->ny - 1) * g->placement.dy;
   const double s = 1.0 / std::max(ex, ey);
   g->placement = {0, 0, float(g->placement.dx * s), float(g->placement.dy * s)};
-  for (float& h : g->heights) h = float(h * s);
+  io::scaleHeights(*g, float(s));
 }
 
-// Scales the heights so that the relief is a tenth of the longer side (data of unknown units).
+// Scales the heights so that the relief is a tenth of the longer side (data of unknown units). A 16-bit
+// grid gets the quantization of the new heights, and its floats are recomputed from it, so that the
+// 16-bit samples still give them exactly.
 void reliefTenth(io::HeightGrid* g) {
   const auto [lo, hi] = std::minmax_element(g->heights.begin(), g->heights.end());
   const double relief = double(*hi) - double(*lo), base = *lo;
   const double s = relief > 0 ? 0.1 / relief : 1.0;
-  for (float& h : g->heights) h = float((h - base) * s);
+  if (!g->is16Bit()) {
+    for (float& h : g->heights) h = float((h - base) * s);
+    return;
+  }
+  const Quantization q = g->quantization;
+  g->quantization = {float((double(q.offset) - base) * s), float(double(q.scale) * s)};
+  g->heights.clear();  // HeightGrid::height then decodes the samples with the new quantization
+  std::vector<float> heights(g->samples16.size());
+  for (uint32_t j = 0; j < g->ny; ++j)
+    for (uint32_t i = 0; i < g->nx; ++i) heights[size_t(j) * g->nx + i] = g->height(i, j);
+  g->heights = std::move(heights);
 }
 
 }  // namespace
@@ -61,7 +73,8 @@ Terrain loadTerrainFile(const TerrainSpec& spec) {
       t.description = spec.path + ": raster of unknown units, square cells on the unit square, relief 0.1";
     }
   }
-  t.hf = std::make_unique<Heightfield>(io::makeHeightfield(g));
+  t.hf = std::make_unique<Heightfield>(io::makeHeightfield(g, io::HeightStorage::Float));
+  if (g.is16Bit()) t.quantization = g.quantization;
   return t;
 }
 

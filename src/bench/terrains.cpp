@@ -4,16 +4,49 @@
 #include "scene_rays.h"
 #include "terrain_files.h"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 
 namespace hfe::bench {
 
-TerrainSpec fbmTerrain(uint32_t side, uint64_t seed) {
+TerrainSpec fbmTerrain(uint32_t nx, uint32_t ny, uint64_t seed) {
   TerrainSpec s;
-  s.name = "fbm" + std::to_string(side);
-  s.side = side;
+  s.name = "fbm" + std::to_string(nx) + (nx == ny ? "" : "x" + std::to_string(ny));
+  s.nx = nx, s.ny = ny;
   s.seed = seed;
   return s;
+}
+
+TerrainSpec parseFbmSize(const std::string& text) {
+  const auto bad = [&](const std::string& why) {
+    return Error("--fbm '" + text + "': " + why + " (give N for N x N samples or NXxNY, e.g. 16385x32769)");
+  };
+  const auto side = [&](const std::string& digits) {
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw bad("'" + digits + "' is not a whole number of samples");
+    const uint64_t n = std::stoull(digits);
+    if (n < 2 || n > kMaxSide)
+      throw bad("a side of " + digits + " samples is outside [2, " + std::to_string(kMaxSide) + "]");
+    return uint32_t(n);
+  };
+  const size_t x = text.find_first_of("xX");
+  const uint32_t nx = side(text.substr(0, x));
+  const uint32_t ny = x == std::string::npos ? nx : side(text.substr(x + 1));
+  if (uint64_t(nx) * ny > kMaxSamples)
+    throw bad(std::to_string(uint64_t(nx) * ny) + " samples, more than the library's " +
+              std::to_string(kMaxSamples));
+  return fbmTerrain(nx, ny);
+}
+
+SixteenBitTerrain sixteenBitTerrain(const Terrain& terrain) {
+  const auto start = std::chrono::steady_clock::now();
+  SixteenBitTerrain out;
+  out.exact = terrain.quantization.has_value();
+  out.hf = std::make_unique<Heightfield>(out.exact ? quantizeHeights(*terrain.hf, *terrain.quantization)
+                                                   : quantizeHeightsLossy(*terrain.hf, &out.maxError));
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
 }
 
 TerrainSpec fileTerrain(const std::string& path, const std::string& name) {
@@ -63,16 +96,17 @@ Terrain loadTerrain(const TerrainSpec& spec, size_t rays, uint64_t seed) {
   t.name = spec.name;
   if (spec.path.empty()) {
     terrain::FbmParams p;
-    p.nx = p.ny = spec.side;
+    p.nx = spec.nx, p.ny = spec.ny;
     p.seed = spec.seed;
     // Heights in about [-0.05, 0.05] over the unit square: relief a tenth of the side, like land.pbrt
     // under landsea-big's Scale 4 4 .4.
     p.amplitude = 0.05f;
     p.seaFraction = 0.4f;
-    const std::vector<float> heights = terrain::fbm(p);
-    t.hf = std::make_unique<Heightfield>(p.nx, p.ny, heights.data());
-    t.description = "fBm " + std::to_string(p.nx) + "x" + std::to_string(p.ny) + ", seed " +
-                    std::to_string(spec.seed) + ", 8 octaves, 40% flat sea, heights about +-0.05 on the unit square";
+    // The longer side spans [0, 1] with square cells (the core's own default for a square grid).
+    const float d = 1.0f / float(std::max(p.nx, p.ny) - 1);
+    t.hf = std::make_unique<Heightfield>(p.nx, p.ny, terrain::fbm(p).data(), Placement{0, 0, d, d});
+    t.description = "fBm " + std::to_string(p.nx) + "×" + std::to_string(p.ny) + ", seed " +
+                    std::to_string(spec.seed) + ", 8 octaves, 40% flat sea, heights about +-0.05, the longer side on [0, 1]";
     return t;
   }
   return loadTerrainFile(spec);

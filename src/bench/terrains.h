@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,8 @@ namespace hfe::bench {
 
 struct TerrainSpec {
   std::string name;
-  // fBm when path is empty: side x side samples, 40 % flat sea, relief a tenth of the side.
-  uint32_t side = 0;
+  // fBm when path is empty: nx x ny samples, 40 % flat sea, relief a tenth of the longer side.
+  uint32_t nx = 0, ny = 0;
   uint64_t seed = 1;
   // Otherwise a file: .pbrt heightfield, PNG/TIFF image, SRTM .hgt (voids filled).
   std::string path;
@@ -30,11 +31,29 @@ struct TerrainSpec {
 struct Terrain {
   std::string name;
   std::string description;  // where it came from and how it was scaled
-  std::unique_ptr<Heightfield> hf;
+  std::unique_ptr<Heightfield> hf;  // float heights: the terrain every method is judged on
+  // Where the source's samples are integers (SRTM, 16-bit images, 16-bit .hfe), the quantization that
+  // gives hf's heights exactly from them: dda16's 16-bit heightfield is then the same surface.
+  std::optional<Quantization> quantization;
   std::vector<RaySet> ownRays;  // ray sets that come with the terrain (a scene's camera rays)
 };
 
-TerrainSpec fbmTerrain(uint32_t side, uint64_t seed = 1);
+// The 16-bit heightfield dda16 traces: exact (quantizeHeights) where the terrain has a quantization,
+// otherwise quantizeHeightsLossy, with its largest height error against the float terrain.
+struct SixteenBitTerrain {
+  std::unique_ptr<Heightfield> hf;
+  bool exact = false;
+  float maxError = 0;   // largest |16-bit - float| height, 0 where exact
+  double seconds = 0;   // to quantize
+};
+SixteenBitTerrain sixteenBitTerrain(const Terrain& terrain);
+
+// fBm of nx x ny samples, named fbmN for a square and fbmNXxNY otherwise.
+TerrainSpec fbmTerrain(uint32_t nx, uint32_t ny, uint64_t seed = 1);
+inline TerrainSpec fbmTerrain(uint32_t side) { return fbmTerrain(side, side); }
+// "N" or "NXxNY" as --fbm takes it: each side at least 2 and at most hfe::kMaxSide, at most
+// hfe::kMaxSamples samples. Throws hfe::Error naming the text and what is wrong with it.
+TerrainSpec parseFbmSize(const std::string& text);
 TerrainSpec fileTerrain(const std::string& path, const std::string& name = "");
 TerrainSpec sceneTerrain(const std::string& scene, const std::vector<std::filesystem::path>& searchDirs = {});
 // The terrains of a full run: land.pbrt (64^2), fBm 1000^2, 2048^2 and 4096^2, ps_height_1k.png and the

@@ -1,0 +1,145 @@
+// hf_bench end to end on small cases: dda16 on a terrain of integer samples (exact, its hits the float
+// terrain's), the memory check (a method past --memory-limit is skipped with its estimate, the others
+// measured, exit 0), and --fbm sizes, non-square ones and bad ones. Speed is never judged here.
+#include <hfembree/io.h>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class BenchCommandLine : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hf_bench_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs hf_bench with args; its output goes to log().
+  int run(const std::string& args) {
+    const std::string cmd = std::string("'") + HF_BENCH_EXE + "' " + args + " >'" + log().string() + "' 2>&1";
+    return std::system(cmd.c_str());
+  }
+  // A small run of the given terrain option writing JSON; the parsed records.
+  json records(const std::string& args) {
+    const fs::path out = dir_ / "r.json";
+    const int status = run(args + " --rays 1024 --repeats 1 --threads 1 --ray-sets camera,random --json '" +
+                           out.string() + "'");
+    EXPECT_EQ(status, 0) << output();
+    if (status != 0) return json::array();
+    return json::parse(std::ifstream(out)).at("records");
+  }
+  fs::path log() const { return dir_ / "log.txt"; }
+  std::string output() const {
+    std::ifstream in(log());
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  fs::path dir_;
+};
+
+TEST_F(BenchCommandLine, Dda16IsExactOnIntegerSamples) {
+  // A 16-bit grid of integer steps (as a DEM tile holds them), written as .hfe: hf_bench scales it to the
+  // unit square and keeps the quantization, so dda16's heights are the float terrain's exactly.
+  hfe::io::HeightGrid g;
+  g.nx = 97, g.ny = 81;
+  g.placement = {0, 0, 30, 30};
+  g.quantization = {-120, 1};
+  for (uint32_t j = 0; j < g.ny; ++j)
+    for (uint32_t i = 0; i < g.nx; ++i) g.samples16.push_back(uint16_t((i * 37 + j * j * 11 + (i * j) % 23) % 900));
+  for (uint16_t q : g.samples16) g.heights.push_back(-120.0f + float(q));
+  const fs::path file = dir_ / "steps.hfe";
+  hfe::io::writeHfe(file.string(), g);
+  const json rs = records("--terrain '" + file.string() + "' --methods dda,dda16,bvh");
+  int dda16 = 0;
+  json dda;
+  for (const json& r : rs)
+    if (r.at("method") == "dda") dda[r.at("ray_set").get<std::string>()] = r;
+  for (const json& r : rs) {
+    if (r.at("method") != "dda16") continue;
+    ++dda16;
+    ASSERT_FALSE(r.contains("error")) << r.dump();
+    const json& h = r.at("heights");
+    EXPECT_TRUE(h.at("exact").get<bool>());
+    EXPECT_EQ(h.at("max_error").get<double>(), 0.0);
+    EXPECT_GT(h.at("step").get<double>(), 0.0);
+    EXPECT_LE(r.at("memory").at("bytes_per_sample").get<double>(), 2.5 + 1e-9) << "16-bit: at most 2.5 B/sample";
+    // The same surface, so the same hits against bvh as dda's.
+    const json &a = r.at("accuracy"), &b = dda.at(r.at("ray_set").get<std::string>()).at("accuracy");
+    EXPECT_EQ(a.at("reference"), "bvh");
+    EXPECT_EQ(a.at("hit_miss_disagreements"), b.at("hit_miss_disagreements"));
+    EXPECT_EQ(a.at("primid_unexplained"), b.at("primid_unexplained"));
+    EXPECT_EQ(a.at("rel_dt_max"), b.at("rel_dt_max"));
+    EXPECT_GT(r.at("ratio_to_dda").at("median").get<double>(), 0);
+  }
+  EXPECT_EQ(dda16, 2);
+}
+
+TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
+  // bvh over 1025^2 samples needs about 230 MiB at its build peak, over a 0.2 GiB limit by itself; grid
+  // (33 MiB) and dda fit beside the process. bvh is not attempted, grid becomes the reference.
+  const json rs = records("--fbm 1025 --methods dda,dda16,bvh,grid --memory-limit 0.2");
+  int skipped = 0, measured = 0;
+  for (const json& r : rs) {
+    const std::string m = r.at("method");
+    EXPECT_GT(r.at("peak_process_bytes").get<double>(), 0) << m;
+    EXPECT_GT(r.at("terrain_s").get<double>(), 0) << m;
+    if (m == "bvh") {
+      ++skipped;
+      EXPECT_TRUE(r.at("skipped").get<bool>()) << r.dump();
+      EXPECT_NE(r.at("error").get<std::string>().find("not attempted"), std::string::npos) << r.dump();
+      const double need = r.at("needed_bytes").at("build_peak"), held = r.at("needed_bytes").at("held");
+      EXPECT_NEAR(need / (1025.0 * 1025.0), 227, 30) << "bvh's estimate: its measured bytes a sample";
+      EXPECT_LT(held, need);
+      continue;
+    }
+    ++measured;
+    ASSERT_FALSE(r.contains("error")) << r.dump();
+    EXPECT_GT(r.at("mrays_per_s").at("median").get<double>(), 0) << m;
+    EXPECT_EQ(r.at("accuracy").at("reference"), "grid") << m;
+  }
+  EXPECT_EQ(skipped, 2);
+  EXPECT_EQ(measured, 6);
+  EXPECT_NE(output().find("bvh"), std::string::npos);
+}
+
+TEST_F(BenchCommandLine, NonSquareFbm) {
+  const json rs = records("--fbm 65x129 --methods dda,dda16");
+  ASSERT_EQ(rs.size(), 4u);
+  for (const json& r : rs) {
+    EXPECT_EQ(r.at("terrain"), "fbm65x129");
+    EXPECT_EQ(r.at("nx"), 65);
+    EXPECT_EQ(r.at("ny"), 129);
+    ASSERT_FALSE(r.contains("error")) << r.dump();
+    if (r.at("method") != "dda16") continue;
+    // Lossy: some error, at most half a step (and the decoding's rounding).
+    const json& h = r.at("heights");
+    EXPECT_FALSE(h.at("exact").get<bool>());
+    EXPECT_GT(h.at("max_error").get<double>(), 0);
+    EXPECT_LE(h.at("max_error").get<double>(), 0.5 * h.at("step").get<double>() * (1 + 1e-3) + 1e-8);
+  }
+}
+
+TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
+  for (const char* bad : {"65x", "x65", "1", "abc", "65x65x65", "40000x40000", "16777216"}) {
+    EXPECT_NE(run(std::string("--fbm ") + bad + " --rays 16"), 0) << bad;
+    const std::string out = output();
+    EXPECT_NE(out.find("--fbm"), std::string::npos) << bad << ": " << out;
+    EXPECT_NE(out.find(bad), std::string::npos) << bad << ": " << out;
+  }
+}
+
+}  // namespace
