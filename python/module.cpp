@@ -224,72 +224,69 @@ class PyHeightfield {
     uint32_t* prim = h.primId.mutable_data();
     float* uv = h.uv.mutable_data();
     float* normal = h.normal.mutable_data();
-    const float* org = b.origins.data();
-    const float* dir = b.directions.data();
-    {
-      py::gil_scoped_release release;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& range) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (size_t k = range.begin(); k < range.end(); ++k) {
-          RTCRayHit rh;
-          setRay(rh.ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
-          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-          if (rh.ray.tnear <= rh.ray.tfar) rtcIntersect1(scene_, &context, &rh);
-          if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-            t[k] = kInf;
-            prim[k] = RTC_INVALID_GEOMETRY_ID;
-            uv[2 * k] = uv[2 * k + 1] = 0;
-            normal[3 * k] = normal[3 * k + 1] = normal[3 * k + 2] = 0;
-            continue;
-          }
-          t[k] = rh.ray.tfar;
-          prim[k] = rh.hit.primID;
-          uv[2 * k] = rh.hit.u;
-          uv[2 * k + 1] = rh.hit.v;
-          const float len = std::sqrt(rh.hit.Ng_x * rh.hit.Ng_x + rh.hit.Ng_y * rh.hit.Ng_y + rh.hit.Ng_z * rh.hit.Ng_z);
-          const float inv = len > 0 ? 1 / len : 0;
-          normal[3 * k] = rh.hit.Ng_x * inv;
-          normal[3 * k + 1] = rh.hit.Ng_y * inv;
-          normal[3 * k + 2] = rh.hit.Ng_z * inv;
-        }
-      });
-    }
+    forEachRay(b, [&](RTCIntersectContext* context, const RTCRay& ray, size_t k) {
+      RTCRayHit rh;
+      rh.ray = ray;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      if (rh.ray.tnear <= rh.ray.tfar) rtcIntersect1(scene_, context, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        t[k] = kInf;
+        prim[k] = RTC_INVALID_GEOMETRY_ID;
+        uv[2 * k] = uv[2 * k + 1] = 0;
+        normal[3 * k] = normal[3 * k + 1] = normal[3 * k + 2] = 0;
+        return;
+      }
+      t[k] = rh.ray.tfar;
+      prim[k] = rh.hit.primID;
+      uv[2 * k] = rh.hit.u;
+      uv[2 * k + 1] = rh.hit.v;
+      const float len = std::sqrt(rh.hit.Ng_x * rh.hit.Ng_x + rh.hit.Ng_y * rh.hit.Ng_y + rh.hit.Ng_z * rh.hit.Ng_z);
+      const float inv = len > 0 ? 1 / len : 0;
+      normal[3 * k] = rh.hit.Ng_x * inv;
+      normal[3 * k + 1] = rh.hit.Ng_y * inv;
+      normal[3 * k + 2] = rh.hit.Ng_z * inv;
+    });
     device_.check("intersect");
     return h;
   }
 
   py::array_t<bool> occluded(const RayBatch& b) {
-    const size_t n = b.n;
-    py::array_t<bool> out{py::ssize_t(n)};
+    py::array_t<bool> out{py::ssize_t(b.n)};
     bool* o = out.mutable_data();
-    const float* org = b.origins.data();
-    const float* dir = b.directions.data();
-    {
-      py::gil_scoped_release release;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& range) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (size_t k = range.begin(); k < range.end(); ++k) {
-          RTCRay ray;
-          setRay(ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
-          // An empty segment is never occluded (and its tfar may already be -inf, Embree's mark).
-          if (!(ray.tnear <= ray.tfar)) {
-            o[k] = false;
-            continue;
-          }
-          rtcOccluded1(scene_, &context, &ray);
-          o[k] = ray.tfar == -kInf;
-        }
-      });
-    }
+    forEachRay(b, [&](RTCIntersectContext* context, RTCRay ray, size_t k) {
+      // An empty segment is never occluded (and its tfar may already be -inf, Embree's mark).
+      if (!(ray.tnear <= ray.tfar)) {
+        o[k] = false;
+        return;
+      }
+      rtcOccluded1(scene_, context, &ray);
+      o[k] = ray.tfar == -kInf;
+    });
     device_.check("occluded");
     return out;
   }
 
  private:
+  // Calls perRay(context, ray, k) for every ray k of the batch, in a tbb::parallel_for on all cores with the
+  // GIL released; the rays are shared by intersect and occluded.
+  template <class PerRay>
+  static void forEachRay(const RayBatch& b, PerRay&& perRay) {
+    const float* org = b.origins.data();
+    const float* dir = b.directions.data();
+    py::gil_scoped_release release;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, b.n, 256), [&](const tbb::blocked_range<size_t>& range) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      for (size_t k = range.begin(); k < range.end(); ++k) {
+        RTCRay ray;
+        setRay(ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
+        perRay(&context, ray, k);
+      }
+    });
+  }
+
   static void setRay(RTCRay& r, const float* o, const float* d, float tnear, float tfar) {
     r.org_x = o[0];
     r.org_y = o[1];

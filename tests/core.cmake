@@ -1,17 +1,21 @@
 # Core tests: every result is checked ray by ray against Embree's own triangle BVH or a double-precision
-# brute force (agreement.h, brute_force.h).
-add_library(hfe_test_agreement STATIC agreement.cpp)
-target_link_libraries(hfe_test_agreement PUBLIC hfembree embree GTest::gtest)
-target_include_directories(hfe_test_agreement PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# brute force (support/agreement.h, support/brute_force.h).
+add_library(hfe_test_support STATIC
+  support/agreement.cpp
+  support/ray_sets.cpp
+  support/scene_pair.cpp
+  support/tracing.cpp)
+target_link_libraries(hfe_test_support PUBLIC hfembree hfe_util embree GTest::gtest)
+target_include_directories(hfe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
-set(hfe_core_test_libs hfe_test_agreement hfembree hfe_terrain embree TBB::tbb)
+set(hfe_core_test_libs hfe_test_support hfembree hfe_terrain embree TBB::tbb)
 
 # hfembree_io loads the pbrt and PNG terrains (hf4x4, land, Puget Sound).
 if(TARGET hfembree_io)
   hfe_add_test(test_agreement SOURCES test_agreement.cpp LIBS ${hfe_core_test_libs} hfembree_io)
 endif()
 
-hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_agreement hfembree embree TBB::tbb)
+hfe_add_test(test_heightfield SOURCES test_heightfield.cpp LIBS hfe_test_support hfembree embree TBB::tbb)
 hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_watertight SOURCES test_watertight.cpp LIBS ${hfe_core_test_libs})

@@ -121,18 +121,16 @@ std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amp
   return terrain::fbm(p);
 }
 
-class Agreement : public ::testing::Test {
- protected:
-  void TearDown() override {
-    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
-  }
-  Device device_;
-};
+// An n x n fBm field on [0, n-1]^2 with 40 % sea.
+Heightfield fbmField(uint32_t n, uint64_t seed, float amplitude) {
+  const auto h = fbmHeights(n, n, seed, amplitude, 0.4f);
+  return Heightfield(n, n, h.data(), Placement{0, 0, 1, 1});
+}
+
+class Agreement : public DeviceTest {};
 
 TEST_F(Agreement, Fbm1000WithSea) {
-  const uint32_t n = 1000;
-  const auto h = fbmHeights(n, n, 7, 150, 0.4f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(1000, 7, 150);
   checkTerrain("fbm1000sea", device_.get(), hf, 40000, 100);
 }
 
@@ -264,18 +262,14 @@ TEST_F(Agreement, FilterInTheIntersectContext) {
 }
 
 TEST_F(Agreement, BlockLevelsOffAgrees) {
-  const uint32_t n = 600;
-  const auto h = fbmHeights(n, n, 22, 80, 0.4f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(600, 22, 80);
   SceneSetup setup;
   setup.options.blockLevels = false;
   checkTerrain("noblocks", device_.get(), hf, 8000, 950, setup);
 }
 
 TEST_F(Agreement, CellBoundsOffAgrees) {
-  const uint32_t n = 200;
-  const auto h = fbmHeights(n, n, 19, 15, 0.4f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(200, 19, 15);
   SceneSetup setup;
   setup.options.cellBounds = false;
   checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
@@ -283,9 +277,7 @@ TEST_F(Agreement, CellBoundsOffAgrees) {
 
 // The hierarchy's other shapes trace the same surface.
 TEST_F(Agreement, OtherHierarchyShapesAgree) {
-  const uint32_t n = 300;
-  const auto h = fbmHeights(n, n, 24, 30, 0.4f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(300, 24, 30);
   for (uint32_t finest : {2u, 4u}) {
     SceneSetup setup;
     setup.options.finestBlockCells = finest;
@@ -294,9 +286,7 @@ TEST_F(Agreement, OtherHierarchyShapesAgree) {
 }
 
 TEST_F(Agreement, ShadingNormalsAndStatsOnAgree) {
-  const uint32_t n = 200;
-  const auto h = fbmHeights(n, n, 20, 15, 0.4f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(200, 20, 15);
   SceneSetup setup;
   setup.options.shadingNormals = true;
   setup.options.collectStats = true;

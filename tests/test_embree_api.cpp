@@ -56,13 +56,7 @@ std::vector<Ray> mixedRays(const Heightfield& hf, int n) {
   return rays;
 }
 
-class EmbreeApi : public ::testing::Test {
- protected:
-  void TearDown() override {
-    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
-  }
-  Device device_;
-};
+class EmbreeApi : public DeviceTest {};
 
 TEST_F(EmbreeApi, TraversalStatsCountWhenOn) {
   const uint32_t n = 256;

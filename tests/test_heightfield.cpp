@@ -20,6 +20,23 @@
 namespace hfe::test {
 namespace {
 
+// Random points on a field's triangles: a primID, and barycentrics (u, v) inside the triangle.
+class RandomPoints {
+ public:
+  RandomPoints(const Heightfield& hf, unsigned seed) : hf_(hf), rng_(seed) {}
+  unsigned prim() { return rng_() % hf_.triangleCount(); }
+  void uv(float* u, float* v) {
+    *u = unit_(rng_);
+    *v = unit_(rng_);
+    if (*u + *v > 1) *u = 1 - *u, *v = 1 - *v;
+  }
+
+ private:
+  const Heightfield& hf_;
+  std::mt19937 rng_;
+  std::uniform_real_distribution<float> unit_{0, 1};
+};
+
 std::vector<float> ramp(uint32_t nx, uint32_t ny, float scale = 1) {
   std::vector<float> h(size_t(nx) * ny);
   for (uint32_t j = 0; j < ny; ++j)
@@ -177,12 +194,11 @@ TEST(Heightfield, TextureCoordsInterpolateTheGrid) {
   const uint32_t nx = 57, ny = 31;
   const auto h = ramp(nx, ny);
   const Heightfield hf(nx, ny, h.data(), Placement{3, -2, 0.5f, 0.25f});
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<float> unit(0, 1);
+  RandomPoints points(hf, 9);
   for (int k = 0; k < 20000; ++k) {
-    const unsigned prim = rng() % hf.triangleCount();
-    float u = unit(rng), v = unit(rng);
-    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const unsigned prim = points.prim();
+    float u, v;
+    points.uv(&u, &v);
     expectTextureCoords(hf, prim, u, v);
   }
   // The corners of the field.
@@ -238,12 +254,11 @@ TEST(ShadingNormals, PlanarTerrainGivesThePlaneNormal) {
   const Heightfield hf(nx, ny, h.data(), p);
   const ShadingNormals normals(hf);
   const Vec3 expected = normalized(-a, -b, 1);  // the upward normal of z = a x + b y + c
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<float> unit(0, 1);
+  RandomPoints points(hf, 2);
   for (int k = 0; k < 5000; ++k) {
-    const unsigned prim = rng() % hf.triangleCount();
-    float u = unit(rng), v = unit(rng);
-    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const unsigned prim = points.prim();
+    float u, v;
+    points.uv(&u, &v);
     const Vec3 n = normals.interpolate(prim, u, v);
     EXPECT_NEAR(std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z), 1.0, 1e-6);
     EXPECT_LT(angleBetween(n, expected), 2e-6)
@@ -262,15 +277,14 @@ double normalError(uint32_t n, F f, G gradient) {
       h[size_t(j) * n + i] = float(f(p.x0 + double(i) * p.dx, p.y0 + double(j) * p.dy));
   const Heightfield hf(n, n, h.data(), p);
   const ShadingNormals normals(hf);
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<float> unit(0, 1);
+  RandomPoints points(hf, 4);
   double worst = 0;
   for (int k = 0; k < 4000; ++k) {
-    const unsigned prim = rng() % hf.triangleCount();
+    const unsigned prim = points.prim();
     const CellTriangle ct = cellOfPrimitive(hf, prim);
     if (ct.i == 0 || ct.j == 0 || ct.i + 2 == n || ct.j + 2 == n) continue;
-    float u = unit(rng), v = unit(rng);
-    if (u + v > 1) u = 1 - u, v = 1 - v;
+    float u, v;
+    points.uv(&u, &v);
     const auto tri = triangleVertices(hf, prim);
     const double w0 = 1.0 - double(u) - v;
     const double x = w0 * tri[0].x + u * tri[1].x + v * tri[2].x;
@@ -319,12 +333,11 @@ TEST(ShadingNormals, GeometryLookupMatchesAndIsOptional) {
   RTCGeometry gWith = newHeightfieldGeometry(device.get(), hf, with);
   RTCGeometry gWithout = newHeightfieldGeometry(device.get(), hf, {});
   const ShadingNormals normals(hf);
-  std::mt19937 rng(6);
-  std::uniform_real_distribution<float> unit(0, 1);
+  RandomPoints points(hf, 6);
   for (int k = 0; k < 2000; ++k) {
-    const unsigned prim = rng() % hf.triangleCount();
-    float u = unit(rng), v = unit(rng);
-    if (u + v > 1) u = 1 - u, v = 1 - v;
+    const unsigned prim = points.prim();
+    float u, v;
+    points.uv(&u, &v);
     const Vec3 a = shadingNormal(gWith, prim, u, v), b = normals.interpolate(prim, u, v);
     EXPECT_NEAR(a.x, b.x, 1e-6);
     EXPECT_NEAR(a.y, b.y, 1e-6);

@@ -13,18 +13,13 @@
 #include <unistd.h>
 
 #include "shared_data.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_render_cli_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_render_cli"); }
 
 fs::path writeText(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;

@@ -8,6 +8,7 @@
 #include "render/materials.h"
 #include "render/scene_parser.h"
 #include "render/textures.h"
+#include "temp_dir.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -23,13 +24,7 @@ using namespace hfe::render;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_render_shading_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_render_shading"); }
 
 SceneDesc parseWorld(const std::string& world, const std::string& options = "") {
   const fs::path p = tempDir() / "s.pbrt";

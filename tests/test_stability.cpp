@@ -113,12 +113,8 @@ std::vector<Ray> stabilityRays(const Heightfield& hf, int n, uint64_t seed) {
   return rays;
 }
 
-class Stability : public ::testing::Test {
+class Stability : public DeviceTest {
  protected:
-  void TearDown() override {
-    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
-  }
-
   void check(const std::string& name, const Heightfield& hf, int n = 2400) {
     SceneSetup setup;
     setup.heightfields = {&hf};
@@ -155,8 +151,6 @@ class Stability : public ::testing::Test {
     report(name + ".all", total);
     expectAgreement(name + ".all", total, 1e-3, 1e-3);
   }
-
-  Device device_;
 };
 
 std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amplitude) {

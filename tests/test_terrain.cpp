@@ -1,6 +1,7 @@
 // The seeded fBm terrain: determinism across thread counts, seed sensitivity, the sea fraction, the range,
 // the frequency control and parameter validation.
 #include "fbm.h"
+#include "temp_dir.h"
 
 #include <hfembree/hfembree.h>
 
@@ -178,13 +179,7 @@ TEST(Fbm, InvalidParamsThrow) {
 
 namespace {
 
-std::filesystem::path toolDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("hfe_test_hf_terrain_" + std::to_string(::getpid()) + "_" + info->name());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path toolDir() { return hfe::test::testTempDir("test_hf_terrain"); }
 
 int runTool(const std::string& args) {
   const int status = std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>/dev/null >/dev/null").c_str());

@@ -266,13 +266,7 @@ std::unique_ptr<Heightfield> fbmField(uint32_t n, uint64_t seed) {
   return std::make_unique<Heightfield>(n, n, h.data(), Placement{-0.37f, 1.13f, 0.0021f, 0.0019f});
 }
 
-class Watertight : public ::testing::Test {
- protected:
-  void TearDown() override {
-    for (const auto& e : device_.errors()) ADD_FAILURE() << e;
-  }
-  Device device_;
-};
+class Watertight : public DeviceTest {};
 
 TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
   const auto hf = fbmField(513, 21);

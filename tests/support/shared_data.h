@@ -1,15 +1,13 @@
 // Where the tests find ../shared (public data the project never commits).
 #pragma once
-#include <cstdlib>
+#include "util/shared_data.h"
+
 #include <filesystem>
 #include <string>
 
 namespace hfe::test {
 // HFE_SHARED_DIR in the environment wins over the path configured at build time.
-inline std::filesystem::path sharedDir() {
-  if (const char* env = std::getenv("HFE_SHARED_DIR"); env && *env) return env;
-  return HFE_SHARED_DIR_DEFAULT;
-}
+inline std::filesystem::path sharedDir() { return util::sharedDir("", HFE_SHARED_DIR_DEFAULT); }
 // The path of a file under shared/, or empty when it is absent.
 inline std::filesystem::path sharedFile(const std::string& relative) {
   const auto p = sharedDir() / relative;

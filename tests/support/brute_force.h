@@ -6,6 +6,8 @@
 
 #include <hfembree/hfembree.h>
 
+#include "util/vec3d.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,18 +18,10 @@
 
 namespace hfe::test {
 
-struct DVec {
-  double x = 0, y = 0, z = 0;
-};
-inline DVec operator+(DVec a, DVec b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline DVec operator-(DVec a, DVec b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline DVec operator*(double s, DVec a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(DVec a, DVec b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline DVec cross(DVec a, DVec b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(DVec a) { return std::sqrt(dot(a, a)); }
-inline DVec toDouble(const Vec3& v) { return {v.x, v.y, v.z}; }
+// The vector of the oracle is the tools' double vector (its arithmetic is plain double, no FMA).
+using DVec = util::Vec3d;
+using util::toDouble;
+using util::toFloat;
 
 // A ray segment in double: points org + t*dir for t in [tnear, tfar].
 struct DRay {
