@@ -110,6 +110,11 @@ TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
     ASSERT_FALSE(r.contains("error")) << r.dump();
     EXPECT_GT(r.at("mrays_per_s").at("median").get<double>(), 0) << m;
     EXPECT_EQ(r.at("accuracy").at("reference"), "grid") << m;
+    if (m == "grid") {
+      // The reference against its own second trace, primIDs mapped to pbrt's on both sides.
+      EXPECT_EQ(r.at("accuracy").at("hit_miss_disagreements"), 0) << r.dump();
+      EXPECT_EQ(r.at("accuracy").at("primid_unexplained"), 0) << r.dump();
+    }
   }
   EXPECT_EQ(skipped, 2);
   EXPECT_EQ(measured, 6);

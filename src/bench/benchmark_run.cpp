@@ -23,7 +23,7 @@ Timing summarize(std::vector<double> mrays) {
   return {median, mrays.front(), mrays.back()};
 }
 
-std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain, RTCScene reference) {
+std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain, const BuiltMethod& reference) {
   const Heightfield& hf = *terrain.hf;
   std::vector<RaySet> sets;
   const auto wanted = [&](const char* name) {
@@ -34,7 +34,8 @@ std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain,
   if (wanted("camera") || shadow) sets.push_back(cameraRays(hf, config.rays, seed));
   if (shadow) {
     std::vector<Hit> hits;
-    traceRays(reference, sets.back(), int(config.threads.back()), &hits);
+    traceRays(reference.scene(), sets.back(), int(config.threads.back()), &hits);
+    reference.toPbrtPrimIDs(&hits);  // the shadow rays leave the hit triangle along its normal
     RaySet s = shadowRays(hf, sets.back(), hits);
     if (!wanted("camera")) sets.pop_back();
     sets.push_back(std::move(s));
@@ -277,10 +278,12 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     }
     const Method reference = owned[0]->method();
     config.log("  reference " + methodName(reference) + ": built in " + seconds(owned[0]->buildSeconds()));
-    const std::vector<RaySet> sets = makeRaySets(config, terrain, owned[0]->scene());
+    const std::vector<RaySet> sets = makeRaySets(config, terrain, *owned[0]);
     std::vector<std::vector<Hit>> referenceHits(sets.size());
-    for (size_t s = 0; s < sets.size(); ++s)
+    for (size_t s = 0; s < sets.size(); ++s) {
       traceRays(owned[0]->scene(), sets[s], config.threads.back(), &referenceHits[s]);
+      owned[0]->toPbrtPrimIDs(&referenceHits[s]);  // a grid reference's hits, as every method's are compared
+    }
     // dda16's heightfield, kept for its statistics build (the geometry shares its samples anyway).
     SixteenBitTerrain sixteen;
     std::string sixteenError;

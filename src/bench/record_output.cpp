@@ -116,10 +116,12 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
       out << line;
       continue;
     }
-    char range[40], floor[16] = "-", stats[120] = "     -      - -",
+    char range[40], floor[16] = "-", toBvh[16] = "-", toDda[16] = "-", stats[120] = "     -      - -",
                     accuracy[64] = "     n/a      n/a      n/a       n/a";
     std::snprintf(range, sizeof range, "[%.2f, %.2f]", r.mraysMin, r.mraysMax);
     if (r.hasFloor && r.tracesSurface) std::snprintf(floor, sizeof floor, "%.1f", r.nsAboveFloor);
+    if (r.ratioToBvh > 0) std::snprintf(toBvh, sizeof toBvh, "%.2f", r.ratioToBvh);
+    if (r.ratioToDda > 0) std::snprintf(toDda, sizeof toDda, "%.2f", r.ratioToDda);
     if (r.hasStats)
       std::snprintf(stats, sizeof stats, "%6.2f %6.2f %s", r.cellsVisited, r.triangleTests,
                     r.blocksVisited.empty() ? "-" : blockVisits(r.blocksVisited).c_str());
@@ -127,9 +129,9 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
       std::snprintf(accuracy, sizeof accuracy, "%8llu %8llu %8.1e %9.1e",
                     (unsigned long long)r.accuracy.hitMissDisagreements,
                     (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax, r.accuracy.relDtP999);
-    std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3d %8.3f %17s %6.2f %6.2f %8.1f %8s %6.2fs %6.1f %7s %s %s\n",
+    std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3d %8.3f %17s %6s %6s %8.1f %8s %6.2fs %6.1f %7s %s %s\n",
                   r.terrain.c_str(), r.raySet.c_str(), r.method.c_str(), r.threads, r.mraysMedian, range,
-                  r.ratioToBvh, r.ratioToDda, r.nsPerRay(), floor, r.buildSeconds, r.bytesPerSample(),
+                  toBvh, toDda, r.nsPerRay(), floor, r.buildSeconds, r.bytesPerSample(),
                   humanBytes(double(r.embreeBytes + r.libraryBytes)).c_str(), accuracy, stats);
     out << line;
   }
