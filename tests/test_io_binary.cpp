@@ -229,8 +229,9 @@ TEST(IoBinary, WriterRefusesWhatTheReaderWould) {
   g = floatGrid(8, 4);
   g.placement.dx = -1;
   EXPECT_NE(errorOf([&] { hfe::io::writeHfe(path, g); }).find("positive spacings"), std::string::npos);
-  EXPECT_NE(errorOf([&] { hfe::io::writeHfe((dir / "no" / "such.hfe").string(), floatGrid(8, 4)); })
-                .find("cannot create file"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::writeHfe((dir / "no" / "such.hfe").string(), floatGrid(8, 4));
+            }).find("cannot create file"),
             std::string::npos);
   fs::remove_all(dir);
 }

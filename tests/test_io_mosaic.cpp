@@ -42,8 +42,7 @@ using SampleFn = std::function<int16_t(int64_t north, int64_t east)>;
 int16_t ramp(int64_t north, int64_t east) { return int16_t((north * 7 + east * 3) % 3001 - 100); }
 
 // Writes tile (lat, lon) of a mosaic whose south-west tile is (lat0, lon0): big-endian int16, row 0 north.
-void writeTile(const fs::path& dir, int lat, int lon, int lat0, int lon0, const SampleFn& f,
-               uint32_t side = kSide) {
+void writeTile(const fs::path& dir, int lat, int lon, int lat0, int lon0, const SampleFn& f, uint32_t side = kSide) {
   const int64_t step = side - 1;
   std::vector<unsigned char> bytes(size_t(side) * side * 2);
   for (uint32_t r = 0; r < side; ++r)
@@ -110,8 +109,8 @@ TEST(IoMosaic, BoxesThatAreNotWholeDegreesCropToTheEnclosingSamples) {
   // Quarter and half degrees lie on samples (1200 a degree); 10.5001 N widens down to the sample below.
   const HeightGrid g = hfe::io::loadSrtmMosaic(dir.string(), {10.5001, 20.25, 11.5, 21.75});
   const uint32_t r0 = kStep / 2, c0 = kStep / 4;
-  ASSERT_EQ(g.ny, kStep + 1);           // 10.5 .. 11.5
-  ASSERT_EQ(g.nx, kStep * 3 / 2 + 1);   // 20.25 .. 21.75
+  ASSERT_EQ(g.ny, kStep + 1);          // 10.5 .. 11.5
+  ASSERT_EQ(g.nx, kStep * 3 / 2 + 1);  // 20.25 .. 21.75
   for (uint32_t j = 0; j < g.ny; j += 7)
     for (uint32_t i = 0; i < g.nx; i += 5) ASSERT_EQ(g.height(i, j), float(ramp(j + r0, i + c0))) << i << ", " << j;
   EXPECT_EQ(g.height(g.nx - 1, g.ny - 1), float(ramp(r0 + g.ny - 1, c0 + g.nx - 1)));
@@ -135,9 +134,8 @@ TEST(IoMosaic, SharedSamplesPreferTheSouthernAndWesternTileUnlessVoid) {
     if (e == edge && n == 100) return -32768;
     return e == edge ? int16_t(5000) : ramp(n, e);
   });
-  writeTile(dir, 10, 20, 10, 20, [&](int64_t n, int64_t e) -> int16_t {
-    return e == edge && n == 200 ? int16_t(-32768) : ramp(n, e);
-  });
+  writeTile(dir, 10, 20, 10, 20,
+            [&](int64_t n, int64_t e) -> int16_t { return e == edge && n == 200 ? int16_t(-32768) : ramp(n, e); });
   const HeightGrid g = hfe::io::loadSrtmMosaic(dir.string(), {10, 20, 12, 22});
   EXPECT_EQ(g.height(kStep, 50), float(ramp(50, edge)));  // the western tile's value
   EXPECT_EQ(g.height(kStep, 100), float(ramp(100, edge)));
@@ -178,8 +176,9 @@ TEST(IoMosaic, MissingTileIsNamed) {
   // A lower-case file name is found.
   fs::rename(dir / "N10E020.hgt", dir / "n10e020.hgt");
   EXPECT_EQ(hfe::io::loadSrtmMosaic(dir.string(), {10, 20, 11, 21}).nx, kSide);
-  EXPECT_NE(errorOf([&] { hfe::io::loadSrtmMosaic((dir / "nothere").string(), {10, 20, 11, 21}); })
-                .find("no such folder"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadSrtmMosaic((dir / "nothere").string(), {10, 20, 11, 21});
+            }).find("no such folder"),
             std::string::npos);
   fs::remove_all(dir);
 }
@@ -192,8 +191,9 @@ TEST(IoMosaic, TilesOfDifferentSizesAreNamed) {
   EXPECT_NE(error.find("tile N10E021.hgt is 3601x3601 but N10E020.hgt is 1201x1201"), std::string::npos) << error;
   // A file of no tile's size.
   std::ofstream(dir / "N10E021.hgt", std::ios::binary) << "short";
-  EXPECT_NE(errorOf([&] { hfe::io::loadSrtmMosaic(dir.string(), {10, 20, 11, 22}); })
-                .find("N10E021.hgt: 5 bytes is not an SRTM tile"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadSrtmMosaic(dir.string(), {10, 20, 11, 22});
+            }).find("N10E021.hgt: 5 bytes is not an SRTM tile"),
             std::string::npos);
   fs::remove_all(dir);
 }

@@ -26,8 +26,8 @@ namespace {
 
 fs::path tempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hfe_test_io_pbrt_" + std::to_string(::getpid()) + "_" + info->name());
+  const fs::path dir =
+      fs::temp_directory_path() / ("hfe_test_io_pbrt_" + std::to_string(::getpid()) + "_" + info->name());
   fs::create_directories(dir);
   return dir;
 }
@@ -98,8 +98,8 @@ TEST(IoPbrt, Heightfield2VariantLoads) {
 }
 
 TEST(IoPbrt, SceneParserPathFromParams) {
-  hfe::pbrt::Lexer lex("WorldBegin\nShape \"heightfield2\" \"integer nv\" 2 \"integer nu\" [3]\n\"float Pz\" [1 2 3 4 5 6]",
-                       "s.pbrt");
+  hfe::pbrt::Lexer lex(
+      "WorldBegin\nShape \"heightfield2\" \"integer nv\" 2 \"integer nu\" [3]\n\"float Pz\" [1 2 3 4 5 6]", "s.pbrt");
   lex.next();
   const int line = lex.next().line;
   lex.next();
@@ -174,7 +174,8 @@ TEST(IoPbrt, MalformedFilesNameFileAndLine) {
        ":1: heightfield has nu*nv = 2*2 = 4 samples but \"float Pz\" has 5 values"},
       {"nonu.pbrt", "\n\nShape \"heightfield\" \"integer nv\" [2] \"float Pz\" [1 2 3 4]",
        ":3: heightfield has no \"integer nu\""},
-      {"nopz.pbrt", "Shape \"heightfield\" \"integer nu\" [2] \"integer nv\" [2]", ":1: heightfield has no \"float Pz\""},
+      {"nopz.pbrt", "Shape \"heightfield\" \"integer nu\" [2] \"integer nv\" [2]",
+       ":1: heightfield has no \"float Pz\""},
       {"small.pbrt", "Shape \"heightfield\" \"integer nu\" [1] \"integer nv\" [2] \"float Pz\" [1 2]",
        ":1: heightfield nu = 1, at least 2 needed"},
       {"huge.pbrt", "Shape \"heightfield\" \"integer nu\" [1e12] \"integer nv\" [2] \"float Pz\" [1 2]",

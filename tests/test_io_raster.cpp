@@ -40,7 +40,6 @@ HeightGrid randomGrid(uint32_t nx, uint32_t ny, float lo, float hi, unsigned see
   return g;
 }
 
-
 // Writes a one-channel image of the given type with OpenImageIO, rows as given (row 0 first).
 template <typename T>
 void writeRaster(const std::string& path, int w, int h, OIIO::TypeDesc type, const std::vector<T>& rows) {
@@ -85,8 +84,7 @@ TEST(IoRaster, Png16RoundTripsWithinHalfAStep) {
   const HeightGrid back = hfe::io::loadImageHeightfield(path);  // scale and offset from the file
   ASSERT_EQ(back.nx, g.nx);
   ASSERT_EQ(back.ny, g.ny);
-  for (size_t k = 0; k < g.heights.size(); ++k)
-    ASSERT_NEAR(back.heights[k], g.heights[k], 0.5 * step + 1e-7) << k;
+  for (size_t k = 0; k < g.heights.size(); ++k) ASSERT_NEAR(back.heights[k], g.heights[k], 0.5 * step + 1e-7) << k;
   EXPECT_NEAR(*std::min_element(back.heights.begin(), back.heights.end()), *lo, 1e-7);
   EXPECT_NEAR(*std::max_element(back.heights.begin(), back.heights.end()), *hi, 1e-6);
   // The file holds 16-bit integers, and an explicit scale overrides the recorded one.
@@ -148,8 +146,9 @@ TEST(IoRaster, RawFloat32) {
   EXPECT_EQ(back.placement.dx, 30.0f);
   EXPECT_EQ(back.placement.dy, 30.0f);
 
-  EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(path, 64, 34); })
-                .find(path + ": 8448 bytes, but 64x34 float32 samples take 8704"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadRawFloat32(path, 64, 34);
+            }).find(path + ": 8448 bytes, but 64x34 float32 samples take 8704"),
             std::string::npos);
   EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(path, 1, 2112); }).find("too small for a heightfield"),
             std::string::npos);
@@ -157,8 +156,9 @@ TEST(IoRaster, RawFloat32) {
             std::string::npos);
   rows[5 * 64 + 7] = NAN;
   writeFloats(path, rows);
-  EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(path, 64, 33); })
-                .find(path + ": the height at column 7, row 5 (grid i=7, j=27) is NaN"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadRawFloat32(path, 64, 33);
+            }).find(path + ": the height at column 7, row 5 (grid i=7, j=27) is NaN"),
             std::string::npos);
   rows[5 * 64 + 7] = -INFINITY;
   writeFloats(path, rows);
@@ -178,8 +178,9 @@ TEST(IoRaster, NanInFloatTiffNamesTheSample) {
   rows[2 * 5 + 3] = NAN;
   const std::string path = (dir / "nan.tif").string();
   writeRaster(path, 5, 4, OIIO::TypeDesc::FLOAT, rows);
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(path); })
-                .find(path + ": the height at column 3, row 2 (grid i=3, j=1) is NaN"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadImageHeightfield(path);
+            }).find(path + ": the height at column 3, row 2 (grid i=3, j=1) is NaN"),
             std::string::npos);
   fs::remove_all(dir);
 }
@@ -193,8 +194,9 @@ TEST(IoRaster, Int16VoidsFollowThePolicy) {
   rows[0] = 50;
   const std::string path = (dir / "v.tif").string();
   writeRaster(path, 5, 5, OIIO::TypeDesc::INT16, rows);
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(path); })
-                .find(path + ": 9 void (no-data) samples, the first at column 1, row 1 (grid i=1, j=3)"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadImageHeightfield(path);
+            }).find(path + ": 9 void (no-data) samples, the first at column 1, row 1 (grid i=1, j=3)"),
             std::string::npos);
   RasterOptions constant;
   constant.voids = VoidPolicy::Constant;
@@ -232,16 +234,16 @@ TEST(IoRaster, BadFiles) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { hfe::io::loadSrtmHgt((dir / "N00E000.hgt").string()); }).find("cannot open file"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(dir.string(), 2, 2); }).find("is a directory"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(dir.string(), 2, 2); }).find("is a directory"), std::string::npos);
   const std::string junk = (dir / "junk.png").string();
   std::ofstream(junk) << "not an image at all";
   EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(junk); }).find(junk + ": cannot read as an image"),
             std::string::npos);
   const std::string hgt = (dir / "N10E010.hgt").string();
   std::ofstream(hgt, std::ios::binary) << std::string(1000, '\0');
-  EXPECT_NE(errorOf([&] { hfe::io::loadSrtmHgt(hgt); })
-                .find(hgt + ": 1000 bytes is not an SRTM tile (2884802 bytes for 1201x1201 SRTM-3"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::loadSrtmHgt(hgt);
+            }).find(hgt + ": 1000 bytes is not an SRTM tile (2884802 bytes for 1201x1201 SRTM-3"),
             std::string::npos);
   const std::string tiny = (dir / "tiny.png").string();
   writeRaster(tiny, 1, 8, OIIO::TypeDesc::UINT8, std::vector<uint8_t>(8, 1));
@@ -258,8 +260,9 @@ TEST(IoRaster, BadFiles) {
   EXPECT_NE(errorOf([&] { hfe::io::writePng16(nanPng, nan); }).find("height at i=1, j=1 is not finite"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(nanPng));
-  EXPECT_NE(errorOf([&] { hfe::io::writeFloatTiff((dir / "nodir" / "x.tif").string(), randomGrid(2, 2, 0, 1, 5)); })
-                .find("x.tif: cannot write image"),
+  EXPECT_NE(errorOf([&] {
+              hfe::io::writeFloatTiff((dir / "nodir" / "x.tif").string(), randomGrid(2, 2, 0, 1, 5));
+            }).find("x.tif: cannot write image"),
             std::string::npos);
   fs::remove_all(dir);
 }

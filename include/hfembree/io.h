@@ -128,7 +128,7 @@ struct RasterOptions {
   std::optional<float> spacing;  // dx = dy; unset: 1, or metres for SRTM (see above)
   int channel = 0;               // images with several channels: which one (the Grand Canyon PNG: R = G = B)
   VoidPolicy voids = VoidPolicy::Error;
-  float voidFill = 0;            // VoidPolicy::Constant: the height a void gets (after scaling)
+  float voidFill = 0;  // VoidPolicy::Constant: the height a void gets (after scaling)
   // Also give a 16-bit grid its float heights. Off: a 16-bit source's grid holds samples16 alone (2
   // instead of 6 bytes a sample), and makeHeightfield builds a 16-bit Heightfield; other sources still
   // give floats. Applies to every loader, .hfe included.

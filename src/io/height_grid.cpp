@@ -27,8 +27,9 @@ Quantization exactStep(const std::vector<float>& heights) {
   for (float h : heights) {
     distinct.insert(h);
     if (distinct.size() > 65536)
-      throw Error("the heights are not 16-bit exactly: more than 65536 distinct values (ask for lossy "
-                  "quantization to accept the error)");
+      throw Error(
+          "the heights are not 16-bit exactly: more than 65536 distinct values (ask for lossy "
+          "quantization to accept the error)");
   }
   std::vector<float> sorted(distinct.begin(), distinct.end());
   std::sort(sorted.begin(), sorted.end());
@@ -55,11 +56,10 @@ Heightfield makeHeightfield(const HeightGrid& grid, HeightStorage storage, float
                 " 16-bit samples");
   if (!grid.heights.empty() && grid.heights.size() != n)
     throw Error("height grid " + gridName(grid) + " holds " + std::to_string(grid.heights.size()) + " heights");
-  if (grid.heights.empty() && grid.samples16.empty())
-    throw Error("height grid " + gridName(grid) + " holds 0 heights");
+  if (grid.heights.empty() && grid.samples16.empty()) throw Error("height grid " + gridName(grid) + " holds 0 heights");
 
-  const bool use16 = grid.is16Bit() && (storage != HeightStorage::Float) &&
-                     (storage != HeightStorage::Auto || grid.heights.empty());
+  const bool use16 =
+      grid.is16Bit() && (storage != HeightStorage::Float) && (storage != HeightStorage::Auto || grid.heights.empty());
   if (use16) return Heightfield(grid.nx, grid.ny, grid.samples16.data(), grid.quantization, grid.placement);
   if (grid.heights.empty()) {
     // Float from 16-bit samples alone.
@@ -84,8 +84,8 @@ void scaleHeights(HeightGrid& grid, float factor) {
   if (grid.is16Bit()) {
     const Quantization q{grid.quantization.offset * factor, grid.quantization.scale * factor};
     if (!std::isfinite(q.offset) || !(q.scale > 0) || !std::isfinite(q.offset + q.scale * 65535.0f))
-      throw Error("16-bit heights times " + text(factor) + " leave the quantization's range (offset " +
-                  text(q.offset) + ", scale " + text(q.scale) + ": offset + scale * 65535 must be a finite float)");
+      throw Error("16-bit heights times " + text(factor) + " leave the quantization's range (offset " + text(q.offset) +
+                  ", scale " + text(q.scale) + ": offset + scale * 65535 must be a finite float)");
     grid.quantization = q;
     for (size_t k = 0; k < grid.heights.size(); ++k) grid.heights[k] = q.offset + q.scale * float(grid.samples16[k]);
     return;
@@ -93,8 +93,8 @@ void scaleHeights(HeightGrid& grid, float factor) {
   // Checked before anything changes: a failed call leaves the grid as it was.
   for (size_t k = 0; k < grid.heights.size(); ++k)
     if (!std::isfinite(grid.heights[k] * factor))
-      throw Error("the height at i=" + std::to_string(k % grid.nx) + ", j=" + std::to_string(k / grid.nx) +
-                  " times " + text(factor) + " is not a finite float");
+      throw Error("the height at i=" + std::to_string(k % grid.nx) + ", j=" + std::to_string(k / grid.nx) + " times " +
+                  text(factor) + " is not a finite float");
   for (float& h : grid.heights) h *= factor;
 }
 

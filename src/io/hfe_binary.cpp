@@ -67,9 +67,7 @@ std::string text(double v) {
   return buf;
 }
 
-std::string sampleAt(size_t k, uint32_t nx) {
-  return "i=" + std::to_string(k % nx) + ", j=" + std::to_string(k / nx);
-}
+std::string sampleAt(size_t k, uint32_t nx) { return "i=" + std::to_string(k % nx) + ", j=" + std::to_string(k / nx); }
 
 void checkPlacement(const std::string& path, const Placement& p) {
   if (!(std::isfinite(p.x0) && std::isfinite(p.y0) && std::isfinite(p.dx) && std::isfinite(p.dy) && p.dx > 0 &&
@@ -80,7 +78,8 @@ void checkPlacement(const std::string& path, const Placement& p) {
 
 void checkQuantization(const std::string& path, const Quantization& q) {
   // The core's condition (hfembree.h): offset + scale * 65535 finite, scale > 0.
-  if (!(std::isfinite(q.offset) && std::isfinite(q.scale) && q.scale > 0 && std::isfinite(q.offset + q.scale * 65535.0f)))
+  if (!(std::isfinite(q.offset) && std::isfinite(q.scale) && q.scale > 0 &&
+        std::isfinite(q.offset + q.scale * 65535.0f)))
     throw Error(path + ": 16-bit quantization offset " + text(q.offset) + ", scale " + text(q.scale) +
                 " is not finite with a positive scale (offset + scale * 65535 finite)");
 }
@@ -144,9 +143,9 @@ HeightGrid loadHfe(const std::string& path, const RasterOptions& options) {
   const size_t n = size_t(grid.nx) * grid.ny, sampleBytes = type == kFloat32 ? 4 : 2;
   const uint64_t expected = kHeaderBytes + uint64_t(n) * sampleBytes;
   if (recorded != expected)
-    throw Error(path + ": the header records " + std::to_string(recorded) + " bytes, but " +
-                std::to_string(grid.nx) + "x" + std::to_string(grid.ny) + (type == kFloat32 ? " float32" : " uint16") +
-                " samples take " + std::to_string(expected));
+    throw Error(path + ": the header records " + std::to_string(recorded) + " bytes, but " + std::to_string(grid.nx) +
+                "x" + std::to_string(grid.ny) + (type == kFloat32 ? " float32" : " uint16") + " samples take " +
+                std::to_string(expected));
   if (fileBytes != expected)
     throw Error(path + ": " + std::to_string(fileBytes) + " bytes, but its header says " + std::to_string(expected) +
                 (fileBytes < expected ? " (truncated)" : " (trailing bytes)"));
@@ -178,8 +177,8 @@ void writeHfe(const std::string& path, const HeightGrid& grid) {
   const bool is16 = grid.is16Bit();
   if (grid.nx < 2 || grid.ny < 2 || (is16 ? grid.samples16.size() : grid.heights.size()) != n ||
       (is16 && !grid.heights.empty() && grid.heights.size() != n))
-    throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) +
-                " grid of " + std::to_string(is16 ? grid.samples16.size() : grid.heights.size()) + " samples");
+    throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) + " grid of " +
+                std::to_string(is16 ? grid.samples16.size() : grid.heights.size()) + " samples");
   detail::checkRasterSize(path, grid.nx, grid.ny);
   checkPlacement(path, grid.placement);
   if (is16) {

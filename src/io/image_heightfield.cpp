@@ -58,8 +58,8 @@ std::string text9(float v) {
 void checkWritable(const std::string& path, const HeightGrid& grid) {
   const size_t n = size_t(grid.nx) * grid.ny;
   if (grid.nx < 2 || grid.ny < 2 || (grid.heights.size() != n && !(grid.heights.empty() && grid.samples16.size() == n)))
-    throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) +
-                " grid of " + std::to_string(std::max(grid.heights.size(), grid.samples16.size())) + " heights");
+    throw Error(path + ": cannot write a " + std::to_string(grid.nx) + "x" + std::to_string(grid.ny) + " grid of " +
+                std::to_string(std::max(grid.heights.size(), grid.samples16.size())) + " heights");
   for (uint32_t j = 0; j < grid.ny; ++j)
     for (uint32_t i = 0; i < grid.nx; ++i)
       if (!std::isfinite(grid.height(i, j)))
@@ -145,9 +145,8 @@ void writePng16(const std::string& path, const HeightGrid& grid) {
     const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
     offset = *lo;
     scale = *hi > *lo ? float((double(*hi) - double(*lo)) / 65535.0) : 1.0f;
-    data = rasterRows<uint16_t>(grid, [&](float h) {
-      return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l));
-    });
+    data = rasterRows<uint16_t>(
+        grid, [&](float h) { return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l)); });
   }
   OIIO::ImageSpec spec(int(grid.nx), int(grid.ny), 1, OIIO::TypeDesc::UINT16);
   spec.attribute(kScaleAttr, text9(scale));

@@ -15,8 +15,7 @@ namespace hfe::io {
 
 namespace {
 
-uint32_t gridSide(const std::vector<pbrt::Param>& params, const char* name, const std::string& file,
-                  int shapeLine) {
+uint32_t gridSide(const std::vector<pbrt::Param>& params, const char* name, const std::string& file, int shapeLine) {
   const pbrt::Param* p = pbrt::findParam(params, name);
   const std::string where = file + ":" + std::to_string(p ? p->line : shapeLine) + ": heightfield ";
   if (!p) throw Error(where + "has no \"integer " + name + "\"");
@@ -32,8 +31,7 @@ uint32_t gridSide(const std::vector<pbrt::Param>& params, const char* name, cons
 
 }  // namespace
 
-HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, const std::string& file,
-                                    int shapeLine) {
+HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, const std::string& file, int shapeLine) {
   HeightGrid grid;
   grid.nx = gridSide(params, "nu", file, shapeLine);
   grid.ny = gridSide(params, "nv", file, shapeLine);
@@ -51,9 +49,8 @@ HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, cons
   for (size_t k = 0; k < count; ++k) {
     const float h = float(pz->numbers[k]);
     if (!std::isfinite(h))
-      throw Error(where + "Pz[" + std::to_string(k) + "] (i=" + std::to_string(k % grid.nx) +
-                  ", j=" + std::to_string(k / grid.nx) + ") = " + std::to_string(pz->numbers[k]) +
-                  " does not fit in a float");
+      throw Error(where + "Pz[" + std::to_string(k) + "] (i=" + std::to_string(k % grid.nx) + ", j=" +
+                  std::to_string(k / grid.nx) + ") = " + std::to_string(pz->numbers[k]) + " does not fit in a float");
     grid.heights[k] = h;
   }
   grid.placement = unitSquarePlacement(grid.nx, grid.ny);

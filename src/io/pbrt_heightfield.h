@@ -15,7 +15,6 @@ namespace hfe::io {
 // parser. file and shapeLine locate the Shape directive in messages ("file:line: ..."). Errors: nu or nv
 // missing, not one integer, below 2 or too large; Pz missing or with a count other than nu*nv (naming
 // both); a Pz value that is not a finite float.
-HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, const std::string& file,
-                                    int shapeLine);
+HeightGrid heightGridFromPbrtParams(const std::vector<pbrt::Param>& params, const std::string& file, int shapeLine);
 
 }  // namespace hfe::io

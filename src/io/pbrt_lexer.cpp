@@ -121,11 +121,12 @@ Token Lexer::lex() {
     return t;
   }
   if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127)
-    error(line_, "unexpected byte 0x" + [&] {
-      char hex[3];
-      std::snprintf(hex, sizeof hex, "%02x", static_cast<unsigned char>(c));
-      return std::string(hex);
-    }());
+    error(
+        line_, "unexpected byte 0x" + [&] {
+          char hex[3];
+          std::snprintf(hex, sizeof hex, "%02x", static_cast<unsigned char>(c));
+          return std::string(hex);
+        }());
   error(line_, std::string("unexpected character '") + c + "'");
 }
 
@@ -142,8 +143,7 @@ Token Lexer::lexString(size_t start) {
     if (s[i] == '\\') {
       escaped = true;
       ++i;  // the escaped character, checked on the next turn only for the end of the text
-      if (i < n && (s[i] == '\n' || s[i] == '\r'))
-        error(t.line, "unterminated string (a string may not span lines)");
+      if (i < n && (s[i] == '\n' || s[i] == '\r')) error(t.line, "unterminated string (a string may not span lines)");
     }
     ++i;
   }
@@ -210,15 +210,23 @@ struct TypeInfo {
 };
 
 constexpr TypeInfo kTypes[] = {
-    {"integer", ValueKind::Numbers, 1, true},  {"float", ValueKind::Numbers, 1},
-    {"point", ValueKind::Numbers, 3},    {"point3", ValueKind::Numbers, 3},
-    {"point2", ValueKind::Numbers, 2},   {"vector", ValueKind::Numbers, 3},
-    {"vector3", ValueKind::Numbers, 3},  {"vector2", ValueKind::Numbers, 2},
-    {"normal", ValueKind::Numbers, 3},   {"normal3", ValueKind::Numbers, 3},
-    {"color", ValueKind::Numbers, 3},    {"rgb", ValueKind::Numbers, 3},
-    {"xyz", ValueKind::Numbers, 3},      {"blackbody", ValueKind::Numbers, 0},
+    {"integer", ValueKind::Numbers, 1, true},
+    {"float", ValueKind::Numbers, 1},
+    {"point", ValueKind::Numbers, 3},
+    {"point3", ValueKind::Numbers, 3},
+    {"point2", ValueKind::Numbers, 2},
+    {"vector", ValueKind::Numbers, 3},
+    {"vector3", ValueKind::Numbers, 3},
+    {"vector2", ValueKind::Numbers, 2},
+    {"normal", ValueKind::Numbers, 3},
+    {"normal3", ValueKind::Numbers, 3},
+    {"color", ValueKind::Numbers, 3},
+    {"rgb", ValueKind::Numbers, 3},
+    {"xyz", ValueKind::Numbers, 3},
+    {"blackbody", ValueKind::Numbers, 0},
     {"spectrum", ValueKind::NumbersOrStrings, 2},
-    {"string", ValueKind::Strings, 1},   {"texture", ValueKind::Strings, 1},
+    {"string", ValueKind::Strings, 1},
+    {"texture", ValueKind::Strings, 1},
     {"bool", ValueKind::Bools, 1},
 };
 
@@ -255,14 +263,16 @@ class ParamBuilder {
     if (v.kind == TokenKind::Number) {
       if (info_.kind == ValueKind::Strings || info_.kind == ValueKind::Bools || !p_.strings.empty())
         fail(v, "expects " + expected() + ", found " + describe(v));
-      if (info_.integer && v.number != std::floor(v.number))
-        fail(v, std::string(v.text) + " is not an integer");
+      if (info_.integer && v.number != std::floor(v.number)) fail(v, std::string(v.text) + " is not an integer");
       p_.numbers.push_back(v.number);
     } else if (v.kind == TokenKind::String) {
       if (info_.kind == ValueKind::Bools) {
-        if (v.text == "true") p_.bools.push_back(true);
-        else if (v.text == "false") p_.bools.push_back(false);
-        else fail(v, "expects \"true\" or \"false\", found " + describe(v));
+        if (v.text == "true")
+          p_.bools.push_back(true);
+        else if (v.text == "false")
+          p_.bools.push_back(false);
+        else
+          fail(v, "expects \"true\" or \"false\", found " + describe(v));
       } else if (info_.kind == ValueKind::Numbers || !p_.numbers.empty()) {
         fail(v, "expects " + expected() + ", found " + describe(v));
       } else {
@@ -308,8 +318,8 @@ std::vector<Param> parseParams(Lexer& lexer) {
     Param p;
     p.line = decl.line;
     if (!splitDeclaration(decl.text, &p.type, &p.name))
-      lexer.error(decl.line, "parameter declaration \"" + std::string(decl.text) +
-                                 "\" is not of the form \"type name\"");
+      lexer.error(decl.line,
+                  "parameter declaration \"" + std::string(decl.text) + "\" is not of the form \"type name\"");
     const TypeInfo* info = findType(p.type);
     if (!info) lexer.error(decl.line, "unknown parameter type '" + p.type + "' in \"" + std::string(decl.text) + "\"");
     ParamBuilder builder(lexer, p, *info);
@@ -334,8 +344,8 @@ std::vector<Param> parseParams(Lexer& lexer) {
     } else if (first.kind == TokenKind::Number || first.kind == TokenKind::String) {
       builder.add(lexer.next());
     } else {
-      lexer.error(first.line, "parameter \"" + std::string(decl.text) + "\" has no value (found " +
-                                  describe(first) + ")");
+      lexer.error(first.line,
+                  "parameter \"" + std::string(decl.text) + "\" has no value (found " + describe(first) + ")");
     }
     builder.finish();
     params.push_back(std::move(p));

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 #include <sys/mman.h>
@@ -43,8 +43,10 @@ void interpolateVoids(const std::string& path, std::vector<float>& h, std::vecto
             ++count;
           }
         }
-      if (count) filled.emplace_back(k, float(sum / count));
-      else remaining.push_back(k);
+      if (count)
+        filled.emplace_back(k, float(sum / count));
+      else
+        remaining.push_back(k);
     }
     if (filled.empty()) throw Error(path + ": every sample is a void, nothing to interpolate from");
     for (const auto& [k, v] : filled) {
@@ -63,8 +65,8 @@ void checkRasterSize(const std::string& path, uint64_t width, uint64_t height) {
                 " is too small for a heightfield (at least 2x2 samples)");
   if (width > kMaxSide || height > kMaxSide || width * height > kMaxSamples)
     throw Error(path + ": " + std::to_string(width) + "x" + std::to_string(height) +
-                " is larger than a heightfield may be (at most " + std::to_string(kMaxSamples) +
-                " samples, " + std::to_string(kMaxSide) + " a side)");
+                " is larger than a heightfield may be (at most " + std::to_string(kMaxSamples) + " samples, " +
+                std::to_string(kMaxSide) + " a side)");
 }
 
 namespace {
@@ -172,9 +174,9 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
       }
       const float h = raster.values[src] * scale + offset;
       if (!std::isfinite(h)) {
-        const std::string what = std::isnan(raster.values[src]) ? "NaN" : std::isfinite(raster.values[src])
-                                                                              ? "not finite after scaling"
-                                                                              : "infinite";
+        const std::string what = std::isnan(raster.values[src])      ? "NaN"
+                                 : std::isfinite(raster.values[src]) ? "not finite after scaling"
+                                                                     : "infinite";
         throw Error(path + ": the height at " + sampleName(c, r, ny) + " is " + what);
       }
       grid.heights[dst] = h;

@@ -52,7 +52,8 @@ HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const
   const std::string where = folder + ": SRTM mosaic of " + boxText;
   if (!(box.south >= -90 && box.north <= 90 && box.south < box.north && box.west >= -180 && box.east <= 180 &&
         box.west < box.east))
-    throw Error(where + ": the box must have -90 <= south < north <= 90 and -180 <= west < east <= 180 (one "
+    throw Error(where +
+                ": the box must have -90 <= south < north <= 90 and -180 <= west < east <= 180 (one "
                 "across the antimeridian is not supported)");
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw Error(folder + ": no such folder (for the SRTM mosaic of " + boxText + ")");
@@ -67,7 +68,8 @@ HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const
     for (int lon = lon0; lon <= lon1; ++lon) {
       const std::string name = srtmTileName(lat, lon);
       const fs::path path = findTile(folder, name);
-      if (path.empty()) throw Error(where + ": missing tile " + name + " (looked for " + (fs::path(folder) / name).string() + ")");
+      if (path.empty())
+        throw Error(where + ": missing tile " + name + " (looked for " + (fs::path(folder) / name).string() + ")");
       const uint64_t bytes = fs::file_size(path, ec);
       const uint32_t s = ec ? 0 : detail::srtmSide(bytes);
       if (!s) throw Error(detail::srtmSizeError(path.string(), ec ? 0 : bytes));
@@ -88,7 +90,8 @@ HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const
   const int64_t c1 = int64_t(std::ceil((box.east - lon0) * n1 - slack));
   const int64_t r0 = int64_t(std::floor((box.south - lat0) * n1 + slack));
   const int64_t r1 = int64_t(std::ceil((box.north - lat0) * n1 - slack));
-  detail::checkRasterSize(where, uint64_t(std::max<int64_t>(c1 - c0 + 1, 0)), uint64_t(std::max<int64_t>(r1 - r0 + 1, 0)));
+  detail::checkRasterSize(where, uint64_t(std::max<int64_t>(c1 - c0 + 1, 0)),
+                          uint64_t(std::max<int64_t>(r1 - r0 + 1, 0)));
   detail::RasterSamples raster;
   raster.width = uint32_t(c1 - c0 + 1);
   raster.height = uint32_t(r1 - r0 + 1);

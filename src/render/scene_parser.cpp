@@ -55,8 +55,7 @@ ParamSet readParams(pbrt::Lexer& lex, int line, const std::string& directive) {
     const std::string msg = e.what(), prefix = lex.filename() + ":";
     if (msg.compare(0, prefix.size(), prefix) == 0) {
       const size_t colon = msg.find(": ", prefix.size());
-      if (colon != std::string::npos)
-        throw Error(msg.substr(0, colon + 2) + directive + ": " + msg.substr(colon + 2));
+      if (colon != std::string::npos) throw Error(msg.substr(0, colon + 2) + directive + ": " + msg.substr(colon + 2));
     }
     throw;
   }
@@ -64,8 +63,7 @@ ParamSet readParams(pbrt::Lexer& lex, int line, const std::string& directive) {
 
 class Parser {
  public:
-  Parser(const fs::path& file, std::vector<fs::path> searchDirs)
-      : mainFile_(file), searchDirs_(std::move(searchDirs)) {
+  Parser(const fs::path& file, std::vector<fs::path> searchDirs) : mainFile_(file), searchDirs_(std::move(searchDirs)) {
     scene_.sceneFile = file.string();
     scene_.materials.push_back(MaterialDesc{});  // pbrt's default material: matte, Kd 0.5
   }
@@ -107,8 +105,7 @@ class Parser {
     for (;;) {
       const pbrt::Token t = lex.next();
       if (t.kind == pbrt::TokenKind::End) return t.line;
-      if (t.kind != pbrt::TokenKind::Identifier)
-        lex.error(t.line, "expected a directive, found " + describe(t));
+      if (t.kind != pbrt::TokenKind::Identifier) lex.error(t.line, "expected a directive, found " + describe(t));
       const std::string name(t.text);
       directive({lex, name, t.line, file, depth});
     }
@@ -154,9 +151,8 @@ class Parser {
 
   [[noreturn]] static void unknownDirective(const Directive& d) {
     static const std::set<std::string, std::less<>> kPbrtDirectives = {
-        "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",
-        "ObjectBegin", "ObjectEnd", "ObjectInstance", "Renderer", "TransformTimes", "VolumeIntegrator",
-        "Volume", "Integrator"};
+        "ActiveTransform", "AreaLightSource", "MakeNamedMedium", "MediumInterface",  "ObjectBegin", "ObjectEnd",
+        "ObjectInstance",  "Renderer",        "TransformTimes",  "VolumeIntegrator", "Volume",      "Integrator"};
     if (kPbrtDirectives.count(d.name)) d.error(d.name + ": unsupported directive");
     d.error("unknown directive " + inQuotes(d.name));
   }
@@ -353,7 +349,8 @@ class Parser {
       count = ps.getInt("minsamples", 4);
       ps.getInt("maxsamples", 32);
       const std::string method = ps.getString("method", "contrast");
-      if (method != "contrast" && method != "shapeid") ps.error(ps.lineOf("method"), "unknown method " + inQuotes(method));
+      if (method != "contrast" && method != "shapeid")
+        ps.error(ps.lineOf("method"), "unknown method " + inQuotes(method));
     } else {
       ps.error("unknown sampler");
     }
@@ -456,8 +453,10 @@ class Parser {
     TextureDesc t;
     t.location = {lex.filename(), line};
     t.name = texName;
-    if (type == "float") t.isFloat = true;
-    else if (type != "color" && type != "spectrum") ps.error("unknown texture type " + inQuotes(type));
+    if (type == "float")
+      t.isFloat = true;
+    else if (type != "color" && type != "spectrum")
+      ps.error("unknown texture type " + inQuotes(type));
     auto param = [&](std::string_view n, float fallback) {
       return t.isFloat ? floatParam(ps, n, fallback) : colorParam(ps, n, Rgb(fallback));
     };
@@ -484,10 +483,14 @@ class Parser {
         if (filename.empty()) ps.error("missing \"string filename\"");
         t.path = resolve(filename, file, lex, ps.lineOf("filename"), "Texture " + inQuotes(texName)).string();
         const std::string wrap = ps.getString("wrap", "repeat");
-        if (wrap == "repeat") t.wrap = TextureWrap::Repeat;
-        else if (wrap == "black") t.wrap = TextureWrap::Black;
-        else if (wrap == "clamp") t.wrap = TextureWrap::Clamp;
-        else ps.error(ps.lineOf("wrap"), "unknown wrap mode " + inQuotes(wrap));
+        if (wrap == "repeat")
+          t.wrap = TextureWrap::Repeat;
+        else if (wrap == "black")
+          t.wrap = TextureWrap::Black;
+        else if (wrap == "clamp")
+          t.wrap = TextureWrap::Clamp;
+        else
+          ps.error(ps.lineOf("wrap"), "unknown wrap mode " + inQuotes(wrap));
         t.scale = ps.getFloat("scale", 1);
         t.gamma = ps.getBool("gamma", false);
         // pbrt's filter choices; lookups here are always bilinear, antialiased by the pixel samples.
@@ -646,7 +649,8 @@ class Parser {
       if (filename.empty()) ps.error(ps.lineOf("filename"), "empty filename");
       for (const char* n : {"nu", "nv", "Pz"})
         if (pbrt::findParam(ps.params(), n))
-          ps.error(ps.lineOf(n), std::string("\"") + n + "\" is given with \"filename\": the samples come from one or the other");
+          ps.error(ps.lineOf(n),
+                   std::string("\"") + n + "\" is given with \"filename\": the samples come from one or the other");
       const fs::path path = resolve(filename, d.file, d.lex, ps.lineOf("filename"), "Shape " + inQuotes(s.typeName));
       hfe::io::RasterOptions options;
       options.voids = hfe::io::VoidPolicy::Interpolate;
@@ -678,26 +682,28 @@ class Parser {
     if (!indices) ps.error("missing \"integer indices\"");
     if (!p) ps.error("missing \"point P\"");
     if (indices->empty() || indices->size() % 3 != 0)
-      ps.error(ps.lineOf("indices"), "the index count " + std::to_string(indices->size()) +
-                                         " is not a positive multiple of 3");
+      ps.error(ps.lineOf("indices"),
+               "the index count " + std::to_string(indices->size()) + " is not a positive multiple of 3");
     const size_t nv = p->size() / 3;
     if (nv >= (size_t(1) << 31)) ps.error(ps.lineOf("P"), "too many vertices");
     for (double i : *indices) {
       if (i < 0 || i >= double(nv))
-        ps.error(ps.lineOf("indices"), "index " + std::to_string(int64_t(i)) + " is out of range [0, " +
-                                           std::to_string(nv) + ")");
+        ps.error(ps.lineOf("indices"),
+                 "index " + std::to_string(int64_t(i)) + " is out of range [0, " + std::to_string(nv) + ")");
       s.indices.push_back(uint32_t(i));
     }
     for (size_t i = 0; i < nv; ++i) s.p.push_back({float((*p)[3 * i]), float((*p)[3 * i + 1]), float((*p)[3 * i + 2])});
     if (const std::vector<double>* n = ps.getNormals("N")) {
       if (n->size() != p->size()) ps.error(ps.lineOf("N"), "N must have one normal per vertex of P");
-      for (size_t i = 0; i < nv; ++i) s.n.push_back({float((*n)[3 * i]), float((*n)[3 * i + 1]), float((*n)[3 * i + 2])});
+      for (size_t i = 0; i < nv; ++i)
+        s.n.push_back({float((*n)[3 * i]), float((*n)[3 * i + 1]), float((*n)[3 * i + 2])});
     }
     const char* uvName = "uv";
     const std::vector<double>* uv = ps.getFloats(uvName);
     if (!uv) uv = ps.getFloats(uvName = "st");
     if (uv) {
-      if (uv->size() != 2 * nv) ps.error(ps.lineOf(uvName), std::string(uvName) + " must have two values per vertex of P");
+      if (uv->size() != 2 * nv)
+        ps.error(ps.lineOf(uvName), std::string(uvName) + " must have two values per vertex of P");
       s.uv.assign(uv->begin(), uv->end());
     }
   }
