@@ -46,7 +46,7 @@ struct Options {
   uint64_t seed = RunConfig().seed;
   uint32_t sweepMax = 8192;
   int referenceSpp = 256, maxSpp = 64;
-  double memoryLimitGiB = 0;  // 0: 80 % of physical memory
+  double memoryLimitGiB = 0;  // 0: 70 % of physical memory
   bool raysGiven = false, methodsGiven = false, raySetsGiven = false;
 };
 
@@ -116,7 +116,7 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   app.add_option("--max-spp", o->maxSpp, "--report: largest spp measured, from 1 doubling (default 64)")
       ->check(CLI::Range(1, 4096));
   app.add_option("--memory-limit", o->memoryLimitGiB,
-                 "GiB the process may use (default: 80% of physical memory): a method whose estimated build peak "
+                 "GiB the process may use (default: 70% of physical memory): a method whose estimated build peak "
                  "would take it past that is skipped, not attempted, and its records say what it would need")
       ->check(CLI::Range(0.01, 1e6));
   try {
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
     RunConfig config;
     config.threads = o.threads;
     config.memoryLimit =
-        o.memoryLimitGiB > 0 ? int64_t(o.memoryLimitGiB * double(int64_t(1) << 30)) : physicalMemory() / 10 * 8;
+        o.memoryLimitGiB > 0 ? int64_t(o.memoryLimitGiB * double(int64_t(1) << 30)) : physicalMemory() / 10 * 7;
     config.rays = o.rays;
     config.repeats = o.repeats;
     config.seed = o.seed;

@@ -255,8 +255,10 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     std::vector<std::unique_ptr<BuiltMethod>> owned;
     std::string referenceNote;
     std::map<Method, std::string> buildErrors;  // candidates that failed, not built twice
+    const bool gridRun = std::find(config.methods.begin(), config.methods.end(), Method::Grid) != config.methods.end();
     for (Method candidate : {config.reference, Method::Grid, Method::Dda}) {
-      if (!owned.empty()) break;
+      // grid only where it is measured anyway: built for the reference alone, it would cost 30 B/sample.
+      if (!owned.empty() || (candidate == Method::Grid && candidate != config.reference && !gridRun)) continue;
       MemoryEstimate estimate;
       if (std::string why = skipReason(config, candidate, hf.sampleCount(), &estimate); !why.empty()) {
         referenceNote += "  reference " + methodName(candidate) + ": " + why + "\n";

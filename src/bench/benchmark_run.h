@@ -29,8 +29,8 @@ struct RunConfig {
   // attempted: its records say skipped, with the estimate. Embree allocations past it are refused too,
   // should an estimate fall short. An fBm terrain that cannot be generated within it is not generated.
   int64_t memoryLimit = 0;
-  // The method every other is compared with, over the float terrain; where it does not fit, grid, and
-  // where neither fits, dda (all three trace the same triangles). Records name the one used.
+  // The method every other is compared with, over the float terrain; where it does not fit, grid (if
+  // among the methods), else dda (all three trace the same triangles). Records name the one used.
   Method reference = Method::Bvh;
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };

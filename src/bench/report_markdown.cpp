@@ -139,7 +139,7 @@ void writeCostVsSize(std::ostream& md, const ReportConfig& config, const ReportD
      << data.sweepMax << "), 1 thread, camera and random rays, " << config.run.rays << " each, " << config.run.repeats
      << " repeats. A method that does not fit is not attempted: its need (the bytes a sample it took at its build "
         "peak on fBm 4096², times the samples) beside what the process held would pass the memory limit ("
-     << gibText(double(config.run.memoryLimit)) << " GiB, hf_bench --memory-limit; default 80% of physical memory), "
+     << gibText(double(config.run.memoryLimit)) << " GiB, hf_bench --memory-limit; default 70% of physical memory), "
         "or what the machine had available. ";
   if (data.notFit.empty()) md << "Every method fitted at every size.\n\n";
   else {
