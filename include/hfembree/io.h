@@ -171,7 +171,7 @@ HeightGrid loadRawFloat32(const std::string& path, uint32_t nx, uint32_t ny, con
 // --- hfembree's binary grid (.hfe) ---------------------------------------------------------------------
 //
 // Little-endian, a 64-byte header then the samples, in the grid's own order (heights[j*nx + i], row j = 0
-// first), so reading is one read() into the grid:
+// first), so reading is a straight copy into the grid, with no per-sample parsing:
 //   offset  0: magic "HFEGRID" and a zero byte      offset 32: float x0, y0, dx, dy (the placement)
 //   offset  8: uint32 version = 1                   offset 48: float offset, scale (uint16 samples:
 //   offset 12: uint32 sample type: 1 = float32,                height = offset + scale * q; float32: 0, 1)
@@ -179,13 +179,14 @@ HeightGrid loadRawFloat32(const std::string& path, uint32_t nx, uint32_t ny, con
 //   offset 16: uint32 nx, offset 20: uint32 ny
 //   offset 24: uint64 header + sample bytes (the file's length)
 // Reading checks the magic, version, sample type, sizes (at least 2, within the core's limits, and the
-// file's length against them), a finite placement with positive spacings, a finite positive scale, and
-// every float sample (naming the first NaN or infinite one). A float32 file gives float heights; a uint16
+// file's length against them), a finite placement with positive spacings, a quantization the core accepts
+// (scale > 0, offset + scale * 65535 finite), the reserved bytes zero, and every float sample (naming the first NaN or infinite one). A float32 file gives float heights; a uint16
 // file gives a 16-bit grid (with float heights unless RasterOptions::floatHeights is off).
 HeightGrid loadHfe(const std::string& path, const RasterOptions& options = {});
 
-// Writes the grid: uint16 samples and their quantization for a 16-bit grid, else float32. Errors for a
-// grid whose sizes and samples disagree or a non-finite height; a failed write leaves no file.
+// Writes the grid: uint16 samples and their quantization for a 16-bit grid, else float32. Errors for what
+// the reader would refuse (sizes and samples that disagree, a non-finite height or placement); a failed
+// write leaves no file.
 void writeHfe(const std::string& path, const HeightGrid& grid);
 
 // By file extension: .pbrt, .hgt, .hfe, otherwise an image through OpenImageIO. (Raw files need dimensions:
