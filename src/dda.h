@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "tolerances.h"
+
 // The walk's small helpers must inline into its loop; GCC's heuristics leave some of them out of line.
 #define HFE_INLINE inline __attribute__((always_inline))
 
@@ -70,8 +72,6 @@ inline AxisWalk axisWalk(float o, float d) {
   return {0, o, 0.0f};
 }
 
-// Relative width within which two crossings count as one (the ray passes through a grid vertex).
-constexpr float kCornerTie = 64.0f * std::numeric_limits<float>::epsilon();
 
 // The cell the walk starts in at t, from the point p = o + t*d: cellIndex(p), then moved back along the
 // ray while the walk's own crossing arithmetic says the ray reaches that cell after t, or within

@@ -218,14 +218,14 @@ void clipOnlyOccludedN(const RTCOccludedFunctionNArguments* args) {
   }
 }
 
-// The box Embree culls with, widened by a few ulps of its coordinates: Embree's default (non-robust) box
-// test rounds, and far from the origin would otherwise drop rays that touch the terrain's edge or its
-// flat floor. The walk clips to the exact box itself, so the widening changes no hit.
+// The box Embree culls with, widened by kBoxWiden (tolerances.h): Embree's default (non-robust) box test
+// rounds, and far from the origin would otherwise drop rays that touch the terrain's edge or its flat
+// floor. The walk clips to the exact box itself, so the widening changes no hit.
 void boundsOf(const RTCBoundsFunctionArguments* args) {
   const auto* d = static_cast<const GeometryData*>(args->geometryUserPtr);
-  constexpr float kWiden = 8.0f * std::numeric_limits<float>::epsilon();
-  auto lower = [](float v) { return v - kWiden * std::fabs(v) - std::numeric_limits<float>::min(); };
-  auto upper = [](float v) { return v + kWiden * std::fabs(v) + std::numeric_limits<float>::min(); };
+  using detail::kBoxWiden;
+  auto lower = [](float v) { return v - kBoxWiden * std::fabs(v) - std::numeric_limits<float>::min(); };
+  auto upper = [](float v) { return v + kBoxWiden * std::fabs(v) + std::numeric_limits<float>::min(); };
   RTCBounds* b = args->bounds_o;
   b->lower_x = lower(d->bounds.lower.x), b->lower_y = lower(d->bounds.lower.y), b->lower_z = lower(d->bounds.lower.z);
   b->upper_x = upper(d->bounds.upper.x), b->upper_y = upper(d->bounds.upper.y), b->upper_z = upper(d->bounds.upper.z);

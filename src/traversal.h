@@ -57,9 +57,6 @@ struct TraversalConfig {
   bool cellBounds;  // test a cell's corner range before its triangles
 };
 
-// Relative padding for the height-range and box tests: they only cull, so being generous costs a few
-// triangle tests, while being tight could lose a hit that rounding puts just outside a cell's range.
-constexpr float kRangePad = 1024.0f * std::numeric_limits<float>::epsilon();
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
 inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, float& t0, float& t1) {
@@ -314,7 +311,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   // over cells only (climbing would pick the ray's own column again).
   auto neighbour = [](const Axis& a, const AxisWalk& aw, uint32_t c, float p) -> uint32_t {
     if (aw.step != 0) return c;
-    const float tol = 4.0f * std::numeric_limits<float>::epsilon() * maxf(std::fabs(p), a.dx);
+    const float tol = kOnLine * maxf(std::fabs(p), a.dx);
     if (c > 0 && std::fabs(p - a.line(c)) <= tol) return c - 1;
     if (c + 1 < a.count && std::fabs(p - a.line(c + 1)) <= tol) return c + 1;
     return c;
