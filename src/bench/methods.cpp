@@ -7,10 +7,9 @@
 namespace hfe::bench {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,       Method::Dda16,           Method::DdaNoCellBounds, Method::DdaFlat,   Method::DdaFinest2,
-      Method::DdaFinest4,
-      Method::Bvh,       Method::BvhCompact,      Method::BvhRobust, Method::BvhHigh,    Method::Grid,
-      Method::Floor};
+      Method::Dda,        Method::Dda16,      Method::DdaNormals, Method::DdaNoCellBounds, Method::DdaFlat,
+      Method::DdaFinest2, Method::DdaFinest4, Method::Bvh,        Method::BvhCompact,      Method::BvhRobust,
+      Method::BvhHigh,    Method::Grid,       Method::Floor};
   return methods;
 }
 
@@ -18,6 +17,7 @@ std::string methodName(Method m) {
   switch (m) {
     case Method::Dda: return "dda";
     case Method::Dda16: return "dda16";
+    case Method::DdaNormals: return "dda-normals";
     case Method::DdaNoCellBounds: return "dda-nocellbounds";
     case Method::DdaFlat: return "dda-flat";
     case Method::DdaFinest2: return "dda-finest2";
@@ -48,8 +48,8 @@ Method parseMethod(const std::string& name) {
 }
 
 bool isDda(Method m) {
-  return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNoCellBounds || m == Method::DdaFlat || m == Method::DdaFinest2 ||
-         m == Method::DdaFinest4;
+  return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNormals || m == Method::DdaNoCellBounds ||
+         m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
@@ -62,6 +62,7 @@ MemoryEstimate estimateMemory(Method m, uint64_t samples) {
     case Method::BvhHigh: e = {163, 291}; break;
     case Method::BvhCompact: e = {101, 101}; break;
     case Method::Grid: e = {30.4, 32.4}; break;
+    case Method::DdaNormals: e = {8.17, 8.17}; break;
     case Method::DdaFinest2: e = {2.7, 2.7}; break;
     case Method::DdaFinest4: e = {0.7, 0.7}; break;
     case Method::DdaFlat: e = {0, 0}; break;
@@ -90,13 +91,16 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
     switch (method) {
       case Method::Dda:
       case Method::Dda16:
+      case Method::DdaNormals:
       case Method::DdaNoCellBounds:
       case Method::DdaFlat:
       case Method::DdaFinest2:
       case Method::DdaFinest4:
       case Method::Floor: {
-        // Each ablation turns off one trick of the default configuration; floor keeps only the box clip.
+        // Each ablation turns off one trick of the default configuration (dda-normals adds the normals);
+        // floor keeps only the box clip.
         GeometryOptions options;
+        options.shadingNormals = method == Method::DdaNormals;
         options.cellBounds = method != Method::DdaNoCellBounds;
         options.blockLevels = method != Method::DdaFlat;
         options.finestBlockCells = method == Method::DdaFinest2 ? 2 : method == Method::DdaFinest4 ? 4 : 8;

@@ -14,9 +14,10 @@
 
 namespace hfe::bench {
 
-// dda16 is dda over the terrain's 16-bit heights (BuiltMethod takes a 16-bit heightfield for it).
+// dda16 is dda over the terrain's 16-bit heights (BuiltMethod takes a 16-bit heightfield for it);
+// dda-normals builds the shading normals with it (GeometryOptions::shadingNormals), for what they cost.
 enum class Method {
-  Dda, Dda16, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
+  Dda, Dda16, DdaNormals, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
   Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor
 };
 
