@@ -82,7 +82,8 @@ HFE_INLINE unsigned intersectCell(const RayGeom& ray, const CellCorners& c, floa
   const float right = dot(r10, c.p11 - c.p10), top = dot(r01, c.p11 - c.p01);
   unsigned mask = 0;
   // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00. U = -diagonal, V = bottom.
-  if (sameSign(bottom, right, -diagonal) && triangleHit(ray, c.p00, c.p10, c.p11, -diagonal, bottom, tnear, tfar, hits[0]))
+  if (sameSign(bottom, right, -diagonal) &&
+      triangleHit(ray, c.p00, c.p10, c.p11, -diagonal, bottom, tnear, tfar, hits[0]))
     mask |= 1u;
   // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00. U = -left, V = diagonal.
   if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, -left, diagonal, tnear, tfar, hits[1]))

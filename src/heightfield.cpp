@@ -18,11 +18,10 @@ std::string describeFloat(float f) {
 
 void validateGrid(uint32_t nx, uint32_t ny, const void* heights, const Placement& p) {
   if (nx < 2 || ny < 2)
-    throw Error("heightfield needs at least 2x2 samples, got nx=" + std::to_string(nx) +
-                " ny=" + std::to_string(ny));
+    throw Error("heightfield needs at least 2x2 samples, got nx=" + std::to_string(nx) + " ny=" + std::to_string(ny));
   if (nx > kMaxSide || ny > kMaxSide)
-    throw Error("heightfield side too large: nx=" + std::to_string(nx) + " ny=" + std::to_string(ny) +
-                " (at most " + std::to_string(kMaxSide) + " samples a side)");
+    throw Error("heightfield side too large: nx=" + std::to_string(nx) + " ny=" + std::to_string(ny) + " (at most " +
+                std::to_string(kMaxSide) + " samples a side)");
   if (uint64_t(nx) * ny > kMaxSamples)
     throw Error("heightfield too large: nx*ny=" + std::to_string(uint64_t(nx) * ny) + " samples (at most " +
                 std::to_string(kMaxSamples) + ")");
@@ -36,7 +35,8 @@ void validateGrid(uint32_t nx, uint32_t ny, const void* heights, const Placement
   // The far corner must be finite too, and distinct from the origin, or the cells collapse.
   const float x1 = p.x0 + float(nx - 1) * p.dx, y1 = p.y0 + float(ny - 1) * p.dy;
   if (!std::isfinite(x1) || !std::isfinite(y1))
-    throw Error("heightfield extent overflows float: far corner (" + describeFloat(x1) + ", " + describeFloat(y1) + ")");
+    throw Error("heightfield extent overflows float: far corner (" + describeFloat(x1) + ", " + describeFloat(y1) +
+                ")");
   // Neighbouring vertices must differ, or cells have zero width and the walk cannot advance.
   if (!(p.x0 + p.dx > p.x0) || !(x1 - p.dx < x1) || !(p.y0 + p.dy > p.y0) || !(y1 - p.dy < y1))
     throw Error("heightfield spacing below float resolution at this placement: dx=" + describeFloat(p.dx) +
@@ -118,9 +118,9 @@ Heightfield quantizeHeights(const Heightfield& hf, const Quantization& q) {
       const double n = std::nearbyint((double(h) - double(q.offset)) / double(q.scale));
       const bool inRange = n >= 0 && n <= 65535;
       if (!inRange || q.offset + q.scale * float(n) != h)
-        throw Error("heightfield sample (" + std::to_string(i) + ", " + std::to_string(j) + ") = " +
-                    describeFloat(h) + " is not offset + scale * n for an integer n in [0, 65535] (offset=" +
-                    describeFloat(q.offset) + ", scale=" + describeFloat(q.scale) + ")");
+        throw Error("heightfield sample (" + std::to_string(i) + ", " + std::to_string(j) + ") = " + describeFloat(h) +
+                    " is not offset + scale * n for an integer n in [0, 65535] (offset=" + describeFloat(q.offset) +
+                    ", scale=" + describeFloat(q.scale) + ")");
       samples[size_t(j) * nx + i] = uint16_t(n);
     }
   return Heightfield(nx, ny, samples.data(), q, hf.placement());

@@ -46,8 +46,8 @@ struct alignas(64) HitPacket {
   uint32_t words[kMaxPacket * (7 + RTC_MAX_INSTANCE_LEVEL_COUNT)];
 };
 
-void writeHit(RTCHitN* hit, unsigned N, unsigned i, const detail::TriangleHit& h, unsigned primID,
-              unsigned geomID, const RTCIntersectContext* context) {
+void writeHit(RTCHitN* hit, unsigned N, unsigned i, const detail::TriangleHit& h, unsigned primID, unsigned geomID,
+              const RTCIntersectContext* context) {
   RTCHitN_Ng_x(hit, N, i) = h.Ng.x;
   RTCHitN_Ng_y(hit, N, i) = h.Ng.y;
   RTCHitN_Ng_z(hit, N, i) = h.Ng.z;
@@ -107,7 +107,8 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
   d->cellsVisited.fetch_add(c.cellsVisited, std::memory_order_relaxed);
   d->cellsPassed.fetch_add(c.cellsPassed, std::memory_order_relaxed);
   d->triangleTests.fetch_add(c.triangleTests, std::memory_order_relaxed);
-  for (int l = 1; l < detail::kMaxLevels; ++l) d->blocksVisited[l].fetch_add(c.blocksVisited[l], std::memory_order_relaxed);
+  for (int l = 1; l < detail::kMaxLevels; ++l)
+    d->blocksVisited[l].fetch_add(c.blocksVisited[l], std::memory_order_relaxed);
 }
 
 // Offers a candidate hit of lane i to the filters (geometry and context) through filterCall, which is
@@ -116,8 +117,8 @@ void addCounters(GeometryData* d, const detail::TraversalCounters& c) {
 // the candidate is rejected. On acceptance the candidate, as the filters left it, is in `candidate`.
 // hit.t is the walk's, in the lane's rescaled units; a t that is not finite in the ray's is no hit.
 template <class FilterCall>
-bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectContext* context, RTCRayN* ray,
-                       unsigned N, unsigned i, unsigned geomID, const LaneRay& lane, const detail::TriangleHit& hit,
+bool acceptedByFilters(FilterCall&& filterCall, void* userPtr, RTCIntersectContext* context, RTCRayN* ray, unsigned N,
+                       unsigned i, unsigned geomID, const LaneRay& lane, const detail::TriangleHit& hit,
                        unsigned primID, HitPacket& candidate) {
   detail::TriangleHit h = hit;
   h.t = lane.toRay(hit.t);
@@ -157,8 +158,8 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
     const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h,
-                             primID, candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h, primID,
+                             candidate))
         return tCur;
       copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
       return h.t;
@@ -181,8 +182,8 @@ void occludedN(const RTCOccludedFunctionNArguments* args) {
     const LaneRay lane = laneRay(ray, N, i);
     auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
       HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h,
-                             primID, candidate))
+      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h, primID,
+                             candidate))
         return tCur;
       RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
       return -detail::kInf;
@@ -306,7 +307,8 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.blocksX[0] = grid.x.count;
   grid.blocksY[0] = grid.y.count;
   while (options.blockLevels && top + 1 < detail::kMaxLevels &&
-         (detail::blockCount(grid.x, grid.shift[top]) > kTopBlocks || detail::blockCount(grid.y, grid.shift[top]) > kTopBlocks)) {
+         (detail::blockCount(grid.x, grid.shift[top]) > kTopBlocks ||
+          detail::blockCount(grid.y, grid.shift[top]) > kTopBlocks)) {
     ++top;
     grid.shift[top] = top + baseShift - 1;
     grid.blocksX[top] = detail::blockCount(grid.x, grid.shift[top]);
@@ -318,8 +320,7 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.top = top;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
-  d->bytes = sizeof(GeometryData) + hf.sampleBytes() + rangeBytes +
-             (d->normals ? d->normals->memoryBytes() : 0);
+  d->bytes = sizeof(GeometryData) + hf.sampleBytes() + rangeBytes + (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   if (!g) throw Error("rtcNewGeometry(USER) failed with Embree error " + std::to_string(rtcGetDeviceError(device)));
@@ -348,7 +349,8 @@ void releaseHeightfieldGeometry(RTCGeometry geometry) {
 
 Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v) {
   const GeometryData* d = dataOf(geometry);
-  if (!d->normals) throw Error("heightfield geometry was built without shading normals (GeometryOptions::shadingNormals)");
+  if (!d->normals)
+    throw Error("heightfield geometry was built without shading normals (GeometryOptions::shadingNormals)");
   return d->normals->interpolate(primID, u, v);
 }
 

@@ -6,8 +6,7 @@
 
 namespace hfe {
 
-ShadingNormals::ShadingNormals(const Heightfield& hf)
-    : nx_(hf.nx()), ny_(hf.ny()) {
+ShadingNormals::ShadingNormals(const Heightfield& hf) : nx_(hf.nx()), ny_(hf.ny()) {
   const float dx = hf.placement().dx, dy = hf.placement().dy;
   const size_t n = size_t(nx_) * ny_;
   // Sums of the adjacent triangles' slopes a = dz/dx, b = dz/dy and their count, then the averages.

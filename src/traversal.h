@@ -37,11 +37,11 @@ struct Uint16Samples {
 // What the walk reads besides the samples: the cell axes, and per block level the blocks a side and the
 // [min, max] of every block.
 struct TraversalGrid {
-  Axis x, y;                                      // the cells
-  int shift[kMaxLevels];                          // a block of level l spans 2^shift[l] cells a side
+  Axis x, y;                                          // the cells
+  int shift[kMaxLevels];                              // a block of level l spans 2^shift[l] cells a side
   uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // blocks (level 0: cells) a side
-  const float* ranges[kMaxLevels];                // level l >= 1: 2 per block, row-major: min, max
-  int top;                                        // the coarsest level (0: no blocks)
+  const float* ranges[kMaxLevels];                    // level l >= 1: 2 per block, row-major: min, max
+  int top;                                            // the coarsest level (0: no blocks)
   float zmin, zmax;
 };
 
@@ -56,7 +56,6 @@ struct NoCounters {};
 struct TraversalConfig {
   bool cellBounds;  // test a cell's corner range before its triangles
 };
-
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
 inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, float& t0, float& t1) {
@@ -148,8 +147,8 @@ HFE_INLINE uint32_t cellAt(const Axis& a, const AxisWalk& w, float d, uint32_t p
 // The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
 // down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
 template <bool kStats, class Counters, class VisitCell>
-WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax,
-             Counters& counters, VisitCell& visitCell) {
+WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax, Counters& counters,
+             VisitCell& visitCell) {
   const Axis &ax = w.g.x, &ay = w.g.y;
   const int* shift = w.g.shift;
   float tx = w.wx.exitT(ax, i, shift[level]), ty = w.wy.exitT(ay, j, shift[level]);
@@ -204,10 +203,10 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       // The cell of the skipped block at the corner: last (or first) cell of this block's column, first
       // (or last) cell of the next row of blocks; or the mirror image when stepping in y.
       const int s = shift[level];
-      const uint32_t ci = stepX ? (w.wx.step > 0 ? ((i + 1) << s) - 1 : i << s)
-                                : (w.wx.step > 0 ? (i + 1) << s : (i << s) - 1);
-      const uint32_t cj = stepX ? (w.wy.step > 0 ? (j + 1) << s : (j << s) - 1)
-                                : (w.wy.step > 0 ? ((j + 1) << s) - 1 : j << s);
+      const uint32_t ci =
+          stepX ? (w.wx.step > 0 ? ((i + 1) << s) - 1 : i << s) : (w.wx.step > 0 ? (i + 1) << s : (i << s) - 1);
+      const uint32_t cj =
+          stepX ? (w.wy.step > 0 ? (j + 1) << s : (j << s) - 1) : (w.wy.step > 0 ? ((j + 1) << s) - 1 : j << s);
       if (ci < ax.count && cj < ay.count) {  // unsigned: also catches -1
         tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax);
         if (tMax == -kInf) return WalkEnd::Stopped;
@@ -253,8 +252,8 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
 // returns the new tMax: the hit's t if accepted, -inf to end the walk (occlusion), or tMax unchanged if a
 // filter rejected it.
 template <bool kStats, class Samples, class Counters, class OnHit>
-void traverse(const TraversalGrid& g, const Samples& samples, const TraversalConfig& cfg, const RayGeom& r,
-              float tnear, float tfar, Counters& counters, OnHit&& onHit) {
+void traverse(const TraversalGrid& g, const Samples& samples, const TraversalConfig& cfg, const RayGeom& r, float tnear,
+              float tfar, Counters& counters, OnHit&& onHit) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;

@@ -7,8 +7,8 @@ RTCGeometry newTriangleGeometry(RTCDevice device, const Heightfield& hf) {
   const uint32_t nx = hf.nx(), ny = hf.ny();
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (!geom) throw Error("rtcNewGeometry(TRIANGLE) failed");
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), hf.sampleCount()));
+  auto* vertices = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), hf.sampleCount()));
   auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                                  3 * sizeof(uint32_t), hf.triangleCount()));
   if (!vertices || !indices) {
