@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages hfembree builds, tests and benchmarks with, if any is missing (clang: the
-# consumer.clang_fma test builds an application with clang++, and skips without it).
+# consumer.clang_fma test builds an application with clang++, and skips without it; clang-format:
+# scripts/check-format.sh).
 set -euo pipefail
-packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang)
+packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

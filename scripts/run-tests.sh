@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# The whole test suite: a Release build and an AddressSanitizer + UndefinedBehaviorSanitizer build, each
-# with all its ctest tests. Public data is looked for in HFE_SHARED_DIR (default: ../shared).
+# The format check (scripts/check-format.sh), then the whole test suite: a Release build and an
+# AddressSanitizer + UndefinedBehaviorSanitizer build, each with all its ctest tests. Public data is looked
+# for in HFE_SHARED_DIR (default: ../shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 export HFE_SHARED_DIR="${HFE_SHARED_DIR:-$(cd .. && pwd)/shared}"
 jobs=$(nproc)
+
+# The style first: it takes seconds, and a failure lists the files to run clang-format -i on.
+scripts/check-format.sh
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"

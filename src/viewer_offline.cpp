@@ -9,9 +9,9 @@
 #include "render/scene_parser.h"
 #include "render/tile_renderer.h"
 
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <CLI/CLI.hpp>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -99,10 +99,12 @@ int main(int argc, char** argv) {
   int spp = 0, threads = 0;
   bool quiet = false, compareAccel = false;
   app.add_option("scene", scenePath, "the pbrt scene file")->required();
-  app.add_option("-o", output, "output image, .exr (linear float) or .png (sRGB 8-bit), or a folder for it;"
-                               " default: the scene's Film filename");
-  app.add_option("-I", includeDirs, "folder searched for Include and texture files after the scene's own"
-                                    " (repeatable)")
+  app.add_option("-o", output,
+                 "output image, .exr (linear float) or .png (sRGB 8-bit), or a folder for it;"
+                 " default: the scene's Film filename");
+  app.add_option("-I", includeDirs,
+                 "folder searched for Include and texture files after the scene's own"
+                 " (repeatable)")
       ->allow_extra_args(false);
   app.add_option("--accel", accel, "heightfield representation")->check(CLI::IsMember({"dda", "bvh"}));
   app.add_option("--spp", spp, "samples per pixel (default: the scene's sampler)")->check(CLI::Range(1, 4096));
@@ -130,8 +132,9 @@ int main(int argc, char** argv) {
 
     BuildOptions options;
     options.accel = accel == "bvh" ? Accel::Bvh : Accel::Dda;
-    options.shading = shading == "flat" ? ShadingMode::Flat : shading == "smooth" ? ShadingMode::Smooth
-                                                                                   : ShadingMode::Auto;
+    options.shading = shading == "flat"     ? ShadingMode::Flat
+                      : shading == "smooth" ? ShadingMode::Smooth
+                                            : ShadingMode::Auto;
     RenderSettings settings;
     settings.samplesPerPixel = spp;
     ProgressBar bar;
@@ -155,22 +158,21 @@ int main(int argc, char** argv) {
     const double total = parseSeconds + main.buildSeconds + main.renderSeconds + writeSeconds;
     const int pixelSamples = spp > 0 ? spp : scene.sampler.samplesPerPixel();
     std::printf("scene    %s: %dx%d, %d spp, %zu shapes (%d heightfields, %llu samples), %zu lights\n",
-                scenePath.c_str(), scene.film.xResolution, scene.film.yResolution, pixelSamples,
-                scene.shapes.size(), s.heightfields, (unsigned long long)s.heightfieldSamples, scene.lights.size());
+                scenePath.c_str(), scene.film.xResolution, scene.film.yResolution, pixelSamples, scene.shapes.size(),
+                s.heightfields, (unsigned long long)s.heightfieldSamples, scene.lights.size());
     std::printf("accel    %s, shading %s, %d threads\n", accel.c_str(), shading.c_str(), threads > 0 ? threads : cores);
     std::printf("time     %.3f s: parse %.3f s (heightfield files %.3f s), build %.3f s, render %.3f s, write %.3f s\n",
-                total, parseSeconds, scene.heightfieldFileSeconds, main.buildSeconds, main.renderSeconds,
-                writeSeconds);
+                total, parseSeconds, scene.heightfieldFileSeconds, main.buildSeconds, main.renderSeconds, writeSeconds);
     std::printf("rays     %llu, %.2f M rays/s\n", (unsigned long long)main.result.rays,
                 main.result.rays / std::max(main.renderSeconds, 1e-9) * 1e-6);
-    std::printf("memory   peak %s (process, getrusage); heightfields %s (hfembree %s = %.2f B/sample, normals %s, "
-                "Embree %s)\n",
-                formatBytes(double(usage.ru_maxrss) * 1024).c_str(),
-                formatBytes(double(s.hfeBytes + s.normalsBytes) + double(s.embreeHeightfieldBytes)).c_str(),
-                formatBytes(double(s.hfeBytes)).c_str(),
-                s.heightfieldSamples ? double(s.hfeBytes) / double(s.heightfieldSamples) : 0.0,
-                formatBytes(double(s.normalsBytes)).c_str(),
-                formatBytes(double(s.embreeHeightfieldBytes)).c_str());
+    std::printf(
+        "memory   peak %s (process, getrusage); heightfields %s (hfembree %s = %.2f B/sample, normals %s, "
+        "Embree %s)\n",
+        formatBytes(double(usage.ru_maxrss) * 1024).c_str(),
+        formatBytes(double(s.hfeBytes + s.normalsBytes) + double(s.embreeHeightfieldBytes)).c_str(),
+        formatBytes(double(s.hfeBytes)).c_str(),
+        s.heightfieldSamples ? double(s.hfeBytes) / double(s.heightfieldSamples) : 0.0,
+        formatBytes(double(s.normalsBytes)).c_str(), formatBytes(double(s.embreeHeightfieldBytes)).c_str());
     if (differing)
       std::printf("compare  dda vs bvh: %zu of %zu pixels differ\n", *differing, main.result.image.pixels.size());
     std::printf("wrote    %s\n", out.string().c_str());

@@ -79,8 +79,7 @@ std::vector<Vec3> lights(const Heightfield& hf) {
   const float cx = 0.5f * (b.lower.x + b.upper.x), cy = 0.5f * (b.lower.y + b.upper.y);
   const float L = std::max(b.upper.x - b.lower.x, b.upper.y - b.lower.y);
   const float H = std::max(b.upper.z - b.lower.z, 0.05f * L);
-  return {{cx + 0.3f * L, cy + 0.5f * L, b.upper.z + 1.5f * L},
-          {cx - 2.0f * L, cy + 0.7f * L, b.upper.z + 0.15f * H}};
+  return {{cx + 0.3f * L, cy + 0.5f * L, b.upper.z + 1.5f * L}, {cx - 2.0f * L, cy + 0.7f * L, b.upper.z + 0.15f * H}};
 }
 
 // Every ray set through rtcIntersect1 and rtcOccluded1, a subset through the packet paths, and shadow
@@ -99,15 +98,14 @@ void checkTerrain(const std::string& name, RTCDevice device, const Heightfield& 
   for (int k : {0, 3, 4, 9}) {
     RaySet sub = sets[k];
     sub.rays.resize(std::min<size_t>(sub.rays.size(), n / 4));
-    for (Path p : {Path::Intersect4, Path::Intersect8, Path::Intersect16, Path::Occluded4, Path::Occluded8,
-                   Path::Occluded16})
+    for (Path p :
+         {Path::Intersect4, Path::Intersect8, Path::Intersect16, Path::Occluded4, Path::Occluded8, Path::Occluded16})
       tally.run(scenes, sub, p);
   }
   int l = 0;
   for (const Vec3& light : lights(hf)) {
     const RaySet shadow{"shadow" + std::to_string(l++), shadowRays(scenes.bvh(), sets[0].rays, light)};
-    for (Path p : {Path::Occluded1, Path::Occluded4, Path::Occluded8, Path::Occluded16})
-      tally.run(scenes, shadow, p);
+    for (Path p : {Path::Occluded1, Path::Occluded4, Path::Occluded8, Path::Occluded16}) tally.run(scenes, shadow, p);
   }
 }
 
@@ -121,9 +119,9 @@ std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amp
   return terrain::fbm(p);
 }
 
-// An n x n fBm field on [0, n-1]^2 with 40 % sea.
-Heightfield fbmField(uint32_t n, uint64_t seed, float amplitude) {
-  const auto h = fbmHeights(n, n, seed, amplitude, 0.4f);
+// An n x n fBm field on [0, n-1]^2, by default with 40 % sea.
+Heightfield fbmField(uint32_t n, uint64_t seed, float amplitude, float sea = 0.4f) {
+  const auto h = fbmHeights(n, n, seed, amplitude, sea);
   return Heightfield(n, n, h.data(), Placement{0, 0, 1, 1});
 }
 
@@ -181,9 +179,7 @@ TEST_F(Agreement, NonSquareAnisotropic) {
 }
 
 TEST_F(Agreement, InsideAnInstance) {
-  const uint32_t n = 128;
-  const auto h = fbmHeights(n, n, 15, 12, 0.25f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(128, 15, 12, 0.25f);
   SceneSetup setup;
   setup.heightfields = {&hf};
   setup.instanced = true;
@@ -222,9 +218,7 @@ TEST_F(Agreement, TwoHeightfieldsInOneScene) {
 }
 
 TEST_F(Agreement, FilterRejectingOddPrimIDs) {
-  const uint32_t n = 160;
-  const auto h = fbmHeights(n, n, 18, 15, 0.3f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(160, 18, 15, 0.3f);
   SceneSetup setup;
   setup.heightfields = {&hf};
   setup.rejectOddPrimIDs = true;
@@ -247,9 +241,7 @@ TEST_F(Agreement, FilterRejectingOddPrimIDs) {
 }
 
 TEST_F(Agreement, FilterInTheIntersectContext) {
-  const uint32_t n = 160;
-  const auto h = fbmHeights(n, n, 21, 15, 0.3f);
-  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const Heightfield hf = fbmField(160, 21, 15, 0.3f);
   SceneSetup setup;
   setup.heightfields = {&hf};
   setup.rejectOddPrimIDs = true;
@@ -316,10 +308,8 @@ TEST_F(Agreement, HarnessDetectsAWrongSurface) {
     rays.push_back({{x, y, 50}, {0.0f, 0.0f, -1}, 0, float(50 - 0.5 * (za + zb))});
   }
   for (Path p : {Path::Intersect1, Path::Intersect16, Path::Occluded1}) {
-    const AgreementStats wrong =
-        compareResults(sb, rays, p, trace(pa.dda(), rays, p), trace(pb.bvh(), rays, p));
-    const AgreementStats right =
-        compareResults(sb, rays, p, trace(pb.dda(), rays, p), trace(pb.bvh(), rays, p));
+    const AgreementStats wrong = compareResults(sb, rays, p, trace(pa.dda(), rays, p), trace(pb.bvh(), rays, p));
+    const AgreementStats right = compareResults(sb, rays, p, trace(pb.dda(), rays, p), trace(pb.bvh(), rays, p));
     report(std::string("mutant.") + pathName(p), wrong);
     EXPECT_GT(wrong.mismatches(), isOcclusion(p) ? 100u : 500u) << pathName(p);
     EXPECT_EQ(right.mismatches(), 0u) << pathName(p);

@@ -27,6 +27,13 @@ std::vector<float> terrainHeights(uint32_t n, uint64_t seed) {
 }
 
 // One DDA geometry in one scene, released in the documented order.
+// The DDA geometry's options with its traversal counters on.
+GeometryOptions statsOn() {
+  GeometryOptions options;
+  options.collectStats = true;
+  return options;
+}
+
 struct DdaScene {
   DdaScene(RTCDevice device, const Heightfield& hf, const GeometryOptions& options)
       : scene(rtcNewScene(device)), geometry(newHeightfieldGeometry(device, hf, options)) {
@@ -42,10 +49,9 @@ struct DdaScene {
 };
 
 bool sameBits(const TraceResult& a, const TraceResult& b) {
-  return a.hit == b.hit && std::memcmp(&a.t, &b.t, sizeof a.t) == 0 &&
-         std::memcmp(&a.u, &b.u, sizeof a.u) == 0 && std::memcmp(&a.v, &b.v, sizeof a.v) == 0 &&
-         std::memcmp(a.ng.data(), b.ng.data(), sizeof a.ng) == 0 && a.primID == b.primID &&
-         a.geomID == b.geomID;
+  return a.hit == b.hit && std::memcmp(&a.t, &b.t, sizeof a.t) == 0 && std::memcmp(&a.u, &b.u, sizeof a.u) == 0 &&
+         std::memcmp(&a.v, &b.v, sizeof a.v) == 0 && std::memcmp(a.ng.data(), b.ng.data(), sizeof a.ng) == 0 &&
+         a.primID == b.primID && a.geomID == b.geomID;
 }
 
 std::vector<Ray> mixedRays(const Heightfield& hf, int n) {
@@ -62,9 +68,7 @@ TEST_F(EmbreeApi, TraversalStatsCountWhenOn) {
   const uint32_t n = 256;
   const auto h = terrainHeights(n, 31);
   const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
-  GeometryOptions options;
-  options.collectStats = true;
-  DdaScene dda(device_.get(), hf, options);
+  DdaScene dda(device_.get(), hf, statsOn());
   EXPECT_EQ(traversalStats(dda.geometry).rays, 0u);
 
   // Straight down from above the box onto its interior: every ray overlaps the box and is counted once.
@@ -72,8 +76,7 @@ TEST_F(EmbreeApi, TraversalStatsCountWhenOn) {
   const Bounds b = hf.bounds();
   std::vector<Ray> inside;
   for (const Ray& r : down)
-    if (r.dir.z < 0 && r.org.x > b.lower.x && r.org.x < b.upper.x && r.org.y > b.lower.y &&
-        r.org.y < b.upper.y)
+    if (r.dir.z < 0 && r.org.x > b.lower.x && r.org.x < b.upper.x && r.org.y > b.lower.y && r.org.y < b.upper.y)
       inside.push_back(r);
   ASSERT_GT(inside.size(), 1000u);
   trace(dda.scene, inside, Path::Intersect1);
@@ -129,9 +132,7 @@ TEST_F(EmbreeApi, TraversalStatsAreExactUnderConcurrency) {
   const uint32_t n = 200;
   const auto h = terrainHeights(n, 33);
   const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
-  GeometryOptions options;
-  options.collectStats = true;
-  DdaScene dda(device_.get(), hf, options);
+  DdaScene dda(device_.get(), hf, statsOn());
   const auto rays = mixedRays(hf, 8000);
   const auto serialHits = trace(dda.scene, rays, Path::Intersect1);
   const TraversalStats serial = traversalStats(dda.geometry);
@@ -180,8 +181,7 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
     }
     const TraversalStats s = traversalStats(other.geometry);
     std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
-              << o->finestBlockCells
-              << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
+              << o->finestBlockCells << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
               << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
     EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
                           << o->finestBlockCells;

@@ -152,8 +152,8 @@ TEST(Heightfield, VertexIsTheDocumentedFloatExpression) {
 TEST(Heightfield, BoundsAreTheExactBoxOfTheVertices) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> z(-50, 80);
-  for (const Placement& p : {Placement{}, Placement{1e6f, 1e6f, 1, 1}, Placement{-3, 2, 1e-4f, 2e-4f},
-                             Placement{5e5f, -1e5f, 1e4f, 3e4f}}) {
+  for (const Placement& p :
+       {Placement{}, Placement{1e6f, 1e6f, 1, 1}, Placement{-3, 2, 1e-4f, 2e-4f}, Placement{5e5f, -1e5f, 1e4f, 3e4f}}) {
     const uint32_t nx = 37, ny = 23;
     std::vector<float> h(nx * ny);
     for (float& v : h) v = z(rng);
@@ -261,8 +261,7 @@ TEST(ShadingNormals, PlanarTerrainGivesThePlaneNormal) {
     points.uv(&u, &v);
     const Vec3 n = normals.interpolate(prim, u, v);
     EXPECT_NEAR(std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z), 1.0, 1e-6);
-    EXPECT_LT(angleBetween(n, expected), 2e-6)
-        << "primID " << prim << " (" << n.x << ", " << n.y << ", " << n.z << ")";
+    EXPECT_LT(angleBetween(n, expected), 2e-6) << "primID " << prim << " (" << n.x << ", " << n.y << ", " << n.z << ")";
   }
 }
 
@@ -273,8 +272,7 @@ double normalError(uint32_t n, F f, G gradient) {
   const Placement p{-1, -1, float(2.0 / (n - 1)), float(2.0 / (n - 1))};
   std::vector<float> h(size_t(n) * n);
   for (uint32_t j = 0; j < n; ++j)
-    for (uint32_t i = 0; i < n; ++i)
-      h[size_t(j) * n + i] = float(f(p.x0 + double(i) * p.dx, p.y0 + double(j) * p.dy));
+    for (uint32_t i = 0; i < n; ++i) h[size_t(j) * n + i] = float(f(p.x0 + double(i) * p.dx, p.y0 + double(j) * p.dy));
   const Heightfield hf(n, n, h.data(), p);
   const ShadingNormals normals(hf);
   RandomPoints points(hf, 4);

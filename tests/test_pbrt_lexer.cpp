@@ -11,8 +11,8 @@
 #include <random>
 #include <sstream>
 
-#include "shared_data.h"
 #include "error_message.h"
+#include "shared_data.h"
 
 using namespace hfe::pbrt;
 using hfe::test::errorOf;
@@ -24,7 +24,6 @@ std::vector<Token> tokens(Lexer& lex) {
   while (lex.peek().kind != TokenKind::End) out.push_back(lex.next());
   return out;
 }
-
 
 std::vector<Param> paramsOf(const std::string& text) {
   Lexer lex(text, "t.pbrt");
@@ -290,8 +289,7 @@ TEST(PbrtLexer, CS348BScenesParse) {
       const Token d = lex.expect(TokenKind::Identifier);
       // Leading arguments: numbers (Translate, LookAt), or strings that are not "type name" declarations.
       while (lex.peek().kind == TokenKind::Number) lex.next();
-      while (lex.peek().kind == TokenKind::String && lex.peek().text.find(' ') == std::string_view::npos)
-        lex.next();
+      while (lex.peek().kind == TokenKind::String && lex.peek().text.find(' ') == std::string_view::npos) lex.next();
       parseParams(lex);
       shapes += d.text == "Shape";
     }

@@ -39,8 +39,8 @@ struct ToolRun {
 };
 
 ToolRun viewer(const fs::path& dir, const std::string& args) {
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + HFE_VIEWER_OFFLINE + "' " + args +
-                          " > '" + (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
+  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + HFE_VIEWER_OFFLINE + "' " + args + " > '" +
+                          (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
   const int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readText(dir / "stdout.txt"), readText(dir / "stderr.txt")};
 }
@@ -55,7 +55,9 @@ const char* kSphereScene =
 
 TEST(ViewerOffline, MalformedSceneExitsNonZeroWithFileLineAndWritesNothing) {
   const fs::path dir = tempDir();
-  writeText(dir / "bad.pbrt", "Film \"image\"\nCamera \"perspective\"\nWorldBegin\nShape \"sphere\" \"float radius\" \"big\"\nWorldEnd\n");
+  writeText(
+      dir / "bad.pbrt",
+      "Film \"image\"\nCamera \"perspective\"\nWorldBegin\nShape \"sphere\" \"float radius\" \"big\"\nWorldEnd\n");
   const ToolRun r = viewer(dir, "bad.pbrt -o out.png --quiet");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("bad.pbrt:4: "), std::string::npos) << r.err;

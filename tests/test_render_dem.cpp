@@ -24,20 +24,14 @@
 #include <unistd.h>
 
 #include "shared_data.h"
+#include "temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace hfe::render;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_render_dem_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_render_dem", true); }
 
 fs::path writeText(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -119,8 +113,9 @@ TEST(RenderDem, Png16ShapeStays16BitAndRendersAsItsPzOracle) {
   const int w = 97, h = 65;
   const std::vector<uint16_t> v = writeHillsPng(dir / "dem" / "hills.png", w, h);
   // Relative to the scene file, as an Include would be found.
-  const fs::path demScene = writeText(
-      dir / "dem.pbrt", scene("Shape \"heightfield\" \"string filename\" \"dem/hills.png\" \"float heightscale\" [1e-5]"));
+  const fs::path demScene =
+      writeText(dir / "dem.pbrt",
+                scene("Shape \"heightfield\" \"string filename\" \"dem/hills.png\" \"float heightscale\" [1e-5]"));
   const SceneDesc a = parseScene(demScene);
   ASSERT_EQ(a.shapes.size(), 1u);
   const hfe::Heightfield& hf = *a.shapes[0].heightfield;
@@ -158,7 +153,8 @@ TEST(RenderDem, HfeFloatShapeRendersAsItsPzOracle) {
   g.nx = 70;
   g.ny = 50;
   for (uint32_t j = 0; j < g.ny; ++j)
-    for (uint32_t i = 0; i < g.nx; ++i) g.heights.push_back(0.1f * std::sin(i * 0.3f) * std::cos(j * 0.25f) + 0.01f * (i % 3));
+    for (uint32_t i = 0; i < g.nx; ++i)
+      g.heights.push_back(0.1f * std::sin(i * 0.3f) * std::cos(j * 0.25f) + 0.01f * (i % 3));
   g.placement = {100, 200, 30, 30};  // the shape spans the unit square whatever the file's placement
   hfe::io::writeHfe((dir / "t.hfe").string(), g);
   const SceneDesc a = parseScene(writeText(
@@ -167,7 +163,8 @@ TEST(RenderDem, HfeFloatShapeRendersAsItsPzOracle) {
   EXPECT_TRUE(a.shapes[0].smoothByDefault);
   EXPECT_EQ(a.shapes[0].heightfield->placement().x0, 0.0f);
   const SceneDesc b = parseScene(writeText(
-      dir / "b.pbrt", scene(pzShape("heightfield2", g.nx, g.ny, [&](uint32_t i, uint32_t j) { return g.height(i, j) * 2; }))));
+      dir / "b.pbrt",
+      scene(pzShape("heightfield2", g.nx, g.ny, [&](uint32_t i, uint32_t j) { return g.height(i, j) * 2; }))));
   EXPECT_EQ(differing(render(a), render(b)), 0u);
   fs::remove_all(dir);
 }
@@ -176,9 +173,8 @@ TEST(RenderDem, SrtmTileWithVoidsIsInterpolatedAnd16Bit) {
   HFE_REQUIRE_SHARED(path, "dem/N22W160.hgt");
   const fs::path dir = tempDir();
   // Absolute file name; SRTM voids (this tile has 4279) are interpolated.
-  const SceneDesc s = parseScene(writeText(
-      dir / "s.pbrt", scene("Shape \"heightfield\" \"string filename\" \"" + path.string() +
-                            "\" \"float heightscale\" [1e-5]")));
+  const SceneDesc s = parseScene(writeText(dir / "s.pbrt", scene("Shape \"heightfield\" \"string filename\" \"" +
+                                                                 path.string() + "\" \"float heightscale\" [1e-5]")));
   const hfe::Heightfield& hf = *s.shapes[0].heightfield;
   EXPECT_TRUE(hf.isQuantized());
   EXPECT_EQ(hf.nx(), 1201u);
@@ -224,12 +220,12 @@ TEST(RenderDem, BadInputIsAnErrorAtTheShapesLine) {
   };
   const Case cases[] = {
       {"Shape \"heightfield\" \"string filename\" \"short.hfe\"",
-       "s.pbrt:9: Shape \"heightfield\": " + (dir / "short.hfe").string() + ": 97 bytes, but its header says 100 (truncated)"},
+       "s.pbrt:9: Shape \"heightfield\": " + (dir / "short.hfe").string() +
+           ": 97 bytes, but its header says 100 (truncated)"},
       {"Shape \"heightfield\" \"string filename\" \"junk.hgt\"", "junk.hgt: 10 bytes is not an SRTM tile"},
       {"Shape \"heightfield\" \"string filename\" \"nothere.png\"", "cannot find \"nothere.png\""},
       {"Shape \"heightfield\" \"string filename\" \"\"", "s.pbrt:9: Shape \"heightfield\": empty filename"},
-      {"Shape \"heightfield\" \"string filename\" \"ok.hfe\" \"integer nu\" [3]",
-       "\"nu\" is given with \"filename\""},
+      {"Shape \"heightfield\" \"string filename\" \"ok.hfe\" \"integer nu\" [3]", "\"nu\" is given with \"filename\""},
       {"Shape \"heightfield\" \"string filename\" \"ok.hfe\" \"float heightscale\" [0]",
        "heightscale must be finite and positive"},
       {"Shape \"heightfield\" \"string filename\" \"ok.hfe\" \"float heightscale\" [1e38]", "is not a finite float"},

@@ -5,27 +5,27 @@
 //
 // Under the sanitizers (HFE_RENDER_REDUCED) the scenes render at 1 sample per pixel to keep the suite's
 // time; the references are 4 spp, so those runs check against their own, lower, thresholds.
+#include "render/camera.h"
 #include "render/film.h"
 #include "render/image_metrics.h"
 #include "render/render_scene.h"
+#include "render/sampler.h"
 #include "render/scene_parser.h"
 #include "render/tile_renderer.h"
-#include "render/camera.h"
-#include "render/sampler.h"
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <limits>
-#include <sstream>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
-#include <unistd.h>
+#include <limits>
+#include <sstream>
 
 #include "shared_data.h"
 
@@ -118,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(Cs348b, CourseScene,
                                            SceneCase{"texture", {38.5, 0.02}, {31.5, 0.09}, 10}),
                          [](const auto& info) {
                            std::string n = info.param.name;
-                           for (char& ch : n) if (ch == '-') ch = '_';
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
                            return n;
                          });
 
@@ -137,8 +138,8 @@ TEST(CourseScenes, LandseaBigLandMatchesTheReference) {
   HFE_REQUIRE_SHARED(refFile, "scenes/cs348b/reference-renders/landsea-big.exr");
   const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_big_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string cmd = std::string("'") + HFE_HF_TERRAIN + "' --preset sea-l -o '" + (dir / "sea-l.pbrt").string() +
-                          "' > /dev/null";
+  const std::string cmd =
+      std::string("'") + HFE_HF_TERRAIN + "' --preset sea-l -o '" + (dir / "sea-l.pbrt").string() + "' > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const SceneDesc scene = parseScene(file, {dir});
   ASSERT_EQ(scene.shapes.size(), 3u);
@@ -168,7 +169,8 @@ TEST(CourseScenes, LandseaBigLandMatchesTheReference) {
           camera.generateRay(float(x) + s.x, float(y) + s.y, &ray.org, &ray.dir);
           ray.tFar = std::numeric_limits<float>::infinity();
           SurfaceHit hit;
-          all = all && rs.intersect(ray, &hit) && hit.shape == land && cameraSide * worldToSea.point(hit.sp.p).z > 1.25f;
+          all =
+              all && rs.intersect(ray, &hit) && hit.shape == land && cameraSide * worldToSea.point(hit.sp.p).z > 1.25f;
         }
         mask[size_t(y) * size_t(w) + size_t(x)] = all;
       }
@@ -239,7 +241,8 @@ TEST(CourseScenes, TriangleMeshOfTheLandRendersAsTheHeightfield) {
   for (uint32_t j = 0; j + 1 < hf.ny(); ++j)
     for (uint32_t i = 0; i + 1 < hf.nx(); ++i) {
       const uint32_t v = j * hf.nx() + i;
-      mesh << v << ' ' << v + 1 << ' ' << v + 1 + hf.nx() << ' ' << v << ' ' << v + 1 + hf.nx() << ' ' << v + hf.nx() << '\n';
+      mesh << v << ' ' << v + 1 << ' ' << v + 1 + hf.nx() << ' ' << v << ' ' << v + 1 + hf.nx() << ' ' << v + hf.nx()
+           << '\n';
     }
   mesh << "] \"point P\" [";
   mesh.precision(9);
@@ -250,7 +253,8 @@ TEST(CourseScenes, TriangleMeshOfTheLandRendersAsTheHeightfield) {
     }
   mesh << "] \"float uv\" [";
   for (uint32_t j = 0; j < hf.ny(); ++j)
-    for (uint32_t i = 0; i < hf.nx(); ++i) mesh << float(i) / float(hf.nx() - 1) << ' ' << float(j) / float(hf.ny() - 1) << '\n';
+    for (uint32_t i = 0; i < hf.nx(); ++i)
+      mesh << float(i) / float(hf.nx() - 1) << ' ' << float(j) / float(hf.ny() - 1) << '\n';
   mesh << "]\n";
   const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_mesh_" + std::to_string(::getpid()));
   fs::create_directories(dir);

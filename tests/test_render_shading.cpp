@@ -56,7 +56,7 @@ TEST(Lights, SpotConeAndFalloff) {
     const float a = axis + degreesOff * kPi / 180;
     return Vec3f{2 * std::cos(a), 2 * std::sin(a), 0};
   };
-  EXPECT_NEAR(sampleLight(l, at(0)).li.r, 0.25f, 1e-6);  // on the axis: full intensity, 1/r^2
+  EXPECT_NEAR(sampleLight(l, at(0)).li.r, 0.25f, 1e-6);   // on the axis: full intensity, 1/r^2
   EXPECT_NEAR(sampleLight(l, at(15)).li.r, 0.25f, 1e-6);  // inside the falloff start (20 degrees)
   EXPECT_EQ(sampleLight(l, at(90)).li.r, 0.0f);
   EXPECT_EQ(sampleLight(l, at(-35)).li.r, 0.0f);
@@ -68,8 +68,8 @@ TEST(Lights, SpotConeAndFalloff) {
 }
 
 TEST(Lights, DistantShinesFromFromTowardsTo) {
-  const SceneDesc s =
-      parseWorld("Rotate 90 0 0 1\nLightSource \"distant\" \"point from\" [1 0 0] \"point to\" [0 0 0] \"color L\" [3 3 3]\n");
+  const SceneDesc s = parseWorld(
+      "Rotate 90 0 0 1\nLightSource \"distant\" \"point from\" [1 0 0] \"point to\" [0 0 0] \"color L\" [3 3 3]\n");
   const LightSample ls = sampleLight(s.lights.at(0), {5, 5, 5});
   EXPECT_NEAR(ls.wi.x, 0, 1e-6);  // +x rotated by 90 degrees about z
   EXPECT_NEAR(ls.wi.y, 1, 1e-6);
@@ -107,8 +107,8 @@ TEST(Textures, ImagemapTopRowIsTZeroBilinearAndRepeat) {
   // Texel centres sit at (i + 0.5) / 2.
   EXPECT_NEAR(set.evaluate(t, 0.25f, 0.25f).r, 0.1f, 1e-6);  // s = u, t = v: top-left
   EXPECT_NEAR(set.evaluate(t, 0.75f, 0.25f).r, 0.2f, 1e-6);
-  EXPECT_NEAR(set.evaluate(t, 0.25f, 0.75f).r, 0.3f, 1e-6);  // larger t: lower row
-  EXPECT_NEAR(set.evaluate(t, 0.5f, 0.5f).r, 0.25f, 1e-6);   // bilinear: the mean of the four
+  EXPECT_NEAR(set.evaluate(t, 0.25f, 0.75f).r, 0.3f, 1e-6);   // larger t: lower row
+  EXPECT_NEAR(set.evaluate(t, 0.5f, 0.5f).r, 0.25f, 1e-6);    // bilinear: the mean of the four
   EXPECT_NEAR(set.evaluate(t, 1.25f, -0.75f).r, 0.1f, 1e-6);  // repeat
   // At u = 0 the lookup blends column 0 with column 1 wrapped around from the left edge.
   EXPECT_NEAR(set.evaluate(t, 0.0f, 0.25f).r, 0.15f, 1e-6);
@@ -120,14 +120,15 @@ TEST(Textures, OneChannelImageAsFloatAndColorTextures) {
   auto out = OIIO::ImageOutput::create((dir / "g.exr").string());
   ASSERT_TRUE(out && out->open((dir / "g.exr").string(), OIIO::ImageSpec(2, 2, 1, OIIO::TypeDesc::FLOAT)));
   ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, grey) && out->close());
-  std::ofstream(dir / "s.pbrt") << "Camera \"perspective\"\nWorldBegin\n"
-                                   "Texture \"f\" \"float\" \"imagemap\" \"string filename\" \"g.exr\" \"float scale\" 2\n"
-                                   "Texture \"c\" \"color\" \"imagemap\" \"string filename\" \"g.exr\" \"bool gamma\" \"true\"\n"
-                                   "WorldEnd\n";
+  std::ofstream(dir / "s.pbrt")
+      << "Camera \"perspective\"\nWorldBegin\n"
+         "Texture \"f\" \"float\" \"imagemap\" \"string filename\" \"g.exr\" \"float scale\" 2\n"
+         "Texture \"c\" \"color\" \"imagemap\" \"string filename\" \"g.exr\" \"bool gamma\" \"true\"\n"
+         "WorldEnd\n";
   const SceneDesc s = parseScene(dir / "s.pbrt");
   const TextureSet set(s.textures);
   EXPECT_NEAR(set.evaluate({0, {}}, 0.75f, 0.75f).r, 2 * 0.4f, 1e-6);  // scale
-  const Rgb c = set.evaluate({1, {}}, 0.75f, 0.25f);                  // grey replicated, gamma 2.2
+  const Rgb c = set.evaluate({1, {}}, 0.75f, 0.25f);                   // grey replicated, gamma 2.2
   EXPECT_NEAR(c.r, std::pow(0.2f, 2.2f), 1e-6);
   EXPECT_EQ(c.r, c.g);
   EXPECT_EQ(c.g, c.b);
@@ -139,9 +140,9 @@ TEST(Textures, CheckerboardAlternatesOnTheScaledGrid) {
       "\"color tex2\" [0 0 1]\n");
   const TextureSet set(s.textures);
   const TextureRef c{0, {}};
-  EXPECT_EQ(set.evaluate(c, 0.1f, 0.1f).r, 1);   // cell (0, 0)
-  EXPECT_EQ(set.evaluate(c, 0.3f, 0.1f).b, 1);   // cell (1, 0)
-  EXPECT_EQ(set.evaluate(c, 0.3f, 0.3f).r, 1);   // cell (1, 1)
+  EXPECT_EQ(set.evaluate(c, 0.1f, 0.1f).r, 1);  // cell (0, 0)
+  EXPECT_EQ(set.evaluate(c, 0.3f, 0.1f).b, 1);  // cell (1, 0)
+  EXPECT_EQ(set.evaluate(c, 0.3f, 0.3f).r, 1);  // cell (1, 1)
 }
 
 TEST(Materials, MatteIsLambertianAndOneSidedPerGeometricNormal) {
@@ -153,13 +154,13 @@ TEST(Materials, MatteIsLambertianAndOneSidedPerGeometricNormal) {
   const Vec3f wo = normalize(Vec3f{1, 0, 1}), wi = normalize(Vec3f{-1, 2, 3});
   EXPECT_NEAR(bsdf.f(wo, wi).r, 0.5f / kPi, 1e-7);
   EXPECT_NEAR(bsdf.f(wo, wi).b, 1.0f / kPi, 1e-7);
-  EXPECT_TRUE(bsdf.f(wo, {wi.x, wi.y, -wi.z}).isBlack());  // light behind the surface
+  EXPECT_TRUE(bsdf.f(wo, {wi.x, wi.y, -wi.z}).isBlack());                    // light behind the surface
   EXPECT_FALSE(bsdf.f({wo.x, wo.y, -wo.z}, {wi.x, wi.y, -wi.z}).isBlack());  // seen and lit from below
 }
 
 TEST(Materials, PlasticIsLambertPlusPbrtV2Blinn) {
-  const SceneDesc s = parseWorld(
-      "Material \"plastic\" \"color Kd\" [.2 .2 .2] \"color Ks\" [.5 .5 .5] \"float roughness\" .25\n");
+  const SceneDesc s =
+      parseWorld("Material \"plastic\" \"color Kd\" [.2 .2 .2] \"color Ks\" [.5 .5 .5] \"float roughness\" .25\n");
   const TextureSet set(s.textures);
   ShadingPoint sp;
   sp.ng = sp.ns = {0, 0, 1};

@@ -43,8 +43,7 @@ void score(const Heightfield& hf, const Ray& r, const BruteHit& bf, const TraceR
   ++acc.rays;
   const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
   const bool robust = bf.hit && bf.plane.minBary() > kTol * bf.plane.baryRounding &&
-                      bf.t > ray.tnear + kTol * bf.plane.tRounding &&
-                      bf.t < ray.tfar - kTol * bf.plane.tRounding;
+                      bf.t > ray.tnear + kTol * bf.plane.tRounding && bf.t < ray.tfar - kTol * bf.plane.tRounding;
   acc.robustHits += robust;
   auto note = [&](const char* what) {
     if (acc.examples.size() >= 6) return;
@@ -52,10 +51,9 @@ void score(const Heightfield& hf, const Ray& r, const BruteHit& bf, const TraceR
     std::snprintf(b, sizeof b,
                   "%s: org (%s, %s, %s) dir (%s, %s, %s) tnear %s tfar %s; brute force %s primID %u t %.9g; "
                   "got %s primID %u t %s\n",
-                  what, hex(r.org.x).c_str(), hex(r.org.y).c_str(), hex(r.org.z).c_str(),
-                  hex(r.dir.x).c_str(), hex(r.dir.y).c_str(), hex(r.dir.z).c_str(), hex(r.tnear).c_str(),
-                  hex(r.tfar).c_str(), bf.hit ? "hit" : "miss", bf.primID, bf.t, g.hit ? "hit" : "miss",
-                  g.primID, hex(g.t).c_str());
+                  what, hex(r.org.x).c_str(), hex(r.org.y).c_str(), hex(r.org.z).c_str(), hex(r.dir.x).c_str(),
+                  hex(r.dir.y).c_str(), hex(r.dir.z).c_str(), hex(r.tnear).c_str(), hex(r.tfar).c_str(),
+                  bf.hit ? "hit" : "miss", bf.primID, bf.t, g.hit ? "hit" : "miss", g.primID, hex(g.t).c_str());
     acc.examples.push_back(b);
   };
   if (!g.hit) {
@@ -86,8 +84,7 @@ void score(const Heightfield& hf, const Ray& r, const BruteHit& bf, const TraceR
   const double dt = std::abs(double(g.t) - own.t);
   acc.maxRelDt = std::max(acc.maxRelDt, own.t > 0 ? dt / own.t : dt);
   acc.maxDtUlps = std::max(acc.maxDtUlps, dt / own.tRounding);
-  acc.maxUvUlps =
-      std::max(acc.maxUvUlps, std::max(std::abs(g.u - own.u), std::abs(g.v - own.v)) / own.baryRounding);
+  acc.maxUvUlps = std::max(acc.maxUvUlps, std::max(std::abs(g.u - own.u), std::abs(g.v - own.v)) / own.baryRounding);
 }
 
 void print(const std::string& name, const char* who, const Accuracy& a) {
@@ -95,8 +92,8 @@ void print(const std::string& name, const char* who, const Accuracy& a) {
   std::snprintf(line, sizeof line,
                 "[stability] %-22s %-4s rays %6" PRIu64 " robust hits %6" PRIu64 " robust missed %3" PRIu64
                 " impossible %3" PRIu64 " max|dt|/t %.3g  max dt %.3g ulp-bound  max uv %.3g ulp-bound",
-                name.c_str(), who, a.rays, a.robustHits, a.robustMissed, a.impossible, a.maxRelDt,
-                a.maxDtUlps, a.maxUvUlps);
+                name.c_str(), who, a.rays, a.robustHits, a.robustMissed, a.impossible, a.maxRelDt, a.maxDtUlps,
+                a.maxUvUlps);
   std::cout << line << std::endl;
   ::testing::Test::RecordProperty(name + "." + who + ".robustMissed", std::to_string(a.robustMissed));
   ::testing::Test::RecordProperty(name + "." + who + ".maxDtUlps", std::to_string(a.maxDtUlps));
@@ -106,9 +103,8 @@ std::vector<Ray> stabilityRays(const Heightfield& hf, int n, uint64_t seed) {
   std::vector<Ray> rays;
   for (const auto& set :
        {cameraRays(hf, n, seed), grazingRays(hf, n / 2, seed + 1), randomRays(hf, n / 2, seed + 2),
-        topDownRays(hf, n / 4, seed + 3), verticalRays(hf, n / 4, seed + 4),
-        axisParallelRays(hf, n / 4, seed + 5), insideRays(hf, n / 4, seed + 6),
-        belowSurfaceRays(hf, n / 4, seed + 7), segmentRays(hf, n / 4, seed + 8)})
+        topDownRays(hf, n / 4, seed + 3), verticalRays(hf, n / 4, seed + 4), axisParallelRays(hf, n / 4, seed + 5),
+        insideRays(hf, n / 4, seed + 6), belowSurfaceRays(hf, n / 4, seed + 7), segmentRays(hf, n / 4, seed + 8)})
     rays.insert(rays.end(), set.begin(), set.end());
   return rays;
 }

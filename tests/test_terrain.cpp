@@ -200,8 +200,9 @@ TEST(HfTerrain, FilesHoldTheGeneratorsHeights) {
   p.amplitude = 0.25f;
   p.seaFraction = 0.2f;
   const std::vector<float> expected = fbm(p);
-  const std::string args = "--nx 61 --ny 47 --seed 12345678901234 --octaves 5 --frequency 3 --gain 0.6 "
-                           "--amplitude 0.25 --sea-fraction 0.2 -o ";
+  const std::string args =
+      "--nx 61 --ny 47 --seed 12345678901234 --octaves 5 --frequency 3 --gain 0.6 "
+      "--amplitude 0.25 --sea-fraction 0.2 -o ";
   ASSERT_EQ(runTool(args + (dir / "t.pbrt").string()), 0);
   ASSERT_EQ(runTool(args + (dir / "t.tif").string()), 0);
   ASSERT_EQ(runTool(args + (dir / "t.png").string()), 0);

@@ -139,11 +139,13 @@ std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed)
     const float s = float(uniform(0, 1));
     Vec3 target;
     bool alongX = false;  // a side target's grid line runs along x (y = y_j)
-    if (kind == kVertex) target = hf.vertex(i, j);
+    if (kind == kVertex)
+      target = hf.vertex(i, j);
     else if (kind == kSide) {
       alongX = index(0, 1);
       target = floatLerp(hf.vertex(i, j), alongX ? hf.vertex(i + 1, j) : hf.vertex(i, j + 1), s);
-    } else target = floatLerp(hf.vertex(i, j), hf.vertex(i + 1, j + 1), s);
+    } else
+      target = floatLerp(hf.vertex(i, j), hf.vertex(i + 1, j + 1), s);
 
     const float top = float(zmax + relief * uniform(0.01, 1));
     const double drop = double(top) - target.z;
@@ -235,8 +237,8 @@ Slips countSlips(const Heightfield& hf, RTCScene scene, const std::vector<AimedR
     } else if (!isOcclusion(path) && impossibleHit(hf, rays[k], res[k])) {
       ++s.impossible;
       if (s.examples.size() < 5)
-        s.examples.push_back("impossible hit t " + hex(res[k].t) + " primID " + std::to_string(res[k].primID) +
-                             ": " + describe(rays[k]));
+        s.examples.push_back("impossible hit t " + hex(res[k].t) + " primID " + std::to_string(res[k].primID) + ": " +
+                             describe(rays[k]));
     }
   }
   return s;
@@ -296,11 +298,14 @@ TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
 // Directions with denormal or tiny components: rdir = 1/dir overflows to infinity, and the hits' t reach
 // about 1e38. The last four take t past the largest float from most origins: there the only right answer
 // is a miss (no float t is the hit's), and a hit with a finite but clamped t counts as impossible.
-const std::vector<Vec3> kTinyDirections{
-    {1e-40f, -1e-40f, -1e-38f}, {0, 0, -1e-38f},         {1e-30f, 1e-30f, -1e-38f},  {-1e-39f, 0, -1e-38f},
-    {0, 1e-41f, -1e-37f},       {1e-45f, -1e-45f, -1e-38f}, {-3e-39f, 2e-39f, -5e-39f}, {1e-38f, 1e-38f, -1e-38f},
-    {-1e-36f, 0, -1e-38f},      {0, 0, 1e-38f},          {1e-40f, 1e-40f, 1e-38f},   {0, 0, -1e-45f},
-    {1e-45f, 0, -1e-44f},       {0, -1e-44f, -1e-42f},   {-1e-45f, 1e-45f, -1e-41f}};
+const std::vector<Vec3> kTinyDirections{{1e-40f, -1e-40f, -1e-38f}, {0, 0, -1e-38f},
+                                        {1e-30f, 1e-30f, -1e-38f},  {-1e-39f, 0, -1e-38f},
+                                        {0, 1e-41f, -1e-37f},       {1e-45f, -1e-45f, -1e-38f},
+                                        {-3e-39f, 2e-39f, -5e-39f}, {1e-38f, 1e-38f, -1e-38f},
+                                        {-1e-36f, 0, -1e-38f},      {0, 0, 1e-38f},
+                                        {1e-40f, 1e-40f, 1e-38f},   {0, 0, -1e-45f},
+                                        {1e-45f, 0, -1e-44f},       {0, -1e-44f, -1e-42f},
+                                        {-1e-45f, 1e-45f, -1e-41f}};
 
 TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
   const auto hf = fbmField(65, 22);

@@ -7,8 +7,7 @@ namespace hfe::render {
 Camera::Camera(const CameraDesc& desc, int xResolution, int yResolution)
     : cameraToWorld_(desc.cameraToWorld), screen_(desc.screenWindow) {
   if (!desc.hasScreenWindow) {
-    const float frame =
-        desc.frameAspectRatio > 0 ? desc.frameAspectRatio : float(xResolution) / float(yResolution);
+    const float frame = desc.frameAspectRatio > 0 ? desc.frameAspectRatio : float(xResolution) / float(yResolution);
     if (frame > 1)
       screen_ = {-frame, frame, -1, 1};
     else

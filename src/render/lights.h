@@ -9,8 +9,8 @@
 namespace hfe::render {
 
 struct LightSample {
-  Vec3f wi;              // unit direction from the point towards the light
-  Rgb li;                // incident radiance (black: nothing arrives)
+  Vec3f wi;  // unit direction from the point towards the light
+  Rgb li;    // incident radiance (black: nothing arrives)
   // The shadow ray, as pbrt-v2's VisibilityTester: origin p, direction shadowDir, t in (eps, tFar).
   // For point and spot lights shadowDir = lightPos - p and tFar = 1, so its near end scales with distance.
   Vec3f shadowDir;

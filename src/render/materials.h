@@ -10,8 +10,8 @@ namespace hfe::render {
 // What shading needs to know about a hit. Normals are world-space unit vectors.
 struct ShadingPoint {
   Vec3f p;
-  Vec3f ng;  // geometric normal
-  Vec3f ns;  // shading normal (== ng for flat shading)
+  Vec3f ng;            // geometric normal
+  Vec3f ns;            // shading normal (== ng for flat shading)
   float u = 0, v = 0;  // the shape's texture coordinates
 };
 

@@ -5,12 +5,13 @@
 namespace hfe::render {
 
 ParamSet::ParamSet(std::vector<pbrt::Param> params, const pbrt::Lexer& lexer, int line, std::string directive)
-    : params_(std::move(params)), used_(params_.size(), false), lexer_(lexer), line_(line),
+    : params_(std::move(params)),
+      used_(params_.size(), false),
+      lexer_(lexer),
+      line_(line),
       directive_(std::move(directive)) {}
 
-void ParamSet::error(int line, const std::string& message) const {
-  lexer_.error(line, directive_ + ": " + message);
-}
+void ParamSet::error(int line, const std::string& message) const { lexer_.error(line, directive_ + ": " + message); }
 
 const pbrt::Param* ParamSet::find(std::string_view name, std::initializer_list<std::string_view> types,
                                   const char* expected) {
@@ -25,8 +26,8 @@ const pbrt::Param* ParamSet::find(std::string_view name, std::initializer_list<s
     wrongType = &params_[i];
   }
   if (wrongType)
-    error(wrongType->line, "parameter \"" + std::string(name) + "\" must be " + expected + ", not \"" +
-                               wrongType->type + "\"");
+    error(wrongType->line,
+          "parameter \"" + std::string(name) + "\" must be " + expected + ", not \"" + wrongType->type + "\"");
   return nullptr;
 }
 
@@ -122,8 +123,7 @@ void ParamSet::markUsed(std::string_view name) {
 
 void ParamSet::checkAllUsed() const {
   for (size_t i = 0; i < params_.size(); ++i)
-    if (!used_[i])
-      error(params_[i].line, "unsupported parameter \"" + params_[i].type + " " + params_[i].name + "\"");
+    if (!used_[i]) error(params_[i].line, "unsupported parameter \"" + params_[i].type + " " + params_[i].name + "\"");
 }
 
 }  // namespace hfe::render

@@ -49,8 +49,7 @@ class ParamSet {
  private:
   // The parameter of that name with one of the types, or nullptr; a parameter of that name with another
   // type is an error.
-  const pbrt::Param* find(std::string_view name, std::initializer_list<std::string_view> types,
-                          const char* expected);
+  const pbrt::Param* find(std::string_view name, std::initializer_list<std::string_view> types, const char* expected);
   double single(const pbrt::Param& p, size_t tuple);
 
   std::vector<pbrt::Param> params_;

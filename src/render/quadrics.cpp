@@ -71,13 +71,11 @@ bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
       double t0, t1;
       if (!quadratic(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z,
                      2 * (double(d.x) * o.x + double(d.y) * o.y + double(d.z) * o.z),
-                     double(o.x) * o.x + double(o.y) * o.y + double(o.z) * o.z - double(q.radius) * q.radius,
-                     &t0, &t1))
+                     double(o.x) * o.x + double(o.y) * o.y + double(o.z) * o.z - double(q.radius) * q.radius, &t0, &t1))
         return false;
       auto accept = [&](Vec3f p) {
         if (p.x == 0 && p.y == 0) p.x = 1e-5f * q.radius;
-        return !((q.zMin > -q.radius && p.z < q.zMin) || (q.zMax < q.radius && p.z > q.zMax) ||
-                 phiOf(p) > q.phiMax);
+        return !((q.zMin > -q.radius && p.z < q.zMin) || (q.zMax < q.radius && p.z > q.zMax) || phiOf(p) > q.phiMax);
       };
       if (!nearestRoot(r, t0, t1, accept, &t, &p)) return false;
       Vec3f pp = p;
@@ -106,7 +104,8 @@ bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
 LocalRay localRay(RTCRayN* ray, unsigned n, unsigned i) {
   return {{RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)},
           {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)},
-          RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i)};
+          RTCRayN_tnear(ray, n, i),
+          RTCRayN_tfar(ray, n, i)};
 }
 
 void boundsFunction(const RTCBoundsFunctionArguments* args) {

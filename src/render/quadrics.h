@@ -10,10 +10,10 @@
 namespace hfe::render {
 
 struct Quadric {
-  ShapeKind kind;  // Cylinder, Sphere or Disk
+  ShapeKind kind;                                         // Cylinder, Sphere or Disk
   float radius, zMin, zMax, phiMax, height, innerRadius;  // phiMax in radians
-  float thetaMin = 0, thetaMax = 0;                         // sphere
-  unsigned geomID = RTC_INVALID_GEOMETRY_ID;                // in its instanced scene
+  float thetaMin = 0, thetaMax = 0;                       // sphere
+  unsigned geomID = RTC_INVALID_GEOMETRY_ID;              // in its instanced scene
 };
 
 Quadric makeQuadric(const ShapeDesc& shape);

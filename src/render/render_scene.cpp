@@ -32,8 +32,8 @@ void objectRay(const Transform& objectToWorld, const Ray& ray, Vec3d* o, Vec3d* 
 // Recomputes a heightfield hit's t and barycentrics from its primID alone (Moller-Trumbore in double),
 // so that shading depends only on which triangle was hit, not on which accelerator reported it: the DDA
 // and Embree's triangle intersector round differently in the last bits.
-void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToWorld, const Ray& ray,
-                          unsigned primID, float* t, float* u, float* v) {
+void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToWorld, const Ray& ray, unsigned primID,
+                          float* t, float* u, float* v) {
   const hfe::CellTriangle c = hfe::cellOfPrimitive(hf, primID);
   const Vec3d a = toDouble(hf.vertex(c.i, c.j));
   const Vec3d b = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1));
@@ -66,8 +66,7 @@ struct RenderScene::ShapeData {
   std::vector<Vec3f> p, n;
 };
 
-RenderScene::RenderScene(const SceneDesc& scene, const BuildOptions& options)
-    : desc_(scene), options_(options) {
+RenderScene::RenderScene(const SceneDesc& scene, const BuildOptions& options) : desc_(scene), options_(options) {
   textures_ = std::make_unique<TextureSet>(scene.textures);
   stats_.textureBytes = textures_->imageBytes();
   device_ = rtcNewDevice(nullptr);
@@ -113,8 +112,8 @@ void RenderScene::release() {
 void RenderScene::checkDevice(const ShapeDesc* s) const {
   const RTCError e = rtcGetDeviceError(device_);
   if (e == RTC_ERROR_NONE) return;
-  throw Error((s ? s->location.str() + ": Shape \"" + s->typeName + "\": " : std::string()) + "Embree error: " +
-              util::embreeErrorName(e));
+  throw Error((s ? s->location.str() + ": Shape \"" + s->typeName + "\": " : std::string()) +
+              "Embree error: " + util::embreeErrorName(e));
 }
 
 unsigned RenderScene::addInstance(RTCScene child, const Transform& objectToWorld) {
@@ -135,8 +134,8 @@ unsigned RenderScene::addInstance(RTCScene child, const Transform& objectToWorld
 void RenderScene::addHeightfield(const ShapeDesc& s, ShapeData* d) {
   const hfe::Heightfield& hf = *s.heightfield;
   d->heightfield = &hf;
-  const bool smooth = options_.shading == ShadingMode::Smooth ||
-                      (options_.shading == ShadingMode::Auto && s.smoothByDefault);
+  const bool smooth =
+      options_.shading == ShadingMode::Smooth || (options_.shading == ShadingMode::Auto && s.smoothByDefault);
   const int64_t before = memory_->current();
   RTCScene child = rtcNewScene(device_);
   childScenes_.push_back(child);
@@ -229,7 +228,8 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
   const ShapeData& d = *shapes_[size_t(shapeOfTopGeometry_[top])];
   float t = r.tfar, u = rh.hit.u, v = rh.hit.v;
   const unsigned prim = rh.hit.primID;
-  if (d.desc->kind == ShapeKind::Heightfield) refineHeightfieldHit(*d.heightfield, d.objectToWorld, ray, prim, &t, &u, &v);
+  if (d.desc->kind == ShapeKind::Heightfield)
+    refineHeightfieldHit(*d.heightfield, d.objectToWorld, ray, prim, &t, &u, &v);
   ShadingPoint& sp = out->sp;
   sp.p = ray.org + ray.dir * t;
   out->material = d.desc->material;

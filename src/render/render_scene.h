@@ -32,8 +32,8 @@ struct BuildOptions {
 struct BuildStats {
   int heightfields = 0;
   uint64_t heightfieldSamples = 0;
-  size_t hfeBytes = 0;       // hfe::heightfieldGeometryBytes of the DDA geometries
-  size_t normalsBytes = 0;   // hfe::ShadingNormals built for smooth-shaded heightfields
+  size_t hfeBytes = 0;                 // hfe::heightfieldGeometryBytes of the DDA geometries
+  size_t normalsBytes = 0;             // hfe::ShadingNormals built for smooth-shaded heightfields
   int64_t embreeHeightfieldBytes = 0;  // Embree's allocations while building the heightfields' scenes
   int64_t embreeBytes = 0;             // all Embree allocations alive after the build
   size_t textureBytes = 0;
@@ -85,7 +85,7 @@ class RenderScene {
   std::vector<RTCScene> childScenes_;
   std::vector<RTCGeometry> ddaGeometries_;  // released with hfe::releaseHeightfieldGeometry, last
   std::vector<std::unique_ptr<ShapeData>> shapes_;
-  std::vector<int> shapeOfTopGeometry_;  // top-level geomID (instance or mesh) -> index into shapes_
+  std::vector<int> shapeOfTopGeometry_;          // top-level geomID (instance or mesh) -> index into shapes_
   std::unique_ptr<util::MemoryMonitor> memory_;  // Embree's allocations on device_
   BuildStats stats_;
 };

@@ -37,10 +37,10 @@ struct SamplerDesc {
 
 struct CameraDesc {
   Transform cameraToWorld;
-  float fov = 90;               // degrees, across the shorter image axis
-  bool hasScreenWindow = false;  // else derived from the frame aspect ratio, as pbrt
+  float fov = 90;                       // degrees, across the shorter image axis
+  bool hasScreenWindow = false;         // else derived from the frame aspect ratio, as pbrt
   std::array<float, 4> screenWindow{};  // xmin xmax ymin ymax
-  float frameAspectRatio = 0;  // 0: xResolution / yResolution
+  float frameAspectRatio = 0;           // 0: xResolution / yResolution
 };
 
 // A texture value that is either a constant or one of SceneDesc::textures.
@@ -58,9 +58,9 @@ struct TextureDesc {
   bool isFloat = false;  // a "float" texture; its value is read from the red channel of evaluate()
   TextureKind kind = TextureKind::Constant;
   float su = 1, sv = 1, du = 0, dv = 0;  // pbrt's uv mapping: (s, t) = (su*u + du, sv*v + dv)
-  Rgb value;                              // Constant
-  TextureRef tex1, tex2;                  // Checkerboard
-  std::string path;                       // Imagemap: the file, resolved
+  Rgb value;                             // Constant
+  TextureRef tex1, tex2;                 // Checkerboard
+  std::string path;                      // Imagemap: the file, resolved
   TextureWrap wrap = TextureWrap::Repeat;
   float scale = 1;
   bool gamma = false;
@@ -77,10 +77,10 @@ enum class LightKind { Point, Distant, Spot };
 
 struct LightDesc {
   LightKind kind = LightKind::Point;
-  Rgb intensity;        // I (point, spot) or L (distant), times "scale"
-  Vec3f position;       // point, spot: world space
-  Vec3f direction;      // distant: world-space unit vector towards the light
-  Transform worldToLight;  // spot: the cone axis is the light's +z
+  Rgb intensity;                                 // I (point, spot) or L (distant), times "scale"
+  Vec3f position;                                // point, spot: world space
+  Vec3f direction;                               // distant: world-space unit vector towards the light
+  Transform worldToLight;                        // spot: the cone axis is the light's +z
   float cosTotalWidth = 0, cosFalloffStart = 0;  // spot
 };
 

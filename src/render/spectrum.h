@@ -11,7 +11,12 @@ struct Rgb {
   bool isBlack() const { return r == 0 && g == 0 && b == 0; }
   // pbrt's luminance weights, used where a colour texture is read as a float.
   float luminance() const { return 0.212671f * r + 0.715160f * g + 0.072169f * b; }
-  Rgb& operator+=(Rgb o) { r += o.r; g += o.g; b += o.b; return *this; }
+  Rgb& operator+=(Rgb o) {
+    r += o.r;
+    g += o.g;
+    b += o.b;
+    return *this;
+  }
 };
 
 inline Rgb operator+(Rgb a, Rgb b) { return {a.r + b.r, a.g + b.g, a.b + b.b}; }

@@ -55,8 +55,8 @@ class ImageTexture final : public Texture {
     if (!std::isfinite(fs) || !std::isfinite(ft) || std::fabs(fs) > 1e9f || std::fabs(ft) > 1e9f) return Rgb(0);
     const int s0 = int(fs), t0 = int(ft);
     const float ds = s - fs, dt = t - ft;
-    return (1 - ds) * (1 - dt) * texel(s0, t0) + (1 - ds) * dt * texel(s0, t0 + 1) +
-           ds * (1 - dt) * texel(s0 + 1, t0) + ds * dt * texel(s0 + 1, t0 + 1);
+    return (1 - ds) * (1 - dt) * texel(s0, t0) + (1 - ds) * dt * texel(s0, t0 + 1) + ds * (1 - dt) * texel(s0 + 1, t0) +
+           ds * dt * texel(s0 + 1, t0 + 1);
   }
 
  private:

@@ -57,9 +57,7 @@ bool Matrix4::inverse(Matrix4* out) const {
   return true;
 }
 
-Transform::Transform(const Matrix4& m) : m_(m), inv_(Matrix4::identity()) {
-  invertible_ = m.inverse(&inv_);
-}
+Transform::Transform(const Matrix4& m) : m_(m), inv_(Matrix4::identity()) { invertible_ = m.inverse(&inv_); }
 
 Vec3f Transform::point(Vec3f p) const {
   const auto& a = m_.m;

@@ -22,8 +22,7 @@ struct Matrix4 {
 class Transform {
  public:
   Transform() : m_(Matrix4::identity()), inv_(Matrix4::identity()) {}
-  Transform(const Matrix4& m, const Matrix4& inv, bool invertible = true)
-      : m_(m), inv_(inv), invertible_(invertible) {}
+  Transform(const Matrix4& m, const Matrix4& inv, bool invertible = true) : m_(m), inv_(inv), invertible_(invertible) {}
   // Computes the inverse; a singular matrix gives a Transform with invertible() false.
   explicit Transform(const Matrix4& m);
 

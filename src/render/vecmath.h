@@ -23,9 +23,7 @@ inline Vec3f operator*(float s, Vec3f a) { return a * s; }
 inline Vec3f operator/(Vec3f a, float s) { return a * (1.0f / s); }
 inline float dot(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline float absDot(Vec3f a, Vec3f b) { return std::fabs(dot(a, b)); }
-inline Vec3f cross(Vec3f a, Vec3f b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+inline Vec3f cross(Vec3f a, Vec3f b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 inline float lengthSquared(Vec3f a) { return dot(a, a); }
 inline float length(Vec3f a) { return std::sqrt(dot(a, a)); }
 inline Vec3f normalize(Vec3f a) { return a / length(a); }

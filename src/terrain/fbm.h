@@ -12,7 +12,7 @@ struct FbmParams {
   float baseFrequency = 4.0f;  // features of the first octave across the field
   float lacunarity = 2.0f;
   float gain = 0.5f;
-  float amplitude = 1.0f;      // heights span about [-amplitude, amplitude] before the sea is applied
+  float amplitude = 1.0f;  // heights span about [-amplitude, amplitude] before the sea is applied
   // Fraction of samples that end up flat at sea level: the heights below that quantile are set to it.
   float seaFraction = 0.0f;
 };

@@ -66,7 +66,8 @@ long checkCase(RTCDevice device, const Case& c) {
       const hfe::Vec3 v = hf.vertex(i, j);
       if (bitsOf(v.x) != bitsOf(b[0]) || bitsOf(v.y) != bitsOf(b[1]) || bitsOf(v.z) != bitsOf(b[2])) {
         char d[160];
-        std::snprintf(d, sizeof d, "vertex() (%.9g, %.9g, %.9g), mesh (%.9g, %.9g, %.9g)", v.x, v.y, v.z, b[0], b[1], b[2]);
+        std::snprintf(d, sizeof d, "vertex() (%.9g, %.9g, %.9g), mesh (%.9g, %.9g, %.9g)", v.x, v.y, v.z, b[0], b[1],
+                      b[2]);
         report("vertex() differs from newTriangleGeometry's buffer", i, j, d);
       }
       const float fx = std::fma(float(i), c.placement.dx, c.placement.x0);
@@ -112,8 +113,8 @@ long checkCase(RTCDevice device, const Case& c) {
     }
   rtcReleaseScene(scene);
   hfe::releaseHeightfieldGeometry(dda);
-  std::printf("  x0=%g dx=%g y0=%g dy=%g, %ux%u: %ld mismatches (%ld coordinates an FMA would move)\n",
-              c.placement.x0, c.placement.dx, c.placement.y0, c.placement.dy, c.nx, c.ny, bad, contracted);
+  std::printf("  x0=%g dx=%g y0=%g dy=%g, %ux%u: %ld mismatches (%ld coordinates an FMA would move)\n", c.placement.x0,
+              c.placement.dx, c.placement.y0, c.placement.dy, c.nx, c.ny, bad, contracted);
   return bad;
 }
 

@@ -54,9 +54,9 @@ std::string hex(float f) {
 std::string describe(const char* kind, Path path, size_t index, const Ray& r, const TraceResult& dda,
                      const TraceResult& bvh) {
   std::ostringstream s;
-  s << kind << " [" << pathName(path) << " ray " << index << "] org (" << hex(r.org.x) << ", " << hex(r.org.y)
-    << ", " << hex(r.org.z) << ") dir (" << hex(r.dir.x) << ", " << hex(r.dir.y) << ", " << hex(r.dir.z)
-    << ") tnear " << hex(r.tnear) << " tfar " << hex(r.tfar) << "\n";
+  s << kind << " [" << pathName(path) << " ray " << index << "] org (" << hex(r.org.x) << ", " << hex(r.org.y) << ", "
+    << hex(r.org.z) << ") dir (" << hex(r.dir.x) << ", " << hex(r.dir.y) << ", " << hex(r.dir.z) << ") tnear "
+    << hex(r.tnear) << " tfar " << hex(r.tfar) << "\n";
   auto one = [&](const char* who, const TraceResult& x) {
     s << "    " << who << ": ";
     if (!x.hit) {
@@ -67,9 +67,9 @@ std::string describe(const char* kind, Path path, size_t index, const Ray& r, co
       s << "occluded\n";
       return;
     }
-    s << "geomID " << x.geomID << " instID " << x.instID << " primID " << x.primID << " t " << hex(x.t)
-      << " (" << x.t << ") u " << hex(x.u) << " v " << hex(x.v) << " Ng (" << hex(x.ng[0]) << ", "
-      << hex(x.ng[1]) << ", " << hex(x.ng[2]) << ")\n";
+    s << "geomID " << x.geomID << " instID " << x.instID << " primID " << x.primID << " t " << hex(x.t) << " (" << x.t
+      << ") u " << hex(x.u) << " v " << hex(x.v) << " Ng (" << hex(x.ng[0]) << ", " << hex(x.ng[1]) << ", "
+      << hex(x.ng[2]) << ")\n";
   };
   one("expected (triangle BVH)", bvh);
   one("got (DDA)", dda);
@@ -201,8 +201,8 @@ AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& r
     char line[256];
     for (size_t k = 0; k < near.size() && k < 6; ++k) {
       const auto& c = near[k];
-      std::snprintf(line, sizeof line, "    brute force: geomID %u primID %u t %.9g u %.6g v %.6g (%s)\n",
-                    c.geomID, c.primID, c.h.t, c.h.u, c.h.v, c.marginal ? "marginal" : "robust");
+      std::snprintf(line, sizeof line, "    brute force: geomID %u primID %u t %.9g u %.6g v %.6g (%s)\n", c.geomID,
+                    c.primID, c.h.t, c.h.u, c.h.v, c.marginal ? "marginal" : "robust");
       text += line;
     }
     if (near.empty()) text += "    brute force: no triangle within rounding of the segment\n";
@@ -220,8 +220,7 @@ AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& r
       ok = !robust && !near.empty();
     } else {
       bool ma = false, mb = false;
-      ok = Classifier::validReport(near, dda[i], &ma) && Classifier::validReport(near, bvh[i], &mb) &&
-           (ma || mb);
+      ok = Classifier::validReport(near, dda[i], &ma) && Classifier::validReport(near, bvh[i], &mb) && (ma || mb);
     }
     if (ok)
       ++s.grazing;
@@ -301,11 +300,9 @@ AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& r
     const double ngScale = kFloatEps * length(e1) * length(e2);
     const double emax = std::max({length(e1), length(e2), length(triA[2] - triA[1])});
     const double ngScaleBvh =
-        ngScale +
-        kFloatEps * emax * (length(triA[0] - ray.org) + oe + std::abs(double(b.t)) * length(ray.dir));
+        ngScale + kFloatEps * emax * (length(triA[0] - ray.org) + oe + std::abs(double(b.t)) * length(ray.dir));
     auto ngDiff = [](const std::array<float, 3>& x, DVec y) {
-      return std::max(
-          {std::abs(double(x[0]) - y.x), std::abs(double(x[1]) - y.y), std::abs(double(x[2]) - y.z)});
+      return std::max({std::abs(double(x[0]) - y.x), std::abs(double(x[1]) - y.y), std::abs(double(x[2]) - y.z)});
     };
     const double dngExact = ngDiff(a.ng, ngRef);
     const double dng = ngDiff(a.ng, {b.ng[0], b.ng[1], b.ng[2]});
@@ -333,15 +330,15 @@ AgreementStats compareResults(const SceneSetup& setup, const std::vector<Ray>& r
 void report(const std::string& name, const AgreementStats& s) {
   char line[1024];
   std::snprintf(line, sizeof line,
-                "[agreement] %-44s rays %8" PRIu64 " hits %8" PRIu64 " agree %8" PRIu64
-                " sharedEdge %4" PRIu64 " grazing %3" PRIu64 " mismatches %3" PRIu64 " (hitMiss %" PRIu64
-                " primID %" PRIu64 " geom/inst %" PRIu64 " t %" PRIu64 " uv %" PRIu64 " Ng %" PRIu64
-                " lanes %" PRIu64 " unclassified %" PRIu64
+                "[agreement] %-44s rays %8" PRIu64 " hits %8" PRIu64 " agree %8" PRIu64 " sharedEdge %4" PRIu64
+                " grazing %3" PRIu64 " mismatches %3" PRIu64 " (hitMiss %" PRIu64 " primID %" PRIu64
+                " geom/inst %" PRIu64 " t %" PRIu64 " uv %" PRIu64 " Ng %" PRIu64 " lanes %" PRIu64
+                " unclassified %" PRIu64
                 ") max|dt|/t %.3g (%.3g ulp-bound) max uv err %.3g (%.3g) "
                 "max Ng rel err %.3g (%.3g; DDA vs exact %.3g)",
-                name.c_str(), s.rays, s.hits, s.agree, s.sharedEdge, s.grazing, s.mismatches(), s.hitMiss,
-                s.primID, s.geomOrInst, s.t, s.uv, s.ng, s.laneWritten, s.unclassified, s.maxRelDt,
-                s.maxDtUlps, s.maxUvErr, s.maxUvUlps, s.maxNgRelErr, s.maxNgUlps, s.maxNgExactUlps);
+                name.c_str(), s.rays, s.hits, s.agree, s.sharedEdge, s.grazing, s.mismatches(), s.hitMiss, s.primID,
+                s.geomOrInst, s.t, s.uv, s.ng, s.laneWritten, s.unclassified, s.maxRelDt, s.maxDtUlps, s.maxUvErr,
+                s.maxUvUlps, s.maxNgRelErr, s.maxNgUlps, s.maxNgExactUlps);
   std::cout << line << std::endl;
   using ::testing::Test;
   auto num = [](double v) {

@@ -35,9 +35,7 @@ struct AgreementStats {
   double maxNgExactUlps = 0;
   std::vector<std::string> examples;  // the first few mismatches, with hex floats
 
-  uint64_t mismatches() const {
-    return hitMiss + primID + geomOrInst + t + uv + ng + laneWritten + unclassified;
-  }
+  uint64_t mismatches() const { return hitMiss + primID + geomOrInst + t + uv + ng + laneWritten + unclassified; }
   void add(const AgreementStats& o);
 };
 

@@ -111,14 +111,12 @@ inline BruteHit bruteForceNearest(const Heightfield& hf, const DRay& ray) {
 // whose x range meets the segment's part inside that row (one cell of padding each way), with the segment
 // first clipped to the heightfield's box. A superset of the triangles the segment meets, so a search
 // over it is as exact as one over all triangles, at the cost of the cells along the ray only.
-inline void forEachCandidate(const Heightfield& hf, const DRay& ray,
-                             const std::function<void(unsigned)>& visit) {
+inline void forEachCandidate(const Heightfield& hf, const DRay& ray, const std::function<void(unsigned)>& visit) {
   const Placement& pl = hf.placement();
   const double dx = pl.dx, dy = pl.dy;
   const double xlo = pl.x0 - dx, xhi = double(pl.x0) + double(hf.nx()) * dx;
   const double ylo = pl.y0 - dy, yhi = double(pl.y0) + double(hf.ny()) * dy;
-  const double zpad =
-      1e-6 * std::max({1.0, std::abs(double(hf.minHeight())), std::abs(double(hf.maxHeight()))});
+  const double zpad = 1e-6 * std::max({1.0, std::abs(double(hf.minHeight())), std::abs(double(hf.maxHeight()))});
   const double zlo = hf.minHeight() - zpad, zhi = hf.maxHeight() + zpad;
   auto clip = [](double o, double d, double lo, double hi, double& t0, double& t1) {
     if (d == 0) return o >= lo && o <= hi;

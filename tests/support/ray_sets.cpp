@@ -97,8 +97,7 @@ std::vector<Ray> grazingRays(const Heightfield& hf, int count, uint64_t seed) {
     const double phi = r.uniform(0, 2 * M_PI);
     const double elev = r.uniform(1, 3) * M_PI / 180 * (r.coin() ? 1 : -1);
     const DVec d = util::elevationAzimuth(elev, phi);
-    const DVec p{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y,
-                 b.lo.z + r.uniform() * b.ext.z};
+    const DVec p{b.lo.x + r.uniform() * b.ext.x, b.lo.y + r.uniform() * b.ext.y, b.lo.z + r.uniform() * b.ext.z};
     return makeRay(p - (1.5 * b.L) * d, d);
   });
 }
@@ -122,12 +121,8 @@ std::vector<Ray> axisParallelRays(const Heightfield& hf, int count, uint64_t see
     // Horizontal rays: heights through the box and a little beyond, never exactly in a flat field's plane.
     auto horizontalZ = [&] { return float(b.lo.z - 0.1 * b.H + r.uniform() * (b.ext.z + 0.2 * b.H)); };
     switch (kind) {
-      case 0:
-        ray.dir.x = signedZero(r);
-        break;
-      case 1:
-        ray.dir.y = signedZero(r);
-        break;
+      case 0: ray.dir.x = signedZero(r); break;
+      case 1: ray.dir.y = signedZero(r); break;
       case 2:  // horizontal, inside the height range
         ray.dir.z = signedZero(r);
         ray.org.z = horizontalZ();
@@ -217,8 +212,7 @@ std::vector<Ray> insideRays(const Heightfield& hf, int count, uint64_t seed) {
 
 std::vector<Ray> belowSurfaceRays(const Heightfield& hf, int count, uint64_t seed) {
   return generate(hf, count, seed, [&](Rng& r, const Box& b) -> std::optional<Ray> {
-    const double x = b.lo.x + r.uniform(0.001, 0.999) * b.ext.x,
-                 y = b.lo.y + r.uniform(0.001, 0.999) * b.ext.y;
+    const double x = b.lo.x + r.uniform(0.001, 0.999) * b.ext.x, y = b.lo.y + r.uniform(0.001, 0.999) * b.ext.y;
     const double z = surfaceHeight(hf, x, y) - r.uniform(0.001, 0.3) * b.H;
     const Vec3 o = toFloat({x, y, z});
     if (!(double(o.z) < surfaceHeight(hf, o.x, o.y))) return std::nullopt;

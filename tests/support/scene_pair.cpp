@@ -14,8 +14,8 @@ Device::Device() : device_(rtcNewDevice(nullptr)) {
 }
 Device::~Device() { rtcReleaseDevice(device_); }
 void Device::onError(void* self, RTCError code, const char* message) {
-  static_cast<Device*>(self)->errors_.push_back("Embree error (" + util::embreeErrorName(code) + "): " +
-                                                (message ? message : ""));
+  static_cast<Device*>(self)->errors_.push_back("Embree error (" + util::embreeErrorName(code) +
+                                                "): " + (message ? message : ""));
 }
 
 // Deterministic, so that the closest accepted hit is often behind a rejected one.
@@ -39,8 +39,8 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   bvhScene_ = rtcNewScene(device);
   // Embree's default traversal loses box hits far from the origin (x0 = 1e6 misses interior hits): the
   // oracle must be the exact one.
-  const RTCSceneFlags flags = RTCSceneFlags(
-      RTC_SCENE_FLAG_ROBUST | (setup_.filterInContext ? RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION : 0));
+  const RTCSceneFlags flags =
+      RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | (setup_.filterInContext ? RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION : 0));
   rtcSetSceneFlags(ddaScene_, flags);
   rtcSetSceneFlags(bvhScene_, flags);
   for (size_t k = 0; k < setup_.heightfields.size(); ++k) {

@@ -16,8 +16,8 @@ inline std::filesystem::path sharedFile(const std::string& relative) {
 }  // namespace hfe::test
 
 // Skips the current test, with the path it looked for, when a shared file is absent.
-#define HFE_REQUIRE_SHARED(var, relative)                                                        \
-  const std::filesystem::path var = ::hfe::test::sharedFile(relative);                           \
-  if (var.empty())                                                                               \
-    GTEST_SKIP() << "shared data absent: " << (::hfe::test::sharedDir() / (relative)).string()   \
-                 << " (set HFE_SHARED_DIR or -DHFE_SHARED_DIR to the shared/ folder)"
+#define HFE_REQUIRE_SHARED(var, relative)                                                    \
+  const std::filesystem::path var = ::hfe::test::sharedFile(relative);                       \
+  if (var.empty())                                                                           \
+  GTEST_SKIP() << "shared data absent: " << (::hfe::test::sharedDir() / (relative)).string() \
+               << " (set HFE_SHARED_DIR or -DHFE_SHARED_DIR to the shared/ folder)"

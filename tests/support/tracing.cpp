@@ -8,22 +8,14 @@ namespace hfe::test {
 
 const char* pathName(Path path) {
   switch (path) {
-    case Path::Intersect1:
-      return "rtcIntersect1";
-    case Path::Intersect4:
-      return "rtcIntersect4";
-    case Path::Intersect8:
-      return "rtcIntersect8";
-    case Path::Intersect16:
-      return "rtcIntersect16";
-    case Path::Occluded1:
-      return "rtcOccluded1";
-    case Path::Occluded4:
-      return "rtcOccluded4";
-    case Path::Occluded8:
-      return "rtcOccluded8";
-    case Path::Occluded16:
-      return "rtcOccluded16";
+    case Path::Intersect1: return "rtcIntersect1";
+    case Path::Intersect4: return "rtcIntersect4";
+    case Path::Intersect8: return "rtcIntersect8";
+    case Path::Intersect16: return "rtcIntersect16";
+    case Path::Occluded1: return "rtcOccluded1";
+    case Path::Occluded4: return "rtcOccluded4";
+    case Path::Occluded8: return "rtcOccluded8";
+    case Path::Occluded16: return "rtcOccluded16";
   }
   return "?";
 }
@@ -33,16 +25,12 @@ namespace {
 int packetWidth(Path path) {
   switch (path) {
     case Path::Intersect4:
-    case Path::Occluded4:
-      return 4;
+    case Path::Occluded4: return 4;
     case Path::Intersect8:
-    case Path::Occluded8:
-      return 8;
+    case Path::Occluded8: return 8;
     case Path::Intersect16:
-    case Path::Occluded16:
-      return 16;
-    default:
-      return 1;
+    case Path::Occluded16: return 16;
+    default: return 1;
   }
 }
 
@@ -62,14 +50,20 @@ struct Packet {
   using RayHit = std::conditional_t<N == 4, RTCRayHit4, std::conditional_t<N == 8, RTCRayHit8, RTCRayHit16>>;
   using RayOnly = std::conditional_t<N == 4, RTCRay4, std::conditional_t<N == 8, RTCRay8, RTCRay16>>;
   static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-    if constexpr (N == 4) rtcIntersect4(v, s, c, r);
-    else if constexpr (N == 8) rtcIntersect8(v, s, c, r);
-    else rtcIntersect16(v, s, c, r);
+    if constexpr (N == 4)
+      rtcIntersect4(v, s, c, r);
+    else if constexpr (N == 8)
+      rtcIntersect8(v, s, c, r);
+    else
+      rtcIntersect16(v, s, c, r);
   }
   static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) {
-    if constexpr (N == 4) rtcOccluded4(v, s, c, r);
-    else if constexpr (N == 8) rtcOccluded8(v, s, c, r);
-    else rtcOccluded16(v, s, c, r);
+    if constexpr (N == 4)
+      rtcOccluded4(v, s, c, r);
+    else if constexpr (N == 8)
+      rtcOccluded8(v, s, c, r);
+    else
+      rtcOccluded16(v, s, c, r);
   }
 };
 
@@ -90,18 +84,7 @@ void setRayLane(RayT& r, int k, const Ray& in) {
 }
 
 void setRay(RTCRay& r, const Ray& in) {
-  r.org_x = in.org.x;
-  r.org_y = in.org.y;
-  r.org_z = in.org.z;
-  r.dir_x = in.dir.x;
-  r.dir_y = in.dir.y;
-  r.dir_z = in.dir.z;
-  r.tnear = in.tnear;
-  r.tfar = in.tfar;
-  r.time = 0;
-  r.mask = ~0u;
-  r.id = 0;
-  r.flags = 0;
+  r = {in.org.x, in.org.y, in.org.z, in.tnear, in.dir.x, in.dir.y, in.dir.z, 0.0f, in.tfar, ~0u, 0u, 0u};
 }
 
 // The packet structs are arrays of 4-byte fields of N lanes each: lane k of field f is word f*N + k.
@@ -152,8 +135,8 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion, 
       TraceResult& res = out[base + k];
       if (!valid[k]) {
         res.active = false;
-        res.untouched = occlusion ? laneUntouched<typename P::RayOnly, N>(r, k)
-                                  : laneUntouched<typename P::RayHit, N>(rh, k);
+        res.untouched =
+            occlusion ? laneUntouched<typename P::RayOnly, N>(r, k) : laneUntouched<typename P::RayHit, N>(rh, k);
         continue;
       }
       if (occlusion) {
@@ -174,30 +157,16 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion, 
 }
 }  // namespace
 
-std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path,
-                               RTCFilterFunctionN filter) {
+std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path, RTCFilterFunctionN filter) {
   std::vector<TraceResult> out(rays.size());
   switch (path) {
-    case Path::Intersect4:
-      tracePackets<4>(scene, rays, false, filter, out);
-      return out;
-    case Path::Intersect8:
-      tracePackets<8>(scene, rays, false, filter, out);
-      return out;
-    case Path::Intersect16:
-      tracePackets<16>(scene, rays, false, filter, out);
-      return out;
-    case Path::Occluded4:
-      tracePackets<4>(scene, rays, true, filter, out);
-      return out;
-    case Path::Occluded8:
-      tracePackets<8>(scene, rays, true, filter, out);
-      return out;
-    case Path::Occluded16:
-      tracePackets<16>(scene, rays, true, filter, out);
-      return out;
-    default:
-      break;
+    case Path::Intersect4: tracePackets<4>(scene, rays, false, filter, out); return out;
+    case Path::Intersect8: tracePackets<8>(scene, rays, false, filter, out); return out;
+    case Path::Intersect16: tracePackets<16>(scene, rays, false, filter, out); return out;
+    case Path::Occluded4: tracePackets<4>(scene, rays, true, filter, out); return out;
+    case Path::Occluded8: tracePackets<8>(scene, rays, true, filter, out); return out;
+    case Path::Occluded16: tracePackets<16>(scene, rays, true, filter, out); return out;
+    default: break;
   }
   for (size_t i = 0; i < rays.size(); ++i) {
     RTCIntersectContext ctx;

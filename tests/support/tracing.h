@@ -13,16 +13,7 @@ struct Ray {
   float tnear = 0, tfar = 1.0f / 0.0f;
 };
 
-enum class Path {
-  Intersect1,
-  Intersect4,
-  Intersect8,
-  Intersect16,
-  Occluded1,
-  Occluded4,
-  Occluded8,
-  Occluded16
-};
+enum class Path { Intersect1, Intersect4, Intersect8, Intersect16, Occluded1, Occluded4, Occluded8, Occluded16 };
 const char* pathName(Path path);
 bool isOcclusion(Path path);
 inline constexpr Path kAllPaths[] = {Path::Intersect1, Path::Intersect4, Path::Intersect8, Path::Intersect16,
@@ -36,8 +27,7 @@ struct TraceResult {
   bool hit = false;       // a hit, or occluded
   float t = 0, u = 0, v = 0;
   std::array<float, 3> ng{};
-  unsigned primID = RTC_INVALID_GEOMETRY_ID, geomID = RTC_INVALID_GEOMETRY_ID,
-           instID = RTC_INVALID_GEOMETRY_ID;
+  unsigned primID = RTC_INVALID_GEOMETRY_ID, geomID = RTC_INVALID_GEOMETRY_ID, instID = RTC_INVALID_GEOMETRY_ID;
 };
 std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Path path,
                                RTCFilterFunctionN contextFilter = nullptr);

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Checks that every C++ file of the tree is formatted as .clang-format says (Debian's clang-format); fails
+# with the list of files that differ. Fix one with: clang-format -i FILE.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+format=$(command -v clang-format || true)
+if [ -z "$format" ]; then
+  echo "check-format: clang-format is missing (scripts/install-deps.sh installs it)" >&2
+  exit 1
+fi
+
+# Not yet formatted (files other work was changing when the check came in): their owners apply
+# clang-format -i to them and take them off this list, until it is empty.
+not_yet=(
+  src/dda.h src/hf_terrain.cpp src/hf_bench.cpp src/bench/accuracy.h src/bench/benchmark_run.cpp
+  src/bench/grid_geometry.cpp src/bench/methods.cpp src/bench/methods.h src/bench/plots.cpp src/bench/plots.h
+  src/bench/rays.cpp src/bench/record_output.cpp src/bench/render_error.cpp src/bench/render_error.h
+  src/bench/report.cpp src/bench/report.h src/bench/report_markdown.cpp src/bench/report_plots.cpp
+  src/bench/report_run.cpp src/bench/targets.cpp src/bench/terrains.cpp src/bench/terrains.h
+  src/bench/trace.cpp tests/test_bench_cli.cpp tests/test_bench_grid.cpp tests/test_bench_quick.cpp
+  tests/test_bench_targets.cpp python/module.cpp tests/test_scene_parser.cpp
+)
+
+# The C++ files git tracks; in an export without git (scripts/check-fresh-machine.sh), those of the tree
+# outside the build folders.
+sources() {
+  if command -v git >/dev/null && git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    git ls-files '*.cpp' '*.h'
+  else
+    find . -path './build*' -prune -o -type f \( -name '*.cpp' -o -name '*.h' \) -print | sed 's#^\./##' | sort
+  fi
+}
+
+differ=()
+while IFS= read -r f; do
+  for skip in "${not_yet[@]}"; do [ "$f" = "$skip" ] && continue 2; done
+  "$format" --style=file "$f" | cmp -s - "$f" || differ+=("$f")
+done < <(sources)
+if ((${#differ[@]})); then
+  echo "check-format: these files differ from .clang-format (clang-format -i FILE fixes one):" >&2
+  printf '  %s\n' "${differ[@]}" >&2
+  exit 1
+fi
+echo "check-format: every C++ file is formatted"
