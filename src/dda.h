@@ -72,7 +72,6 @@ inline AxisWalk axisWalk(float o, float d) {
   return {0, o, 0.0f};
 }
 
-
 // The cell the walk starts in at t, from the point p = o + t*d: cellIndex(p), then moved back along the
 // ray while the walk's own crossing arithmetic says the ray reaches that cell after t, or within
 // rounding of it. Far from the origin p rounds by up to half an ulp of the coordinates (1/32 of a unit
