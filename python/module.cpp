@@ -136,8 +136,8 @@ RayBatch rayBatch(py::handle origins, py::handle directions, py::handle tnear, p
   b.directions = vectors(directions, "directions");
   b.n = size_t(b.origins.shape(0));
   if (size_t(b.directions.shape(0)) != b.n)
-    argError("directions", "has " + std::to_string(b.directions.shape(0)) + " rays, origins has " +
-                               std::to_string(b.n));
+    argError("directions",
+             "has " + std::to_string(b.directions.shape(0)) + " rays, origins has " + std::to_string(b.n));
   b.tnear = rayParam(tnear, "tnear", b.n, true);
   b.tfar = rayParam(tfar, "tfar", b.n, false);
   return b;
@@ -150,7 +150,9 @@ class Device {
  public:
   Device() {
     device_ = rtcNewDevice(nullptr);
-    if (!device_) throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    if (!device_)
+      throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) +
+                               ")");
     rtcSetDeviceErrorFunction(device_, &Device::onError, this);
     rtcSetDeviceMemoryMonitorFunction(device_, &Device::onMemory, this);
   }
@@ -340,8 +342,7 @@ size_t triangleMeshBytes(const hfe::Heightfield& hf) {
 std::unique_ptr<PyHeightfield> fromArray(py::object heights, float x0, float y0, float dx, float dy) {
   const py::array a = realArray(heights, "heights");
   if (a.ndim() != 2) argError("heights", "expected a 2-D array of shape (ny, nx), got shape " + shapeText(a));
-  if (a.shape(0) < 2 || a.shape(1) < 2)
-    argError("heights", "needs at least 2x2 samples, got shape " + shapeText(a));
+  if (a.shape(0) < 2 || a.shape(1) < 2) argError("heights", "needs at least 2x2 samples, got shape " + shapeText(a));
   if (uint64_t(a.shape(0)) > hfe::kMaxSide || uint64_t(a.shape(1)) > hfe::kMaxSide)
     argError("heights", "a side is above 2^24 - 1 samples: shape " + shapeText(a));
   const FloatArray f = asFloat32(a, "heights");
@@ -349,8 +350,8 @@ std::unique_ptr<PyHeightfield> fromArray(py::object heights, float x0, float y0,
   const float* p = f.data();
   for (size_t k = 0; k < size_t(nx) * ny; ++k)
     if (!std::isfinite(p[k]))
-      argError("heights", "[" + std::to_string(k / nx) + ", " + std::to_string(k % nx) + "] (sample i=" +
-                              std::to_string(k % nx) + ", j=" + std::to_string(k / nx) + ") is " +
+      argError("heights", "[" + std::to_string(k / nx) + ", " + std::to_string(k % nx) +
+                              "] (sample i=" + std::to_string(k % nx) + ", j=" + std::to_string(k / nx) + ") is " +
                               originalText(a, k / nx, k % nx, p[k]) + ", heights must be finite");
   py::gil_scoped_release release;
   return std::make_unique<PyHeightfield>(hfe::Heightfield(nx, ny, p, hfe::Placement{x0, y0, dx, dy}));
@@ -358,8 +359,7 @@ std::unique_ptr<PyHeightfield> fromArray(py::object heights, float x0, float y0,
 
 #ifdef HFE_PYTHON_WITH_IO
 hfe::io::RasterOptions rasterOptions(const std::string& voids, float voidFill, std::optional<float> spacing,
-                                     std::optional<float> heightScale, std::optional<float> heightOffset,
-                                     int channel) {
+                                     std::optional<float> heightScale, std::optional<float> heightOffset, int channel) {
   hfe::io::RasterOptions o;
   if (voids == "error")
     o.voids = hfe::io::VoidPolicy::Error;
@@ -387,7 +387,8 @@ hfe::io::RasterOptions rasterOptions(const std::string& voids, float voidFill, s
 void writeImage(const std::filesystem::path& path, py::object pixels) {
   py::array a = py::array::ensure(pixels);
   if (!a) argError("pixels", "expected an array");
-  if (a.ndim() != 2 && a.ndim() != 3) argError("pixels", "expected shape (h, w) or (h, w, channels), got " + shapeText(a));
+  if (a.ndim() != 2 && a.ndim() != 3)
+    argError("pixels", "expected shape (h, w) or (h, w, channels), got " + shapeText(a));
   const int channels = a.ndim() == 3 ? int(a.shape(2)) : 1;
   if (channels < 1 || channels > 4) argError("pixels", "expected 1 to 4 channels, got shape " + shapeText(a));
   if (a.shape(0) < 1 || a.shape(1) < 1) argError("pixels", "is empty: shape " + shapeText(a));
@@ -506,17 +507,20 @@ hit:     (N,) bool, t < inf.)")
       });
 
   py::class_<PyHeightfield>(m, "Heightfield", kHeightfieldDoc)
-      .def(py::init(&fromArray), py::arg("heights"), py::arg("x0") = 0.0f, py::arg("y0") = 0.0f,
-           py::arg("dx") = 1.0f, py::arg("dy") = 1.0f)
-      .def_property_readonly("nx", [](const PyHeightfield& h) { return h.hf().nx(); }, "Samples along x.")
-      .def_property_readonly("ny", [](const PyHeightfield& h) { return h.hf().ny(); }, "Samples along y.")
+      .def(py::init(&fromArray), py::arg("heights"), py::arg("x0") = 0.0f, py::arg("y0") = 0.0f, py::arg("dx") = 1.0f,
+           py::arg("dy") = 1.0f)
+      .def_property_readonly(
+          "nx", [](const PyHeightfield& h) { return h.hf().nx(); }, "Samples along x.")
+      .def_property_readonly(
+          "ny", [](const PyHeightfield& h) { return h.hf().ny(); }, "Samples along y.")
       .def_property_readonly("x0", [](const PyHeightfield& h) { return h.hf().placement().x0; })
       .def_property_readonly("y0", [](const PyHeightfield& h) { return h.hf().placement().y0; })
       .def_property_readonly("dx", [](const PyHeightfield& h) { return h.hf().placement().dx; })
       .def_property_readonly("dy", [](const PyHeightfield& h) { return h.hf().placement().dy; })
       .def_property_readonly("triangle_count", [](const PyHeightfield& h) { return h.hf().triangleCount(); })
-      .def_property_readonly("bounds", [](const PyHeightfield& h) { return boundsArray(h.hf()); },
-                             "(2, 3) float64 array: [[xmin, ymin, zmin], [xmax, ymax, zmax]] of the vertices.")
+      .def_property_readonly(
+          "bounds", [](const PyHeightfield& h) { return boundsArray(h.hf()); },
+          "(2, 3) float64 array: [[xmin, ymin, zmin], [xmax, ymax, zmax]] of the vertices.")
       .def_property_readonly(
           "heights",
           [](py::object self) {
@@ -545,8 +549,7 @@ hit:     (N,) bool, t < inf.)")
             return h.intersect(rayBatch(origins, directions, tnear, tfar));
           },
           py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
-          (std::string("The nearest hit of each ray, as Hits (t, prim_id, uv, normal, hit).\n") + kRayArgsDoc)
-              .c_str())
+          (std::string("The nearest hit of each ray, as Hits (t, prim_id, uv, normal, hit).\n") + kRayArgsDoc).c_str())
       .def(
           "occluded",
           [](PyHeightfield& h, py::object origins, py::object directions, py::object tnear, py::object tfar) {
@@ -566,16 +569,16 @@ hit:     (N,) bool, t < inf.)")
 #ifdef HFE_PYTHON_WITH_IO
   m.attr("has_io") = true;
   m.def(
-      "load",
-      [](const std::filesystem::path& path, const std::string& voids, float voidFill, std::optional<float> spacing,
-         std::optional<float> heightScale, std::optional<float> heightOffset, int channel) {
-        const hfe::io::RasterOptions o = rasterOptions(voids, voidFill, spacing, heightScale, heightOffset, channel);
-        py::gil_scoped_release release;
-        return std::make_unique<PyHeightfield>(hfe::io::makeHeightfield(hfe::io::loadHeightGrid(path.string(), o)));
-      },
-      py::arg("path"), py::arg("voids") = "error", py::arg("void_fill") = 0.0f, py::arg("spacing") = py::none(),
-      py::arg("height_scale") = py::none(), py::arg("height_offset") = py::none(), py::arg("channel") = 0,
-      R"(A Heightfield from a terrain file, by extension: .pbrt (Shape "heightfield"), .hgt (SRTM), otherwise an
+       "load",
+       [](const std::filesystem::path& path, const std::string& voids, float voidFill, std::optional<float> spacing,
+          std::optional<float> heightScale, std::optional<float> heightOffset, int channel) {
+         const hfe::io::RasterOptions o = rasterOptions(voids, voidFill, spacing, heightScale, heightOffset, channel);
+         py::gil_scoped_release release;
+         return std::make_unique<PyHeightfield>(hfe::io::makeHeightfield(hfe::io::loadHeightGrid(path.string(), o)));
+       },
+       py::arg("path"), py::arg("voids") = "error", py::arg("void_fill") = 0.0f, py::arg("spacing") = py::none(),
+       py::arg("height_scale") = py::none(), py::arg("height_offset") = py::none(), py::arg("channel") = 0,
+       R"(A Heightfield from a terrain file, by extension: .pbrt (Shape "heightfield"), .hgt (SRTM), otherwise an
 image through OpenImageIO (PNG, TIFF, GeoTIFF, EXR, ...), with the file's placement (hfe::io's rules:
 raster row 0 is north, +x east, +y north; SRTM in metres).
 

@@ -42,11 +42,13 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
   CLI::Option* ny = app.add_option("--ny", given.ny, "grid height in samples (default 1000)");
   CLI::Option* seed = app.add_option("--seed", given.seed, "random seed (unsigned 64-bit)");
   CLI::Option* octaves = app.add_option("--octaves", given.octaves, "number of noise octaves");
-  CLI::Option* frequency = app.add_option("--frequency", given.baseFrequency, "features of the first octave across the field");
+  CLI::Option* frequency =
+      app.add_option("--frequency", given.baseFrequency, "features of the first octave across the field");
   CLI::Option* lacunarity = app.add_option("--lacunarity", given.lacunarity, "frequency ratio between octaves");
   CLI::Option* gain = app.add_option("--gain", given.gain, "amplitude ratio between octaves");
   CLI::Option* amplitude = app.add_option("--amplitude", given.amplitude, "heights span [-A, A] before the sea");
-  CLI::Option* sea = app.add_option("--sea-fraction", given.seaFraction, "fraction of samples flattened to sea level, in [0, 1)");
+  CLI::Option* sea =
+      app.add_option("--sea-fraction", given.seaFraction, "fraction of samples flattened to sea level, in [0, 1)");
   app.add_option("-o,--output", o->output,
                  "OUT.pbrt (unit square, pbrt order), OUT.png (16-bit, scale recorded in the file), OUT.tif "
                  "(float32; image row 0 is north, +y) or OUT.hfe (hfembree's binary float32 grid, fast to read)")
@@ -87,8 +89,8 @@ std::string describe(const Options& o) {
                 "hf_terrain%s%s --nx %u --ny %u --seed %llu --octaves %d --frequency %g --lacunarity %g "
                 "--gain %g --amplitude %g --sea-fraction %g",
                 o.presetName.empty() ? "" : " --preset ", o.presetName.c_str(), p.nx, p.ny,
-                static_cast<unsigned long long>(p.seed), p.octaves, double(p.baseFrequency),
-                double(p.lacunarity), double(p.gain), double(p.amplitude), double(p.seaFraction));
+                static_cast<unsigned long long>(p.seed), p.octaves, double(p.baseFrequency), double(p.lacunarity),
+                double(p.gain), double(p.amplitude), double(p.seaFraction));
   return buf;
 }
 
@@ -105,10 +107,14 @@ int main(int argc, char** argv) {
     grid.heights = hfe::terrain::fbm(o.params);
     grid.placement = hfe::io::unitSquarePlacement(grid.nx, grid.ny);
     const std::string command = describe(o);
-    if (ext == ".pbrt") hfe::io::writePbrtHeightfield(o.output, grid, "written by: " + command);
-    else if (ext == ".png") hfe::io::writePng16(o.output, grid);
-    else if (ext == ".hfe") hfe::io::writeHfe(o.output, grid);
-    else hfe::io::writeFloatTiff(o.output, grid);
+    if (ext == ".pbrt")
+      hfe::io::writePbrtHeightfield(o.output, grid, "written by: " + command);
+    else if (ext == ".png")
+      hfe::io::writePng16(o.output, grid);
+    else if (ext == ".hfe")
+      hfe::io::writeHfe(o.output, grid);
+    else
+      hfe::io::writeFloatTiff(o.output, grid);
     const auto [lo, hi] = std::minmax_element(grid.heights.begin(), grid.heights.end());
     std::fprintf(stderr, "hf_terrain: wrote %s: %ux%u, heights %g..%g (%s)\n", o.output.c_str(), grid.nx, grid.ny,
                  double(*lo), double(*hi), command.c_str());

@@ -16,31 +16,20 @@
 
 #include <unistd.h>
 
+#include "error_message.h"
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 using hfe::io::HeightStorage;
 using hfe::io::RasterOptions;
 using hfe::io::VoidPolicy;
 
+using hfe::test::errorOf;
+
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_io_16bit_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_io_16bit", true); }
 
 template <typename T>
 void writeRaster(const std::string& path, int w, int h, OIIO::TypeDesc type, const std::vector<T>& data) {
@@ -215,7 +204,7 @@ TEST(Io16Bit, ExactRequestOfFloatDataIsAnErrorUnlessItFits) {
   // 6.1 is not on the half-metre step of the rest, and no step is 16-bit for 70000 distinct values.
   g.heights[5] = 6.1f;
   const std::string e = errorOf([&] { hfe::io::makeHeightfield(g, HeightStorage::Uint16); });
-  EXPECT_NE(e, "(no error)");
+  EXPECT_NE(e, "");
   HeightGrid many;
   many.nx = 700;
   many.ny = 100;

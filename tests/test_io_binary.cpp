@@ -14,28 +14,17 @@
 
 #include <unistd.h>
 
+#include "error_message.h"
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 
+using hfe::test::errorOf;
+
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_io_binary_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_io_binary", true); }
 
 HeightGrid floatGrid(uint32_t nx, uint32_t ny) {
   HeightGrid g;

@@ -16,25 +16,23 @@
 
 #include "shared_data.h"
 
+#include "error_message.h"
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 using hfe::io::LatLonBox;
 using hfe::io::RasterOptions;
 using hfe::io::VoidPolicy;
 
+using hfe::test::errorOf;
+
 namespace {
 
 constexpr uint32_t kSide = 1201;  // SRTM-3, the smallest tile the format has
 constexpr uint32_t kStep = kSide - 1;
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_io_mosaic_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_io_mosaic", true); }
 
 // The value of the sample `north` rows north and `east` columns east of the mosaic's south-west corner.
 using SampleFn = std::function<int16_t(int64_t north, int64_t east)>;
@@ -60,15 +58,6 @@ void writeTile(const fs::path& dir, int lat, int lon, int lat0, int lon0, const 
 void writeSquare(const fs::path& dir, const SampleFn& f) {
   for (int lat = 10; lat <= 11; ++lat)
     for (int lon = 20; lon <= 21; ++lon) writeTile(dir, lat, lon, 10, 20, f);
-}
-
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 double arcMetres(double arcSeconds) { return 6371008.8 * 3.14159265358979323846 / 180.0 * arcSeconds / 3600.0; }

@@ -19,18 +19,14 @@
 
 #include "shared_data.h"
 
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_io_pbrt_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_io_pbrt"); }
 
 std::string writeText(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path p = dir / name;

@@ -14,6 +14,8 @@
 
 #include "error_message.h"
 
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
 using hfe::io::RasterOptions;
@@ -22,13 +24,7 @@ using hfe::test::errorOf;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("hfe_test_io_raster_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_io_raster"); }
 
 HeightGrid randomGrid(uint32_t nx, uint32_t ny, float lo, float hi, unsigned seed) {
   HeightGrid g;

@@ -14,18 +14,14 @@
 
 #include "shared_data.h"
 
+#include "temp_dir.h"
+
 namespace fs = std::filesystem;
 using namespace hfe::render;
 
 namespace {
 
-fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("hfe_test_scene_parser_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path tempDir() { return hfe::test::testTempDir("test_scene_parser"); }
 
 fs::path writeText(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path p = dir / name;
@@ -36,8 +32,8 @@ fs::path writeText(const fs::path& dir, const std::string& name, const std::stri
 
 const std::string kHeader =
     "Film \"image\" \"integer xresolution\" [8] \"integer yresolution\" [8]\n"  // line 1
-    "Camera \"perspective\"\n"                                                   // line 2
-    "WorldBegin\n";                                                              // line 3
+    "Camera \"perspective\"\n"                                                  // line 2
+    "WorldBegin\n";                                                             // line 3
 
 std::string errorOf(const fs::path& scene, const std::vector<fs::path>& dirs = {}) {
   try {
@@ -59,9 +55,10 @@ void expectNear(Vec3f a, Vec3f b) {
 TEST(SceneParser, TransformsComposeAsPbrtV2) {
   // CTM = Translate * Rotate: the rotation applies first. Rotate 90 about z takes +x to +y.
   const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt", kHeader +
-                                                  "Translate 1 0 0\nRotate 90 0 0 1\nScale 2 2 2\n"
-                                                  "Shape \"sphere\"\nWorldEnd\n");
+  const fs::path f = writeText(dir, "s.pbrt",
+                               kHeader +
+                                   "Translate 1 0 0\nRotate 90 0 0 1\nScale 2 2 2\n"
+                                   "Shape \"sphere\"\nWorldEnd\n");
   const SceneDesc s = parseScene(f);
   ASSERT_EQ(s.shapes.size(), 1u);
   expectNear(s.shapes[0].objectToWorld.point({1, 0, 0}), {1, 2, 0});
@@ -88,9 +85,10 @@ TEST(SceneParser, LookAtAndCoordSysTransformCamera) {
 
 TEST(SceneParser, AttributeBlocksRestoreTransformAndMaterial) {
   const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt", kHeader +
-                                                  "AttributeBegin\nMaterial \"mirror\"\nTranslate 0 0 5\n"
-                                                  "Shape \"sphere\"\nAttributeEnd\nShape \"sphere\"\nWorldEnd\n");
+  const fs::path f = writeText(dir, "s.pbrt",
+                               kHeader +
+                                   "AttributeBegin\nMaterial \"mirror\"\nTranslate 0 0 5\n"
+                                   "Shape \"sphere\"\nAttributeEnd\nShape \"sphere\"\nWorldEnd\n");
   const SceneDesc s = parseScene(f);
   ASSERT_EQ(s.shapes.size(), 2u);
   EXPECT_EQ(s.materials[size_t(s.shapes[0].material)].kind, MaterialKind::Mirror);
@@ -101,10 +99,11 @@ TEST(SceneParser, AttributeBlocksRestoreTransformAndMaterial) {
 
 TEST(SceneParser, BareValuesCrlfAndSamplers) {
   const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt",
-                               "Film \"image\" \"string filename\" \"x.png\" \"integer xresolution\" 20\r\n"
-                               "  \"integer yresolution\" [10]\r\nSampler \"bestcandidate\" \"integer pixelsamples\" 6\r\n"
-                               "Camera \"perspective\"\r\nWorldBegin\r\nWorldEnd\r\n");
+  const fs::path f =
+      writeText(dir, "s.pbrt",
+                "Film \"image\" \"string filename\" \"x.png\" \"integer xresolution\" 20\r\n"
+                "  \"integer yresolution\" [10]\r\nSampler \"bestcandidate\" \"integer pixelsamples\" 6\r\n"
+                "Camera \"perspective\"\r\nWorldBegin\r\nWorldEnd\r\n");
   const SceneDesc s = parseScene(f);
   EXPECT_EQ(s.film.filename, "x.png");
   EXPECT_EQ(s.film.xResolution, 20);
@@ -153,9 +152,9 @@ TEST(SceneParser, CourseHeightfieldAsTheLoaderReadsIt) {
 
 struct BadScene {
   const char* what;
-  std::string body;       // after kHeader (lines 1-3)
-  int line;               // where the error must point
-  std::string mustSay;    // a word of the message that names the problem
+  std::string body;     // after kHeader (lines 1-3)
+  int line;             // where the error must point
+  std::string mustSay;  // a word of the message that names the problem
 };
 
 void PrintTo(const BadScene& b, std::ostream* os) { *os << b.what; }
@@ -174,17 +173,20 @@ TEST_P(MalformedScene, ErrorNamesFileLineAndDirective) {
 INSTANTIATE_TEST_SUITE_P(
     Errors, MalformedScene,
     ::testing::Values(
-        BadScene{"missing_include", "Shape \"sphere\"\nInclude \"nowhere.pbrt\"\nWorldEnd\n", 5, "Include: cannot find \"nowhere.pbrt\""},
+        BadScene{"missing_include", "Shape \"sphere\"\nInclude \"nowhere.pbrt\"\nWorldEnd\n", 5,
+                 "Include: cannot find \"nowhere.pbrt\""},
         BadScene{"unknown_directive", "\nFrobnicate 1 2 3\nWorldEnd\n", 5, "unknown directive \"Frobnicate\""},
         BadScene{"wrong_parameter_type", "Shape \"sphere\"\n  \"integer radius\" [2]\nWorldEnd\n", 5,
                  "Shape \"sphere\": parameter \"radius\" must be a float"},
         BadScene{"string_for_a_number", "LightSource \"point\" \"color I\" [\"red\" 1 1]\nWorldEnd\n", 4, "I"},
-        BadScene{"truncated_in_a_list", "Shape \"heightfield\" \"integer nu\" [2] \"integer nv\" [2]\n\"float Pz\" [0 0\n0", 6,
-                 "end of file"},
+        BadScene{"truncated_in_a_list",
+                 "Shape \"heightfield\" \"integer nu\" [2] \"integer nv\" [2]\n\"float Pz\" [0 0\n0", 6, "end of file"},
         BadScene{"truncated_before_world_end", "Shape \"sphere\"\nAttributeBegin\n", 6, "before WorldEnd"},  // the end
-        BadScene{"pz_count", "Shape \"heightfield\" \"integer nu\" [3] \"integer nv\" [2]\n  \"float Pz\" [0 0 0 0 0]\nWorldEnd\n",
+        BadScene{"pz_count",
+                 "Shape \"heightfield\" \"integer nu\" [3] \"integer nv\" [2]\n  \"float Pz\" [0 0 0 0 0]\nWorldEnd\n",
                  5, "Pz"},
-        BadScene{"missing_texture_file", "\nTexture \"t\" \"color\" \"imagemap\" \"string filename\" \"gone.exr\"\nWorldEnd\n", 5,
+        BadScene{"missing_texture_file",
+                 "\nTexture \"t\" \"color\" \"imagemap\" \"string filename\" \"gone.exr\"\nWorldEnd\n", 5,
                  "Texture \"t\": cannot find \"gone.exr\""},
         BadScene{"undefined_texture", "Material \"matte\" \"texture Kd\" \"nosuch\"\nWorldEnd\n", 4,
                  "Material \"matte\": no color texture named \"nosuch\""},
@@ -194,13 +196,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unsupported_material", "Material \"glass\"\nWorldEnd\n", 4, "Material \"glass\": unsupported"},
         BadScene{"shape_after_world_end", "WorldEnd\nShape \"sphere\"\n", 5, "Shape: directive after WorldEnd"},
         BadScene{"unbalanced_attribute_end", "AttributeEnd\nWorldEnd\n", 4, "AttributeEnd without a matching"},
-        BadScene{"bad_nu", "Shape \"heightfield\" \"integer nu\" [1] \"integer nv\" [2] \"float Pz\" [0 0]\nWorldEnd\n", 4,
-                 "nu"}),
+        BadScene{"bad_nu", "Shape \"heightfield\" \"integer nu\" [1] \"integer nv\" [2] \"float Pz\" [0 0]\nWorldEnd\n",
+                 4, "nu"}),
     [](const auto& info) { return std::string(info.param.what); });
 
 TEST(SceneParser, ErrorInsideAnIncludedFileNamesThatFile) {
   const fs::path dir = tempDir();
-  const fs::path inc = writeText(dir, "inc.pbrt", "# comment\n\nShape \"heightfield\" \"integer nu\" 2 \"integer nv\" 2 \"float Pz\" [1 2 3]\n");
+  const fs::path inc = writeText(
+      dir, "inc.pbrt", "# comment\n\nShape \"heightfield\" \"integer nu\" 2 \"integer nv\" 2 \"float Pz\" [1 2 3]\n");
   const fs::path f = writeText(dir, "s.pbrt", kHeader + "Include \"inc.pbrt\"\nWorldEnd\n");
   const std::string e = errorOf(f);
   EXPECT_NE(e.find(inc.string() + ":3: "), std::string::npos) << e;
