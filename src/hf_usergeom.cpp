@@ -145,13 +145,13 @@ const Samples& samplesOf(const GeometryData* d) {
     return d->uint16Samples;
 }
 
-template <bool kStats, class Samples>
-void intersectN(const RTCIntersectFunctionNArguments* args) {
+// Walks every active lane of a callback's packet. A candidate hit the filters accept (filterCall is
+// rtcFilterIntersection or rtcFilterOcclusion bound to the callback's arguments) goes to
+// accept(i, candidate, hit), which records it and returns the walk's new tMax.
+template <bool kStats, class Samples, class Args, class FilterCall, class Accept>
+void traceLanes(const Args* args, RTCRayN* ray, FilterCall&& filterCall, Accept&& accept) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
-  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
-  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
-  auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterIntersection(args, f); };
   CountersOf<kStats> counters;
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
@@ -161,8 +161,7 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
       if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h, primID,
                              candidate))
         return tCur;
-      copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
-      return h.t;
+      return accept(i, candidate, h);
     };
     detail::traverse<kStats>(d->grid, samplesOf<Samples>(d), d->config, lane.geom, lane.tnear, lane.tfar, counters,
                              onHit);
@@ -171,27 +170,28 @@ void intersectN(const RTCIntersectFunctionNArguments* args) {
 }
 
 template <bool kStats, class Samples>
+void intersectN(const RTCIntersectFunctionNArguments* args) {
+  const unsigned N = args->N;
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+  traceLanes<kStats, Samples>(
+      args, RTCRayHitN_RayN(args->rayhit, N),
+      [args](const RTCFilterFunctionNArguments* f) { rtcFilterIntersection(args, f); },
+      [&](unsigned i, HitPacket& candidate, const detail::TriangleHit& h) {
+        copyHit(reinterpret_cast<RTCHitN*>(&candidate), hit, N, i);
+        return h.t;
+      });
+}
+
+template <bool kStats, class Samples>
 void occludedN(const RTCOccludedFunctionNArguments* args) {
-  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* ray = args->ray;
-  auto filterCall = [args](const RTCFilterFunctionNArguments* f) { rtcFilterOcclusion(args, f); };
-  CountersOf<kStats> counters;
-  for (unsigned i = 0; i < N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const LaneRay lane = laneRay(ray, N, i);
-    auto onHit = [&](const detail::TriangleHit& h, unsigned primID, float tCur) -> float {
-      HitPacket candidate;
-      if (!acceptedByFilters(filterCall, args->geometryUserPtr, args->context, ray, N, i, args->geomID, lane, h, primID,
-                             candidate))
-        return tCur;
-      RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
-      return -detail::kInf;
-    };
-    detail::traverse<kStats>(d->grid, samplesOf<Samples>(d), d->config, lane.geom, lane.tnear, lane.tfar, counters,
-                             onHit);
-  }
-  addCounters(d, counters);
+  traceLanes<kStats, Samples>(
+      args, ray, [args](const RTCFilterFunctionNArguments* f) { rtcFilterOcclusion(args, f); },
+      [&](unsigned i, HitPacket&, const detail::TriangleHit&) {
+        RTCRayN_tfar(ray, N, i) = -detail::kInf;  // Embree's mark of an occluded ray
+        return -detail::kInf;
+      });
 }
 
 // hf_bench's floor: the box clip every walk starts with, and nothing else. The empty asm keeps the
