@@ -9,18 +9,6 @@ if [ -z "$format" ]; then
   exit 1
 fi
 
-# Not yet formatted (files other work was changing when the check came in): their owners apply
-# clang-format -i to them and take them off this list, until it is empty.
-not_yet=(
-  src/hf_bench.cpp src/bench/accuracy.h src/bench/benchmark_run.cpp
-  src/bench/grid_geometry.cpp src/bench/methods.cpp src/bench/methods.h src/bench/plots.cpp src/bench/plots.h
-  src/bench/rays.cpp src/bench/record_output.cpp src/bench/render_error.cpp src/bench/render_error.h
-  src/bench/report.cpp src/bench/report.h src/bench/report_markdown.cpp src/bench/report_plots.cpp
-  src/bench/report_run.cpp src/bench/targets.cpp src/bench/terrains.cpp src/bench/terrains.h
-  src/bench/trace.cpp tests/test_bench_cli.cpp tests/test_bench_grid.cpp tests/test_bench_quick.cpp
-  tests/test_bench_targets.cpp
-)
-
 # The C++ files git tracks; in an export without git (scripts/check-fresh-machine.sh), those of the tree
 # outside the build folders.
 sources() {
@@ -33,7 +21,6 @@ sources() {
 
 differ=()
 while IFS= read -r f; do
-  for skip in "${not_yet[@]}"; do [ "$f" = "$skip" ] && continue 2; done
   "$format" --style=file "$f" | cmp -s - "$f" || differ+=("$f")
 done < <(sources)
 if ((${#differ[@]})); then

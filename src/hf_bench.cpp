@@ -52,19 +52,20 @@ struct Options {
 
 // The command line into o; terrains keeps --terrain and --fbm in the order given. Returns false with the
 // exit code in *exitCode when the program must stop (help, or a usage error).
-bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terrains,
-               std::string* firstSelection, int* exitCode) {
-  CLI::App app{"Measures hfembree's DDA against Embree's own BVH and grid geometry on the same terrains and "
-               "rays: speed, memory, build time and accuracy.",
-               "hf_bench"};
+bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terrains, std::string* firstSelection,
+               int* exitCode) {
+  CLI::App app{
+      "Measures hfembree's DDA against Embree's own BVH and grid geometry on the same terrains and "
+      "rays: speed, memory, build time and accuracy.",
+      "hf_bench"};
   // Options that choose what to run, which --targets fixes itself.
   std::vector<const CLI::Option*> selection;
   const auto chooses = [&](CLI::Option* opt) {
     selection.push_back(opt);
     return opt;
   };
-  chooses(app.add_flag("--quick", o->quick,
-                       "a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set"));
+  chooses(
+      app.add_flag("--quick", o->quick, "a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set"));
   chooses(app.add_option("--report", o->reportDir,
                          "the full error-against-run-time report: DIR/report.md and its PNG plots"));
   app.add_flag("--targets", o->targets,
@@ -90,14 +91,16 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
       ->allow_extra_args(false);
   std::string methodList;
   for (Method m : allMethods()) methodList += (methodList.empty() ? "" : ", ") + methodName(m);
-  CLI::Option* methods = chooses(app.add_option("--methods", o->methods,
-                         "comma-separated subset of: " + methodList +
-                             " (floor: the DDA geometry's callbacks reduced to the box clip, Embree's user-geometry "
-                             "cost)")
-              ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
-  CLI::Option* raySets = chooses(app.add_option("--ray-sets", o->raySets,
-                         "comma-separated subset of: camera, topdown, grazing, random, shadow, scene")
-              ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
+  CLI::Option* methods = chooses(
+      app.add_option("--methods", o->methods,
+                     "comma-separated subset of: " + methodList +
+                         " (floor: the DDA geometry's callbacks reduced to the box clip, Embree's user-geometry "
+                         "cost)")
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
+  CLI::Option* raySets =
+      chooses(app.add_option("--ray-sets", o->raySets,
+                             "comma-separated subset of: camera, topdown, grazing, random, shadow, scene")
+                  ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast));
   CLI::Option* rays =
       app.add_option("--rays", o->rays, "rays per set (default 65536; --quick 4096)")->check(CLI::Range(1, 1 << 26));
   app.add_option("--repeats", o->repeats, "timed repeats per figure, at least 5 for the median (default 5)")
@@ -105,8 +108,10 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   app.add_option("--threads", o->threads, "comma-separated thread counts (default 1 and all cores)")
       ->delimiter(',')
       ->check(CLI::Range(1, 1024));
-  app.add_option("--seed", o->seed, "ray and terrain seed (default 1)")->check(CLI::Range(uint64_t(0), uint64_t(1) << 62));
-  app.add_option("--shared", o->sharedOption, "the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)");
+  app.add_option("--seed", o->seed, "ray and terrain seed (default 1)")
+      ->check(CLI::Range(uint64_t(0), uint64_t(1) << 62));
+  app.add_option("--shared", o->sharedOption,
+                 "the shared/ data folder (default: $HFE_SHARED_DIR, else the configured one)");
   app.add_option("--sweep-max", o->sweepMax,
                  "--report: largest fBm side of the size sweep, which goes 64^2 ... 8192^2, 16385^2, 16385x32769 "
                  "(default 8192)")
@@ -204,9 +209,8 @@ int main(int argc, char** argv) {
         writeReport(rc, device, monitor);
       } else {
         const std::vector<Record> records = runBenchmark(config, device, monitor);
-        std::cout << "# " << machine.cpuModel << ", " << machine.cores << " cores, " << machine.compiler
-                  << ", Embree " << machine.embreeVersion << ", " << machine.date << ", load average "
-                  << machine.loadAverage << "\n";
+        std::cout << "# " << machine.cpuModel << ", " << machine.cores << " cores, " << machine.compiler << ", Embree "
+                  << machine.embreeVersion << ", " << machine.date << ", load average " << machine.loadAverage << "\n";
         nlohmann::ordered_json extra = nlohmann::ordered_json::object();
         if (o.targets) {
           const std::vector<TargetRow> rows = targetRows(records);

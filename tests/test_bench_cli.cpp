@@ -22,9 +22,8 @@ using nlohmann::json;
 class BenchCommandLine : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hf_bench_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("hf_bench_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -37,8 +36,8 @@ class BenchCommandLine : public ::testing::Test {
   // A small run of the given terrain option writing JSON; the parsed records.
   json records(const std::string& args) {
     const fs::path out = dir_ / "r.json";
-    const int status = run(args + " --rays 1024 --repeats 1 --threads 1 --ray-sets camera,random --json '" +
-                           out.string() + "'");
+    const int status =
+        run(args + " --rays 1024 --repeats 1 --threads 1 --ray-sets camera,random --json '" + out.string() + "'");
     EXPECT_EQ(status, 0) << output();
     if (status != 0) return json::array();
     return json::parse(std::ifstream(out)).at("records");
@@ -89,9 +88,10 @@ TEST_F(BenchCommandLine, Dda16IsExactOnIntegerSamples) {
 }
 
 TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
-  // bvh over 1025^2 samples needs about 230 MiB at its build peak, over a 0.2 GiB limit by itself; grid
-  // (33 MiB) and dda fit beside the process. bvh is not attempted, grid becomes the reference.
-  const json rs = records("--fbm 1025 --methods dda,dda16,bvh,grid --memory-limit 0.2");
+  // bvh over 1537^2 samples needs about 540 MiB at its build peak, over a 0.4 GiB limit by itself; grid
+  // (75 MiB) and dda fit beside the process, also under AddressSanitizer, whose shadow memory makes the
+  // process itself hold about 0.2 GiB. bvh is not attempted, grid becomes the reference.
+  const json rs = records("--fbm 1537 --methods dda,dda16,bvh,grid --memory-limit 0.4");
   int skipped = 0, measured = 0;
   for (const json& r : rs) {
     const std::string m = r.at("method");
@@ -102,7 +102,7 @@ TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
       EXPECT_TRUE(r.at("skipped").get<bool>()) << r.dump();
       EXPECT_NE(r.at("error").get<std::string>().find("not attempted"), std::string::npos) << r.dump();
       const double need = r.at("needed_bytes").at("build_peak"), held = r.at("needed_bytes").at("held");
-      EXPECT_NEAR(need / (1025.0 * 1025.0), 227, 30) << "bvh's estimate: its measured bytes a sample";
+      EXPECT_NEAR(need / (1537.0 * 1537.0), 227, 30) << "bvh's estimate: its measured bytes a sample";
       EXPECT_LT(held, need);
       continue;
     }

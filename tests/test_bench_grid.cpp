@@ -44,8 +44,8 @@ void expectGridMatchesMesh(const Heightfield& hf, uint32_t maxSide, size_t expec
   GridGeometry grid(d.device, hf, maxSide);
   EXPECT_EQ(grid.gridCount(), expectedGrids);
   RTCGeometry mesh = newTriangleGeometry(d.device, hf);
-  for (const RaySet& set : {cameraRays(hf, 3000, 1), randomRays(hf, 3000, 2), grazingRays(hf, 2000, 3),
-                            topdownRays(hf, 2000, 4)}) {
+  for (const RaySet& set :
+       {cameraRays(hf, 3000, 1), randomRays(hf, 3000, 2), grazingRays(hf, 2000, 3), topdownRays(hf, 2000, 4)}) {
     std::vector<Hit> g = traceScene(d.device, grid.geometry(), set);
     const std::vector<Hit> m = traceScene(d.device, mesh, set);
     size_t hits = 0;

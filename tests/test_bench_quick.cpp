@@ -66,8 +66,8 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
     ++seen[t + "/" + s + "/" + m + "/" + std::to_string(th)];
   }
   EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
-  for (const char* m :
-       {"dda", "dda16", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high", "grid", "floor"})
+  for (const char* m : {"dda", "dda16", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high",
+                        "grid", "floor"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(threads.count(1));
   EXPECT_EQ(seen.size(), terrains.size() * sets.size() * methods.size() * threads.size());
@@ -85,7 +85,8 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     EXPECT_GT(t.at("min").get<double>(), 0) << id;
     EXPECT_LE(t.at("min").get<double>(), t.at("median").get<double>()) << id;
     EXPECT_LE(t.at("median").get<double>(), t.at("max").get<double>()) << id;
-    EXPECT_NEAR(r.at("ns_per_ray").get<double>(), 1e3 / t.at("median").get<double>(), 1e-6 * r.at("ns_per_ray").get<double>());
+    EXPECT_NEAR(r.at("ns_per_ray").get<double>(), 1e3 / t.at("median").get<double>(),
+                1e-6 * r.at("ns_per_ray").get<double>());
     const json& mem = r.at("memory");
     const double bytes = mem.at("embree_bytes").get<double>() + mem.at("library_bytes").get<double>();
     EXPECT_GT(bytes, 0) << id;

@@ -9,8 +9,8 @@
 namespace hfe::bench {
 namespace {
 
-Record record(const std::string& terrain, const std::string& set, const std::string& method, int threads,
-              double mrays, double ratioToBvh, double ratioToGrid) {
+Record record(const std::string& terrain, const std::string& set, const std::string& method, int threads, double mrays,
+              double ratioToBvh, double ratioToGrid) {
   Record r;
   r.terrain = terrain, r.raySet = set, r.method = method, r.threads = threads;
   r.nx = r.ny = 64;
@@ -44,7 +44,7 @@ TEST(BenchTargets, TheIssuesRatios) {
 
 TEST(BenchTargets, MetAndMissedOnEitherSideOfTheTarget) {
   std::vector<Record> rs;
-  addCase(&rs, "fbm1000", "camera", 1, 2.0, 1.2);   // exactly at the target: met
+  addCase(&rs, "fbm1000", "camera", 1, 2.0, 1.2);    // exactly at the target: met
   addCase(&rs, "fbm1000", "grazing", 1, 1.49, 0.9);  // just under 1.5, and under grid
   addCase(&rs, "land64", "random", 2, 1.01, 1.0);
   addCase(&rs, "fbm2048", "camera", 1, 3, 3);  // not a target terrain: no row

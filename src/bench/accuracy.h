@@ -13,10 +13,10 @@ struct Accuracy {
   uint64_t rays = 0;
   uint64_t hitMissDisagreements = 0;  // one hits (or is occluded), the other does not
   uint64_t bothHit = 0;
-  uint64_t primIDExplained = 0;       // different triangles, but the hit lies on an edge or vertex they share
-  uint64_t primIDUnexplained = 0;     // different triangles for any other reason
-  double relDtMax = 0;                // |t - t_ref| / t_ref over the rays both hit
-  double relDtP999 = 0;               // its 99.9th percentile
+  uint64_t primIDExplained = 0;    // different triangles, but the hit lies on an edge or vertex they share
+  uint64_t primIDUnexplained = 0;  // different triangles for any other reason
+  double relDtMax = 0;             // |t - t_ref| / t_ref over the rays both hit
+  double relDtP999 = 0;            // its 99.9th percentile
 };
 
 // Compares hits (primIDs already pbrt's) with the reference's, ray by ray. A primID disagreement is

@@ -205,8 +205,8 @@ std::string skipReason(const RunConfig& config, Method method, uint64_t samples,
   const std::string why = memoryShortfall(config, estimate->peakBytes);
   if (why.empty()) return "";
   char perSample[96];
-  std::snprintf(perSample, sizeof perSample, "%.0f B/sample at its build peak, %.0f held after", estimate->peakPerSample,
-                estimate->heldPerSample);
+  std::snprintf(perSample, sizeof perSample, "%.0f B/sample at its build peak, %.0f held after",
+                estimate->peakPerSample, estimate->heldPerSample);
   return "skipped, not attempted: needs about " + inGiB(estimate->peakBytes) + " (" + perSample +
          ", measured on fBm 4096²; " + inGiB(estimate->heldBytes) + " held) and " + why;
 }
@@ -239,7 +239,8 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
       if (const std::string why = memoryShortfall(config, need); !why.empty()) {
         const std::string error = "terrain not generated: its fBm needs about " + inGiB(need) + " and " + why;
         config.log("terrain " + spec.name + ": " + error);
-        for (Method m : config.methods) failedRecords(spec.name, spec.nx, spec.ny, m, namedSets, config, error, &records);
+        for (Method m : config.methods)
+          failedRecords(spec.name, spec.nx, spec.ny, m, namedSets, config, error, &records);
         continue;
       }
     }
@@ -293,8 +294,8 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
         sixteen = sixteenBitTerrain(terrain);
         char line[160];
         std::snprintf(line, sizeof line, "  16-bit heights: %s, largest error %.3g, step %.3g (%.2f s)",
-                      sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError,
-                      sixteen.hf->quantization().scale, sixteen.seconds);
+                      sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError, sixteen.hf->quantization().scale,
+                      sixteen.seconds);
         config.log(line);
       } catch (const Error& e) {
         sixteenError = e.what();
@@ -308,8 +309,8 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
       }
       if (method == Method::Dda16 && !sixteen.hf) {
         config.log("  dda16: 16-bit heights: " + sixteenError);
-        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config,
-                      "16-bit heights: " + sixteenError, &records);
+        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, "16-bit heights: " + sixteenError,
+                      &records);
         continue;
       }
       MemoryEstimate estimate;

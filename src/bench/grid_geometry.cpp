@@ -16,15 +16,13 @@ std::vector<std::pair<uint32_t, uint32_t>> spans(uint32_t n, uint32_t maxSide) {
 
 }  // namespace
 
-GridGeometry::GridGeometry(RTCDevice device, const Heightfield& hf, uint32_t maxSide)
-    : nx_(hf.nx()), ny_(hf.ny()) {
+GridGeometry::GridGeometry(RTCDevice device, const Heightfield& hf, uint32_t maxSide) : nx_(hf.nx()), ny_(hf.ny()) {
   if (maxSide < 2 || maxSide > kMaxGridSide)
     throw Error("grid side limit " + std::to_string(maxSide) + " outside [2, 32767]");
   geometry_ = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_GRID);
   if (!geometry_) throw Error("rtcNewGeometry(RTC_GEOMETRY_TYPE_GRID) failed");
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                               hf.sampleCount()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), hf.sampleCount()));
   if (!vertices) {
     rtcReleaseGeometry(geometry_);
     throw Error("cannot allocate the grid's vertex buffer (" + std::to_string(hf.sampleCount()) + " vertices)");
@@ -37,8 +35,8 @@ GridGeometry::GridGeometry(RTCDevice device, const Heightfield& hf, uint32_t max
     }
   for (const auto& [row0, height] : spans(ny_, maxSide))
     for (const auto& [col0, width] : spans(nx_, maxSide)) tiles_.push_back({col0, row0, width, height});
-  auto* grids = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_GRID, 0,
-                                                              RTC_FORMAT_GRID, sizeof(RTCGrid), tiles_.size()));
+  auto* grids = static_cast<RTCGrid*>(
+      rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), tiles_.size()));
   if (!grids) {
     rtcReleaseGeometry(geometry_);
     throw Error("cannot allocate the grid buffer");

@@ -141,8 +141,8 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
     const bool refused = monitor.refused();
     monitor.clearRefused();
     release();
-    throw Error("building " + methodName(method) + " on " + std::to_string(hf.nx()) + "x" +
-                std::to_string(hf.ny()) + " failed: Embree error " + util::embreeErrorName(e) +
+    throw Error("building " + methodName(method) + " on " + std::to_string(hf.nx()) + "x" + std::to_string(hf.ny()) +
+                " failed: Embree error " + util::embreeErrorName(e) +
                 (refused ? " (past the benchmark's memory limit)" : ""));
   }
 }

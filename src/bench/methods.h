@@ -1,8 +1,8 @@
 // The ways of tracing a heightfield that hf_bench compares, each built into its own Embree scene.
 #pragma once
 #include "grid_geometry.h"
-#include "util/memory_monitor.h"
 #include "rays.h"
+#include "util/memory_monitor.h"
 
 #include <hfembree/hfembree.h>
 
@@ -17,8 +17,19 @@ namespace hfe::bench {
 // dda16 is dda over the terrain's 16-bit heights (BuiltMethod takes a 16-bit heightfield for it);
 // dda-normals builds the shading normals with it (GeometryOptions::shadingNormals), for what they cost.
 enum class Method {
-  Dda, Dda16, DdaNormals, DdaNoCellBounds, DdaFlat, DdaFinest2, DdaFinest4,
-  Bvh, BvhCompact, BvhRobust, BvhHigh, Grid, Floor
+  Dda,
+  Dda16,
+  DdaNormals,
+  DdaNoCellBounds,
+  DdaFlat,
+  DdaFinest2,
+  DdaFinest4,
+  Bvh,
+  BvhCompact,
+  BvhRobust,
+  BvhHigh,
+  Grid,
+  Floor
 };
 
 const std::vector<Method>& allMethods();
@@ -55,9 +66,9 @@ class BuiltMethod {
   Method method() const { return method_; }
   RTCScene scene() const { return scene_; }
   double buildSeconds() const { return buildSeconds_; }
-  int64_t embreeBytes() const { return embreeBytes_; }        // retained after the commit
+  int64_t embreeBytes() const { return embreeBytes_; }          // retained after the commit
   int64_t embreePeakBytes() const { return embreePeakBytes_; }  // highest during the build
-  int64_t libraryBytes() const { return libraryBytes_; }      // hfe::heightfieldGeometryBytes
+  int64_t libraryBytes() const { return libraryBytes_; }        // hfe::heightfieldGeometryBytes
   // Rewrites the primIDs of hits from this method's scene as pbrt primIDs (only the grid's differ).
   void toPbrtPrimIDs(std::vector<Hit>* hits) const;
   TraversalStats stats() const;

@@ -54,8 +54,9 @@ void renderPlots(const std::filesystem::path& dir, const std::string& name, cons
   for (const Plot& p : shown) {
     script << "set title " << quoted(p.title) << "\nset xlabel " << quoted(p.xlabel) << "\nset ylabel "
            << quoted(p.ylabel) << "\n"
-           << (p.logX ? "set logscale x\n" : "unset logscale x\n") << (p.logY ? "set logscale y\n" : "unset logscale y\n")
-           << "set format y " << (p.logY ? "'10^{%L}'" : "'%g'") << "\n"
+           << (p.logX ? "set logscale x\n" : "unset logscale x\n")
+           << (p.logY ? "set logscale y\n" : "unset logscale y\n") << "set format y " << (p.logY ? "'10^{%L}'" : "'%g'")
+           << "\n"
            << (p.keyOutside ? "set key outside right top\n" : "set key inside left top\n");
     script << "plot ";
     for (size_t s = 0; s < p.series.size(); ++s, ++block)

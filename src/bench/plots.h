@@ -14,7 +14,7 @@ struct Series {
 struct Plot {
   std::string title, xlabel, ylabel;
   bool logX = true, logY = true;
-  bool lines = true;  // connect the points of a series (otherwise points only)
+  bool lines = true;        // connect the points of a series (otherwise points only)
   bool keyOutside = false;  // the legend right of the plot, where it hides no points
   std::vector<Series> series;
 };

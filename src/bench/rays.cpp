@@ -34,9 +34,7 @@ struct Frame {
 // The highest of the four samples around (x, y): a point above it lies above the surface there.
 double cellTop(const Heightfield& hf, double x, double y) {
   const Placement& p = hf.placement();
-  const auto cellIndex = [](double f, uint32_t n) {
-    return uint32_t(std::clamp(std::floor(f), 0.0, double(n - 2)));
-  };
+  const auto cellIndex = [](double f, uint32_t n) { return uint32_t(std::clamp(std::floor(f), 0.0, double(n - 2))); };
   const uint32_t i = cellIndex((x - p.x0) / p.dx, hf.nx()), j = cellIndex((y - p.y0) / p.dy, hf.ny());
   return std::max({hf.height(i, j), hf.height(i + 1, j), hf.height(i, j + 1), hf.height(i + 1, j + 1)});
 }
@@ -50,8 +48,8 @@ Vec3d pointOnTop(const Heightfield& hf, const Frame& fr, SplitMix64& rng) {
 
 // A pinhole camera's rays in scanline order (coherent, as a renderer traces them), one jittered ray per
 // pixel of a width x height image with the given aspect, width*height close to count.
-RaySet pinhole(const char* name, Vec3d eye, Vec3d target, Vec3d upHint, double fovDegrees, double aspect,
-               size_t count, uint64_t seed) {
+RaySet pinhole(const char* name, Vec3d eye, Vec3d target, Vec3d upHint, double fovDegrees, double aspect, size_t count,
+               uint64_t seed) {
   const size_t width = std::max<size_t>(1, size_t(std::lround(std::sqrt(double(count) * aspect))));
   const size_t height = std::max<size_t>(1, count / width);
   const util::PinholeBasis camera(eye, target, upHint, fovDegrees);
@@ -114,8 +112,7 @@ RaySet randomRays(const Heightfield& hf, size_t count, uint64_t seed) {
 Vec3 shadowLight(const Heightfield& hf) {
   const Frame fr(hf);
   // West of the field and well above it: a low sun that casts long shadows across the terrain.
-  return {float(fr.box.lower.x - 0.3 * fr.ext), float(fr.cy + 0.2 * fr.ext),
-          float(fr.box.upper.z + 0.4 * fr.ext)};
+  return {float(fr.box.lower.x - 0.3 * fr.ext), float(fr.cy + 0.2 * fr.ext), float(fr.box.upper.z + 0.4 * fr.ext)};
 }
 
 RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits) {

@@ -40,10 +40,10 @@ nlohmann::ordered_json toJson(const Record& r) {
   j["ns_per_ray"] = r.nsPerRay();
   j["ratio_to_bvh"] = r.ratioToBvh > 0 ? nlohmann::ordered_json(r.ratioToBvh) : nlohmann::ordered_json();
   j["ratio_to_grid"] = r.ratioToGrid > 0 ? nlohmann::ordered_json(r.ratioToGrid) : nlohmann::ordered_json();
-  j["ratio_to_dda"] = r.ratioToDda > 0 ? nlohmann::ordered_json({{"median", r.ratioToDda},
-                                                                   {"min", r.ratioToDdaMin},
-                                                                   {"max", r.ratioToDdaMax}})
-                                        : nlohmann::ordered_json();
+  j["ratio_to_dda"] =
+      r.ratioToDda > 0
+          ? nlohmann::ordered_json({{"median", r.ratioToDda}, {"min", r.ratioToDdaMin}, {"max", r.ratioToDdaMax}})
+          : nlohmann::ordered_json();
   j["ns_above_floor"] = r.hasFloor ? nlohmann::ordered_json(r.nsAboveFloor) : nlohmann::ordered_json();
   j["build_s"] = r.buildSeconds;
   j["memory"] = {{"embree_bytes", r.embreeBytes},
@@ -58,19 +58,20 @@ nlohmann::ordered_json toJson(const Record& r) {
   // floor hits nothing by design: null, so that no summary counts its misses as disagreements.
   j["traces_surface"] = r.tracesSurface;
   const Accuracy& a = r.accuracy;
-  if (!r.tracesSurface) j["accuracy"] = nullptr;
-  else j["accuracy"] = {
-      {"reference", r.reference},
-      {"rays", a.rays},
-      {"both_hit", a.bothHit},
-      {"hit_miss_disagreements", a.hitMissDisagreements},
-      {"hit_miss_fraction", fraction(a.hitMissDisagreements, a.rays)},
-      {"primid_unexplained", a.primIDUnexplained},
-      {"primid_unexplained_fraction", fraction(a.primIDUnexplained, a.bothHit)},
-      {"primid_shared_edge", a.primIDExplained},
-      {"primid_shared_edge_fraction", fraction(a.primIDExplained, a.bothHit)},
-      {"rel_dt_max", a.relDtMax},
-      {"rel_dt_p999", a.relDtP999}};
+  if (!r.tracesSurface)
+    j["accuracy"] = nullptr;
+  else
+    j["accuracy"] = {{"reference", r.reference},
+                     {"rays", a.rays},
+                     {"both_hit", a.bothHit},
+                     {"hit_miss_disagreements", a.hitMissDisagreements},
+                     {"hit_miss_fraction", fraction(a.hitMissDisagreements, a.rays)},
+                     {"primid_unexplained", a.primIDUnexplained},
+                     {"primid_unexplained_fraction", fraction(a.primIDUnexplained, a.bothHit)},
+                     {"primid_shared_edge", a.primIDExplained},
+                     {"primid_shared_edge_fraction", fraction(a.primIDExplained, a.bothHit)},
+                     {"rel_dt_max", a.relDtMax},
+                     {"rel_dt_p999", a.relDtP999}};
   if (r.hasStats)
     j["dda_stats"] = {{"box_rays_fraction", r.boxRays},
                       {"cells_visited_per_ray", r.cellsVisited},
@@ -82,9 +83,12 @@ nlohmann::ordered_json toJson(const Record& r) {
 
 std::string humanBytes(double b) {
   char s[32];
-  if (b >= 1 << 30) std::snprintf(s, sizeof s, "%.2fG", b / (1 << 30));
-  else if (b >= 1 << 20) std::snprintf(s, sizeof s, "%.1fM", b / (1 << 20));
-  else std::snprintf(s, sizeof s, "%.0fk", b / 1024);
+  if (b >= 1 << 30)
+    std::snprintf(s, sizeof s, "%.2fG", b / (1 << 30));
+  else if (b >= 1 << 20)
+    std::snprintf(s, sizeof s, "%.1fM", b / (1 << 20));
+  else
+    std::snprintf(s, sizeof s, "%.0fk", b / 1024);
   return s;
 }
 
@@ -105,9 +109,9 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
   // ns>floor: ns/ray above floor's (negative: faster than a user geometry can be); blk: blocks tested per
   // ray, finest level first.
   std::snprintf(line, sizeof line,
-                "%-14s %-8s %-16s %3s %8s %17s %6s %6s %8s %8s %7s %6s %7s %8s %8s %8s %9s %6s %6s %s\n",
-                "terrain", "rays", "method", "thr", "Mray/s", "[min, max]", "x bvh", "x dda", "ns/ray", "ns>floor",
-                "build", "B/smp", "mem", "hit/miss", "primID", "dt/t.max", "dt/t.999", "cells", "tests", "blk");
+                "%-14s %-8s %-16s %3s %8s %17s %6s %6s %8s %8s %7s %6s %7s %8s %8s %8s %9s %6s %6s %s\n", "terrain",
+                "rays", "method", "thr", "Mray/s", "[min, max]", "x bvh", "x dda", "ns/ray", "ns>floor", "build",
+                "B/smp", "mem", "hit/miss", "primID", "dt/t.max", "dt/t.999", "cells", "tests", "blk");
   out << line;
   for (const Record& r : records) {
     if (!r.error.empty()) {
@@ -130,8 +134,8 @@ void writeTable(std::ostream& out, const std::vector<Record>& records) {
                     (unsigned long long)r.accuracy.hitMissDisagreements,
                     (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax, r.accuracy.relDtP999);
     std::snprintf(line, sizeof line, "%-14s %-8s %-16s %3d %8.3f %17s %6s %6s %8.1f %8s %6.2fs %6.1f %7s %s %s\n",
-                  r.terrain.c_str(), r.raySet.c_str(), r.method.c_str(), r.threads, r.mraysMedian, range,
-                  toBvh, toDda, r.nsPerRay(), floor, r.buildSeconds, r.bytesPerSample(),
+                  r.terrain.c_str(), r.raySet.c_str(), r.method.c_str(), r.threads, r.mraysMedian, range, toBvh, toDda,
+                  r.nsPerRay(), floor, r.buildSeconds, r.bytesPerSample(),
                   humanBytes(double(r.embreeBytes + r.libraryBytes)).c_str(), accuracy, stats);
     out << line;
   }
@@ -144,8 +148,9 @@ void writeTerrainSummary(std::ostream& out, const std::vector<Record>& records) 
   char line[480];
   for (const std::string& t : terrains) {
     const auto first = std::find_if(records.begin(), records.end(), [&](const Record& r) { return r.terrain == t; });
-    std::snprintf(line, sizeof line, "%s (%ux%u, %.3gM samples): generated or loaded in %.2f s, peak process memory %.2f GiB",
-                  t.c_str(), first->nx, first->ny, double(first->samples()) * 1e-6, first->terrainSeconds,
+    std::snprintf(line, sizeof line,
+                  "%s (%ux%u, %.3gM samples): generated or loaded in %.2f s, peak process memory %.2f GiB", t.c_str(),
+                  first->nx, first->ny, double(first->samples()) * 1e-6, first->terrainSeconds,
                   double(first->peakProcessBytes) / double(1 << 30));
     out << line << (first->reference.empty() ? "" : ", accuracy against " + first->reference) << "\n";
     // One line per method: the same for every ray set and thread count.
@@ -199,18 +204,20 @@ void writeCsv(const std::string& path, const std::vector<Record>& records) {
         << r.threads << ',' << r.repeats << ',' << r.mraysMedian << ',' << r.mraysMin << ',' << r.mraysMax << ','
         << r.nsPerRay() << ',' << r.ratioToBvh << ',' << r.ratioToGrid << ',';
     if (r.hasFloor) out << r.nsAboveFloor;
-    out << ',' << r.buildSeconds << ',' << r.embreeBytes << ',' << r.embreePeakBytes << ',' << r.libraryBytes
-        << ',' << r.bytesPerSample() << ',';
+    out << ',' << r.buildSeconds << ',' << r.embreeBytes << ',' << r.embreePeakBytes << ',' << r.libraryBytes << ','
+        << r.bytesPerSample() << ',';
     // Empty accuracy fields for floor, which hits nothing by design.
     if (r.tracesSurface)
-      out << a.bothHit << ',' << a.hitMissDisagreements << ',' << a.primIDUnexplained << ',' << a.primIDExplained
-          << ',' << a.relDtMax << ',' << a.relDtP999 << ',';
-    else out << ",,,,,,";
+      out << a.bothHit << ',' << a.hitMissDisagreements << ',' << a.primIDUnexplained << ',' << a.primIDExplained << ','
+          << a.relDtMax << ',' << a.relDtP999 << ',';
+    else
+      out << ",,,,,,";
     // blocks_visited_per_ray: one figure per level, finest first, separated by '/'.
     if (r.hasStats) {
       out << r.boxRays << ',' << r.cellsVisited << ',' << r.cellsPassed << ',' << r.triangleTests << ',';
       for (size_t l = 0; l < r.blocksVisited.size(); ++l) out << (l ? "/" : "") << r.blocksVisited[l];
-    } else out << ",,,,";
+    } else
+      out << ",,,,";
     out << ',' << r.reference << ',' << r.ratioToDda << ',' << r.ratioToDdaMin << ',' << r.ratioToDdaMax << ','
         << r.exactHeights << ',' << r.maxHeightError << ',' << r.heightStep << ',' << r.quantizeSeconds << ','
         << r.terrainSeconds << ',' << r.peakProcessBytes << ',' << r.skipped << ',' << r.neededBytes << ',' << '"'

@@ -96,8 +96,10 @@ RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
   const fs::path cs = config.shared / "scenes" / "cs348b";
   for (const char* s : {"hftest", "landsea-0", "landsea-1", "landsea-2", "texture", "landsea-big"}) {
     const fs::path f = cs / (std::string(s) + ".pbrt");
-    if (fs::exists(f)) scenes.push_back({s, f});
-    else result.note += "- " + std::string(s) + ": absent (" + f.string() + ")\n";
+    if (fs::exists(f))
+      scenes.push_back({s, f});
+    else
+      result.note += "- " + std::string(s) + ": absent (" + f.string() + ")\n";
   }
   if (!config.extraScene.empty()) scenes.push_back({fs::path(config.extraScene).stem().string(), config.extraScene});
 
@@ -140,7 +142,8 @@ RenderErrorResult measureRenderError(const RenderErrorConfig& config) {
                 " spp, so part of the error at the highest spp is the reference's own noise (at " +
                 std::to_string(config.spp.back()) + " spp about " +
                 std::to_string(int(std::lround(100.0 * config.spp.back() / config.referenceSpp))) +
-                "% of the MSE, if both are noise-limited). Build includes loading the scene's textures.\n\n" + result.note;
+                "% of the MSE, if both are noise-limited). Build includes loading the scene's textures.\n\n" +
+                result.note;
   return result;
 }
 

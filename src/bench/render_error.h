@@ -10,9 +10,9 @@
 namespace hfe::bench {
 
 struct RenderErrorConfig {
-  std::filesystem::path shared;      // for scenes/cs348b
-  std::string extraScene;            // --scene: rendered too
-  std::filesystem::path workDir;     // generated includes (landsea-big's sea-l.pbrt) go here
+  std::filesystem::path shared;   // for scenes/cs348b
+  std::string extraScene;         // --scene: rendered too
+  std::filesystem::path workDir;  // generated includes (landsea-big's sea-l.pbrt) go here
   std::vector<int> spp{1, 2, 4, 8, 16, 32, 64};
   int referenceSpp = 256;
   int threads = 0;  // 0: all cores

@@ -17,8 +17,8 @@ struct ReportConfig {
   std::string scene;    // --scene: one more pbrt scene for the render-error part (empty: none)
   std::string command;  // as typed, written into the report
   Machine machine;
-  RunConfig run;        // the main run (terrains, ray sets, methods, threads, repeats)
-  uint32_t sweepMax = 8192;            // largest fBm side of the size sweep
+  RunConfig run;                        // the main run (terrains, ray sets, methods, threads, repeats)
+  uint32_t sweepMax = 8192;             // largest fBm side of the size sweep
   int referenceSpp = 256, maxSpp = 64;  // render-error part: reference and largest measured spp
 };
 

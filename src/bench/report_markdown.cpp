@@ -24,8 +24,8 @@ void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& 
      << fmt("%.0f", data.mainSeconds) << " s, size sweep " << fmt("%.0f", data.sweepSeconds) << " s, renders "
      << fmt("%.0f", data.renderSeconds) << " s.\n\n"
      << "Every method traces the same rays through Embree (`rtcIntersect1`, `rtcOccluded1` for shadow rays) on "
-     << "the same threads; " << config.run.rays << " rays per set (shadow: one per camera hit), "
-     << config.run.repeats << " timed repeats after one untimed pass, median [min, max] in Mrays/s, "
+     << "the same threads; " << config.run.rays << " rays per set (shadow: one per camera hit), " << config.run.repeats
+     << " timed repeats after one untimed pass, median [min, max] in Mrays/s, "
      << "×bvh = ratio to bvh's median in the same run. Embree builds on all cores.\n\n";
 }
 
@@ -42,10 +42,9 @@ void writeHeadline(std::ostream& md, const ReportConfig& config, const std::vect
                      *g = findRecord(records, t, s, "grid", th);
         if (!d || !b || !g) continue;
         md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
-           << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | "
-           << fmt("%.2f", d->ratioToBvh) << " | " << fmt("%.2f", d->ratioToGrid)
-           << " | " << fmt("%.1f", d->bytesPerSample()) << " | " << fmt("%.1f", b->bytesPerSample()) << " | "
-           << fmt("%.1f", g->bytesPerSample()) << " |\n";
+           << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | " << fmt("%.2f", d->ratioToBvh)
+           << " | " << fmt("%.2f", d->ratioToGrid) << " | " << fmt("%.1f", d->bytesPerSample()) << " | "
+           << fmt("%.1f", b->bytesPerSample()) << " | " << fmt("%.1f", g->bytesPerSample()) << " |\n";
       }
   md << "\n### Where dda is slower than bvh or grid\n\n";
   int losses = 0;
@@ -81,7 +80,8 @@ void writeSixteenBit(std::ostream& md, const ReportConfig& config, const ReportD
   const std::string firstSet = config.run.raySets.empty() ? "camera" : config.run.raySets[0];
   std::vector<double> ratios;
   for (const std::string& t : data.terrains()) {
-    const Record *d = findRecord(data.records, t, firstSet, "dda", 1), *q = findRecord(data.records, t, firstSet, "dda16", 1);
+    const Record *d = findRecord(data.records, t, firstSet, "dda", 1),
+                 *q = findRecord(data.records, t, firstSet, "dda16", 1);
     if (!d || !q) continue;
     md << "| " << t << " | " << (q->exactHeights ? "exact" : "lossy") << " | " << fmt("%.2e", q->maxHeightError)
        << " | " << fmt("%.2e", q->heightStep) << " | " << fmt("%.2f", d->bytesPerSample()) << " | "
@@ -97,9 +97,10 @@ void writeSixteenBit(std::ostream& md, const ReportConfig& config, const ReportD
         if (!d || !q) continue;
         ratios.push_back(q->ratioToDda);
         md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
-           << fmt("%.2f", q->mraysMedian) << " | " << fmt("%.3f", q->ratioToDda) << " [" << fmt("%.3f", q->ratioToDdaMin)
-           << ", " << fmt("%.3f", q->ratioToDdaMax) << "] | " << q->accuracy.hitMissDisagreements << " | "
-           << d->accuracy.hitMissDisagreements << " | " << fmt("%.1e", q->accuracy.relDtMax) << " |\n";
+           << fmt("%.2f", q->mraysMedian) << " | " << fmt("%.3f", q->ratioToDda) << " ["
+           << fmt("%.3f", q->ratioToDdaMin) << ", " << fmt("%.3f", q->ratioToDdaMax) << "] | "
+           << q->accuracy.hitMissDisagreements << " | " << d->accuracy.hitMissDisagreements << " | "
+           << fmt("%.1e", q->accuracy.relDtMax) << " |\n";
       }
   if (!ratios.empty()) {
     std::sort(ratios.begin(), ratios.end());
@@ -122,10 +123,11 @@ void writeLargeThroughputCheck(std::ostream& md, const ReportData& data) {
       continue;
     }
     const double ratio = small->mraysMedian / large->mraysMedian;
-    md << fmt("%.2f", small->mraysMedian) << " [" << fmt("%.2f", small->mraysMin) << ", " << fmt("%.2f", small->mraysMax)
-       << "] Mrays/s at 1000², " << fmt("%.2f", large->mraysMedian) << " [" << fmt("%.2f", large->mraysMin) << ", "
-       << fmt("%.2f", large->mraysMax) << "] at 16385²: 1000² is " << fmt("%.2f", ratio) << "× as fast (from "
-       << fmt("%.2f", small->mraysMin / large->mraysMax) << " to " << fmt("%.2f", small->mraysMax / large->mraysMin)
+    md << fmt("%.2f", small->mraysMedian) << " [" << fmt("%.2f", small->mraysMin) << ", "
+       << fmt("%.2f", small->mraysMax) << "] Mrays/s at 1000², " << fmt("%.2f", large->mraysMedian) << " ["
+       << fmt("%.2f", large->mraysMin) << ", " << fmt("%.2f", large->mraysMax) << "] at 16385²: 1000² is "
+       << fmt("%.2f", ratio) << "× as fast (from " << fmt("%.2f", small->mraysMin / large->mraysMax) << " to "
+       << fmt("%.2f", small->mraysMax / large->mraysMin)
        << "× over the repeats' ranges); target at most 1.5×: " << (ratio <= 1.5 ? "met" : "**missed**") << ".\n";
   }
 }
@@ -139,9 +141,11 @@ void writeCostVsSize(std::ostream& md, const ReportConfig& config, const ReportD
      << data.sweepMax << "), 1 thread, camera and random rays, " << config.run.rays << " each, " << config.run.repeats
      << " repeats. A method that does not fit is not attempted: its need (the bytes a sample it took at its build "
         "peak on fBm 4096², times the samples) beside what the process held would pass the memory limit ("
-     << gibText(double(config.run.memoryLimit)) << " GiB, hf_bench --memory-limit; default 70% of physical memory), "
+     << gibText(double(config.run.memoryLimit))
+     << " GiB, hf_bench --memory-limit; default 70% of physical memory), "
         "or what the machine had available. ";
-  if (data.notFit.empty()) md << "Every method fitted at every size.\n\n";
+  if (data.notFit.empty())
+    md << "Every method fitted at every size.\n\n";
   else {
     md << "Skipped, failed or not run:\n\n";
     for (const auto& n : data.notFit) md << "- " << n << "\n";
@@ -199,7 +203,8 @@ void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
     md << render.note << "\n\n";
     return;
   }
-  md << "![render error against render time](render_error_vs_time.png)\n\n" << render.note << "\n\n"
+  md << "![render error against render time](render_error_vs_time.png)\n\n"
+     << render.note << "\n\n"
      << "| scene | accel | spp | build s | render s | RMSE | relMSE |\n|---|---|---|---|---|---|---|\n";
   for (const RenderPoint& p : render.points)
     md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.buildSeconds) << " | "
@@ -260,7 +265,8 @@ void writeBuildAndMemory(std::ostream& md, const ReportConfig& config, const Rep
         "the commit (the triangle and grid buffers are Embree's own), peak is the highest during the build; "
         "library bytes are hfe::heightfieldGeometryBytes (heights and cell ranges, held by the DDA geometry). "
         "bytes/sample = (Embree + library) / samples.\n\n"
-     << "| terrain | method | build s | Embree MiB | peak MiB | library MiB | bytes/sample |\n|---|---|---|---|---|---|---|\n";
+     << "| terrain | method | build s | Embree MiB | peak MiB | library MiB | bytes/sample "
+        "|\n|---|---|---|---|---|---|---|\n";
   for (const std::string& t : data.terrains())
     for (const auto& m : methodNames(config.run.methods)) {
       const Record* r = findRecord(data.records, t, config.run.raySets[0], m, 1);
@@ -297,8 +303,9 @@ void writeAccuracy(std::ostream& md, const ReportConfig& config, const ReportDat
         const Accuracy& a = r->accuracy;
         md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
            << fmt("%.1e", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
-           << a.primIDUnexplained << " (" << fmt("%.1e", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit)))
-           << ") | " << a.primIDExplained << " | " << fmt("%.1e", a.relDtMax) << " | " << fmt("%.1e", a.relDtP999) << " |\n";
+           << a.primIDUnexplained << " ("
+           << fmt("%.1e", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit))) << ") | "
+           << a.primIDExplained << " | " << fmt("%.1e", a.relDtMax) << " | " << fmt("%.1e", a.relDtP999) << " |\n";
       }
 }
 
@@ -319,8 +326,8 @@ void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const Repo
         if (!r || !r->hasStats) continue;
         md << "| " << t << " | " << s << " | " << m << " | " << fmt("%.3f", r->boxRays) << " | "
            << fmt("%.2f", r->cellsVisited) << " | " << fmt("%.2f", r->cellsPassed) << " | "
-           << fmt("%.2f", r->triangleTests) << " | "
-           << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited)) << " |\n";
+           << fmt("%.2f", r->triangleTests) << " | " << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited))
+           << " |\n";
       }
 }
 
@@ -345,7 +352,8 @@ void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const Rep
   writeHeadline(md, config, data.records);
   writeTargetsMarkdown(md, targetRows(data.records));
   writeSixteenBit(md, config, data);
-  md << "\n## Geometric error against time per ray\n\n![geometric error against ns per ray](geometric_error_vs_time.png)\n\n"
+  md << "\n## Geometric error against time per ray\n\n![geometric error against ns per "
+        "ray](geometric_error_vs_time.png)\n\n"
      << "One point per terrain. bvh is the reference, so its error is 0 and sits on the floor, as does every "
         "method that agrees with it exactly.\n\n";
   writeCostVsSize(md, config, data);

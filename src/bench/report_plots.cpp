@@ -16,7 +16,8 @@ void plotGeometricError(const ReportConfig& config, const ReportData& data) {
     const bool shadow = set == "shadow";
     p.title = set + " rays, all terrains, 1 thread";
     p.xlabel = "ns per ray";
-    p.ylabel = shadow ? "occluded/visible disagreements (fraction, floor 1e-7)" : "99.9th pct |dt|/t vs bvh (floor 1e-9)";
+    p.ylabel =
+        shadow ? "occluded/visible disagreements (fraction, floor 1e-7)" : "99.9th pct |dt|/t vs bvh (floor 1e-9)";
     p.lines = false;
     p.keyOutside = true;
     for (const auto& m : methodNames(config.run.methods)) {
@@ -48,11 +49,18 @@ void plotCostVsSize(const ReportConfig& config, const ReportData& data) {
   };
   std::vector<Plot> panels;
   for (const std::string& set : kSweepSets)
-    panels.push_back(panel({set + " rays: ns per ray against size (1 thread)", "height samples (nx*ny)", "ns per ray", true,
-                            true, true, false, {}},
+    panels.push_back(panel({set + " rays: ns per ray against size (1 thread)",
+                            "height samples (nx*ny)",
+                            "ns per ray",
+                            true,
+                            true,
+                            true,
+                            false,
+                            {}},
                            set, &Record::nsPerRay));
-  panels.push_back(panel({"memory per height sample", "height samples (nx*ny)", "bytes per sample", true, true, true, false, {}},
-                         kSweepSets[0], &Record::bytesPerSample));
+  panels.push_back(
+      panel({"memory per height sample", "height samples (nx*ny)", "bytes per sample", true, true, true, false, {}},
+            kSweepSets[0], &Record::bytesPerSample));
   renderPlots(config.dir, "cost_vs_size", panels, 3, 1500, 450);
 }
 
@@ -61,8 +69,14 @@ void plotRenderError(const ReportConfig& config, const RenderErrorResult& render
   std::vector<Plot> panels;
   for (const std::string& scene : render.scenes) {
     for (const bool rel : {false, true}) {
-      Plot p{scene + (rel ? ": relMSE" : ": RMSE") + " against render time", "seconds, build + render",
-             rel ? "relMSE vs reference" : "RMSE vs reference", true, true, true, false, {}};
+      Plot p{scene + (rel ? ": relMSE" : ": RMSE") + " against render time",
+             "seconds, build + render",
+             rel ? "relMSE vs reference" : "RMSE vs reference",
+             true,
+             true,
+             true,
+             false,
+             {}};
       for (const std::string& accel : render.accels) {
         Series s{accel, {}};
         for (const RenderPoint& pt : render.points)

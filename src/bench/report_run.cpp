@@ -9,9 +9,8 @@ namespace hfe::bench {
 
 namespace fs = std::filesystem;
 
-const std::vector<SweepSize> kSweepSizes{{64, 64},     {128, 128},   {256, 256},     {512, 512},   {1000, 1000},
-                                          {2048, 2048}, {4096, 4096}, {8192, 8192},   {16385, 16385},
-                                          {16385, 32769}};
+const std::vector<SweepSize> kSweepSizes{{64, 64},     {128, 128},   {256, 256},   {512, 512},     {1000, 1000},
+                                         {2048, 2048}, {4096, 4096}, {8192, 8192}, {16385, 16385}, {16385, 32769}};
 const std::vector<std::string> kSweepSets{"camera", "random"};
 const std::vector<Method> kSweepMethods{Method::Dda, Method::Dda16, Method::Bvh, Method::BvhCompact, Method::Grid};
 

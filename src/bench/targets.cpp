@@ -10,7 +10,6 @@ const std::vector<std::string> kTerrains{"fbm1000", "fbm4096", "puget1k", "land6
 const std::vector<std::string> kSets{"camera", "topdown", "grazing", "random", "shadow"};
 const std::vector<Method> kMethods{Method::Dda, Method::Bvh, Method::Grid, Method::Floor};
 
-
 std::string fmt(const char* f, double v) {
   char s[64];
   std::snprintf(s, sizeof s, f, v);
@@ -40,7 +39,8 @@ RunConfig targetRun(const RunConfig& base, const std::filesystem::path& shared, 
   run.terrains.clear();
   const std::vector<TerrainSpec> available = defaultTerrains(shared);
   for (const std::string& name : kTerrains) {
-    const auto it = std::find_if(available.begin(), available.end(), [&](const TerrainSpec& s) { return s.name == name; });
+    const auto it =
+        std::find_if(available.begin(), available.end(), [&](const TerrainSpec& s) { return s.name == name; });
     if (it != available.end()) run.terrains.push_back(*it);
   }
   // defaultTerrains leaves out the files it does not find.
@@ -97,9 +97,9 @@ std::vector<TargetRow> targetRows(const std::vector<Record>& records) {
 
 void writeTargetsTable(std::ostream& out, const std::vector<TargetRow>& rows) {
   char line[400];
-  std::snprintf(line, sizeof line, "%-11s %-8s %3s %8s %8s %8s %8s %7s %6s %-6s %8s %-6s %9s %8s %6s %8s\n",
-                "terrain", "rays", "thr", "dda", "bvh", "grid", "floor", "dda/bvh", "target", "", "dda/grid", "",
-                "dda-floor", "hit/miss", "primID", "dt/t.max");
+  std::snprintf(line, sizeof line, "%-11s %-8s %3s %8s %8s %8s %8s %7s %6s %-6s %8s %-6s %9s %8s %6s %8s\n", "terrain",
+                "rays", "thr", "dda", "bvh", "grid", "floor", "dda/bvh", "target", "", "dda/grid", "", "dda-floor",
+                "hit/miss", "primID", "dt/t.max");
   out << "Traversal targets (Mrays/s medians; ratios: medians of the per-round ratios; dda-floor in ns/ray;\n"
          "hit/miss, primID not explained by a shared edge and max |dt|/t: dda against bvh)\n"
       << line;
@@ -112,13 +112,12 @@ void writeTargetsTable(std::ostream& out, const std::vector<TargetRow>& rows) {
     }
     const std::string toGrid = r.ratioToGrid > 0 ? fmt("%.2f", r.ratioToGrid) : "-";
     const std::string aboveFloor = r.hasFloor ? fmt("%.1f", r.nsAboveFloor) : "-";
-    std::snprintf(line, sizeof line,
-                  "%-11s %-8s %3d %8s %8s %8s %8s %7.2f %6.1f %-6s %8s %-6s %9s %8llu %6llu %8.1e\n",
+    std::snprintf(line, sizeof line, "%-11s %-8s %3d %8s %8s %8s %8s %7.2f %6.1f %-6s %8s %-6s %9s %8llu %6llu %8.1e\n",
                   r.terrain.c_str(), r.raySet.c_str(), r.threads, speed(r.dda).c_str(), speed(r.bvh).c_str(),
-                  speed(r.grid).c_str(), speed(r.floor).c_str(), r.ratioToBvh, r.target,
-                  r.met() ? "met" : "MISSED", toGrid.c_str(), r.ratioToGrid > 0 ? (r.gridMet() ? "met" : "MISSED") : "-",
-                  aboveFloor.c_str(), (unsigned long long)r.accuracy.hitMissDisagreements,
-                  (unsigned long long)r.accuracy.primIDUnexplained, r.accuracy.relDtMax);
+                  speed(r.grid).c_str(), speed(r.floor).c_str(), r.ratioToBvh, r.target, r.met() ? "met" : "MISSED",
+                  toGrid.c_str(), r.ratioToGrid > 0 ? (r.gridMet() ? "met" : "MISSED") : "-", aboveFloor.c_str(),
+                  (unsigned long long)r.accuracy.hitMissDisagreements, (unsigned long long)r.accuracy.primIDUnexplained,
+                  r.accuracy.relDtMax);
     out << line;
   }
   const Tally t = tally(rows);
@@ -172,8 +171,8 @@ nlohmann::ordered_json targetsJson(const std::vector<TargetRow>& rows) {
       out.push_back(j);
       continue;
     }
-    j["mrays_per_s"] = {{"dda", r.dda}, {"bvh", r.bvh}, {"grid", orNull(r.grid > 0, r.grid)},
-                        {"floor", orNull(r.floor > 0, r.floor)}};
+    j["mrays_per_s"] = {
+        {"dda", r.dda}, {"bvh", r.bvh}, {"grid", orNull(r.grid > 0, r.grid)}, {"floor", orNull(r.floor > 0, r.floor)}};
     j["ratio_to_bvh"] = r.ratioToBvh;
     j["met"] = r.met();
     j["ratio_to_grid"] = orNull(r.ratioToGrid > 0, r.ratioToGrid);

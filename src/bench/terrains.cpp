@@ -34,8 +34,7 @@ TerrainSpec parseFbmSize(const std::string& text) {
   const uint32_t nx = side(text.substr(0, x));
   const uint32_t ny = x == std::string::npos ? nx : side(text.substr(x + 1));
   if (uint64_t(nx) * ny > kMaxSamples)
-    throw bad(std::to_string(uint64_t(nx) * ny) + " samples, more than the library's " +
-              std::to_string(kMaxSamples));
+    throw bad(std::to_string(uint64_t(nx) * ny) + " samples, more than the library's " + std::to_string(kMaxSamples));
   return fbmTerrain(nx, ny);
 }
 
@@ -105,8 +104,8 @@ Terrain loadTerrain(const TerrainSpec& spec, size_t rays, uint64_t seed) {
     // The longer side spans [0, 1] with square cells (the core's own default for a square grid).
     const float d = 1.0f / float(std::max(p.nx, p.ny) - 1);
     t.hf = std::make_unique<Heightfield>(p.nx, p.ny, terrain::fbm(p).data(), Placement{0, 0, d, d});
-    t.description = "fBm " + std::to_string(p.nx) + "×" + std::to_string(p.ny) + ", seed " +
-                    std::to_string(spec.seed) + ", 8 octaves, 40% flat sea, heights about +-0.05, the longer side on [0, 1]";
+    t.description = "fBm " + std::to_string(p.nx) + "×" + std::to_string(p.ny) + ", seed " + std::to_string(spec.seed) +
+                    ", 8 octaves, 40% flat sea, heights about +-0.05, the longer side on [0, 1]";
     return t;
   }
   return loadTerrainFile(spec);

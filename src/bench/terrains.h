@@ -30,7 +30,7 @@ struct TerrainSpec {
 
 struct Terrain {
   std::string name;
-  std::string description;  // where it came from and how it was scaled
+  std::string description;          // where it came from and how it was scaled
   std::unique_ptr<Heightfield> hf;  // float heights: the terrain every method is judged on
   // Where the source's samples are integers (SRTM, 16-bit images, 16-bit .hfe), the quantization that
   // gives hf's heights exactly from them: dda16's 16-bit heightfield is then the same surface.
@@ -43,8 +43,8 @@ struct Terrain {
 struct SixteenBitTerrain {
   std::unique_ptr<Heightfield> hf;
   bool exact = false;
-  float maxError = 0;   // largest |16-bit - float| height, 0 where exact
-  double seconds = 0;   // to quantize
+  float maxError = 0;  // largest |16-bit - float| height, 0 where exact
+  double seconds = 0;  // to quantize
 };
 SixteenBitTerrain sixteenBitTerrain(const Terrain& terrain);
 

@@ -20,21 +20,18 @@ void traceChunks(RTCScene scene, const RaySet& set, std::atomic<size_t>* next, H
     for (size_t n = begin; n < end; ++n) {
       const Ray& r = set.rays[n];
       if (set.occlusion) {
-        RTCRay ray{r.org[0], r.org[1], r.org[2], r.tnear, r.dir[0], r.dir[1], r.dir[2], 0.0f, r.tfar,
-                   ~0u, 0, 0};
+        RTCRay ray{r.org[0], r.org[1], r.org[2], r.tnear, r.dir[0], r.dir[1], r.dir[2], 0.0f, r.tfar, ~0u, 0, 0};
         rtcOccluded1(scene, &context, &ray);
         hits[n] = {ray.tfar < 0 ? 0.0f : Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID};
       } else {
         RTCRayHit rh;
-        rh.ray = {r.org[0], r.org[1], r.org[2], r.tnear, r.dir[0], r.dir[1], r.dir[2], 0.0f, r.tfar,
-                  ~0u, 0, 0};
+        rh.ray = {r.org[0], r.org[1], r.org[2], r.tnear, r.dir[0], r.dir[1], r.dir[2], 0.0f, r.tfar, ~0u, 0, 0};
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(scene, &context, &rh);
-        hits[n] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
-                      ? Hit{Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID}
-                      : Hit{rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.primID};
+        hits[n] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? Hit{Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID}
+                                                           : Hit{rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.primID};
       }
     }
   }
