@@ -1,7 +1,9 @@
-// hf_terrain: writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG, a float TIFF or a binary .hfe grid.
+// hf_terrain: writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG, a float TIFF or a binary .hfe grid
+// (float32, or uint16 with --16bit).
 //
 //   hf_terrain --preset sea-l -o sea-l.pbrt
 //   hf_terrain --nx 512 --ny 256 --seed 7 --sea-fraction 0.3 -o islands.png
+//   hf_terrain --nx 16385 --ny 16385 --sea-fraction 0.3 --16bit -o big-terrain-16bit.hfe
 #include <hfembree/io.h>
 
 #include <CLI/CLI.hpp>
@@ -24,11 +26,13 @@ using hfe::terrain::Preset;
 struct Options {
   FbmParams params;
   std::string presetName, output;
+  bool sixteenBit = false;  // --16bit: a uint16 .hfe, quantized on purpose
 };
 
 // Returns false with the exit code in *exitCode when the program must stop (help, or a usage error).
 bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
-  CLI::App app{"Writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG or a float TIFF.", "hf_terrain"};
+  CLI::App app{"Writes a seeded fBm terrain as a pbrt heightfield, a 16-bit PNG, a float TIFF or a binary .hfe grid.",
+               "hf_terrain"};
   std::string presetHelp = "start from a preset (explicit options override it):";
   std::vector<std::string> presetNames;
   for (const Preset& p : hfe::terrain::presets()) {
@@ -51,7 +55,8 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
       app.add_option("--sea-fraction", given.seaFraction, "fraction of samples flattened to sea level, in [0, 1)");
   app.add_option("-o,--output", o->output,
                  "OUT.pbrt (unit square, pbrt order), OUT.png (16-bit, scale recorded in the file), OUT.tif "
-                 "(float32; image row 0 is north, +y) or OUT.hfe (hfembree's binary float32 grid, fast to read)")
+                 "(float32; image row 0 is north, +y) or OUT.hfe (hfembree's binary grid, fast to read: float32, or "
+                 "uint16 with --16bit)")
       ->required()
       ->check([](const std::string& path) {
         const std::string ext = hfe::util::lowerExtension(path);
@@ -59,8 +64,23 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
                    ? std::string()
                    : "the output must end in .pbrt, .png, .tif, .tiff or .hfe: " + path;
       });
+  app.add_flag("--16bit", o->sixteenBit,
+               "write OUT.hfe with uint16 samples (2 bytes a sample instead of 4), quantized on purpose as "
+               "hfe::quantizeHeightsLossy does: offset = lowest height, step = (highest - lowest)/65535, each "
+               "sample the nearest step (the largest error is printed); .hfe only");
   try {
     app.parse(argc, argv);
+    if (o->sixteenBit) {
+      const std::string ext = hfe::util::lowerExtension(o->output);
+      if (ext == ".png")
+        throw CLI::ValidationError("--16bit",
+                                   "writes a uint16 .hfe only; a .png is already 16-bit, with its own "
+                                   "offset and scale recorded in the file (leave out --16bit): " +
+                                       o->output);
+      if (ext != ".hfe")
+        throw CLI::ValidationError("--16bit", "writes a uint16 .hfe only, not " + ext +
+                                                  " (a 16-bit PNG: -o OUT.png without --16bit): " + o->output);
+    }
   } catch (const CLI::ParseError& e) {
     *exitCode = app.exit(e);
     return false;
@@ -87,11 +107,31 @@ std::string describe(const Options& o) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "hf_terrain%s%s --nx %u --ny %u --seed %llu --octaves %d --frequency %g --lacunarity %g "
-                "--gain %g --amplitude %g --sea-fraction %g",
+                "--gain %g --amplitude %g --sea-fraction %g%s",
                 o.presetName.empty() ? "" : " --preset ", o.presetName.c_str(), p.nx, p.ny,
                 static_cast<unsigned long long>(p.seed), p.octaves, double(p.baseFrequency), double(p.lacunarity),
-                double(p.gain), double(p.amplitude), double(p.seaFraction));
+                double(p.gain), double(p.amplitude), double(p.seaFraction), o.sixteenBit ? " --16bit" : "");
   return buf;
+}
+
+// Replaces the grid's float heights by 16-bit samples, quantized on purpose by the core's
+// hfe::quantizeHeightsLossy; returns its largest height error. *lo and *hi receive the float heights'
+// range. Memory, 8 bytes a sample at the peak (half what fbm() takes to generate them): the float heights
+// twice (the grid's and the core's copy), then the core's copy and the quantizer's two 16-bit ones, then
+// the 16-bit samples twice (the core's and the grid's).
+float quantizeGrid(hfe::io::HeightGrid& grid, float* lo, float* hi) {
+  float maxError = 0;
+  const hfe::Heightfield sixteen = [&] {
+    const hfe::Heightfield floats(grid.nx, grid.ny, grid.heights.data(), grid.placement);
+    std::vector<float>().swap(grid.heights);  // the core holds its own copy now
+    *lo = floats.minHeight();
+    *hi = floats.maxHeight();
+    return hfe::quantizeHeightsLossy(floats, &maxError);
+  }();
+  const uint16_t* q = sixteen.quantizedSamples();
+  grid.samples16.assign(q, q + sixteen.sampleCount());
+  grid.quantization = sixteen.quantization();
+  return maxError;
 }
 
 }  // namespace
@@ -107,6 +147,17 @@ int main(int argc, char** argv) {
     grid.heights = hfe::terrain::fbm(o.params);
     grid.placement = hfe::io::unitSquarePlacement(grid.nx, grid.ny);
     const std::string command = describe(o);
+    if (o.sixteenBit) {
+      float lo = 0, hi = 0;
+      const float maxError = quantizeGrid(grid, &lo, &hi);
+      hfe::io::writeHfe(o.output, grid);
+      std::fprintf(stderr,
+                   "hf_terrain: wrote %s: %ux%u, heights %g..%g as uint16 (offset %.9g, step %.9g), largest "
+                   "height error %.9g (%s)\n",
+                   o.output.c_str(), grid.nx, grid.ny, double(lo), double(hi), double(grid.quantization.offset),
+                   double(grid.quantization.scale), double(maxError), command.c_str());
+      return 0;
+    }
     if (ext == ".pbrt")
       hfe::io::writePbrtHeightfield(o.output, grid, "written by: " + command);
     else if (ext == ".png")

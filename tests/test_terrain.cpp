@@ -1,5 +1,5 @@
 // The seeded fBm terrain: determinism across thread counts, seed sensitivity, the sea fraction, the range,
-// the frequency control and parameter validation.
+// the frequency control and parameter validation; hf_terrain, the tool, and its files (--16bit included).
 #include "fbm.h"
 #include "temp_dir.h"
 
@@ -176,6 +176,9 @@ TEST(Fbm, InvalidParamsThrow) {
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
 
 namespace {
 
@@ -184,6 +187,24 @@ std::filesystem::path toolDir() { return hfe::test::testTempDir("test_hf_terrain
 int runTool(const std::string& args) {
   const int status = std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>/dev/null >/dev/null").c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The same, with the tool's standard error in *err.
+int runTool(const std::string& args, std::string* err) {
+  const std::filesystem::path errFile = toolDir() / "stderr.txt";
+  const int status =
+      std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>'" + errFile.string() + "' >/dev/null").c_str());
+  std::ifstream in(errFile);
+  err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(errFile);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The number after "largest height error " in hf_terrain's summary line; NaN if there is none.
+double reportedMaxError(const std::string& summary) {
+  const std::string key = "largest height error ";
+  const size_t at = summary.find(key);
+  return at == std::string::npos ? std::nan("") : std::strtod(summary.c_str() + at + key.size(), nullptr);
 }
 
 }  // namespace
@@ -245,5 +266,78 @@ TEST(HfTerrain, UsageErrorsExitNonZeroAndWriteNothing) {
   }
   EXPECT_NE(runTool("-o " + (dir / "x.exr").string()), 0);
   EXPECT_NE(runTool("-o " + (dir / "no" / "such" / "dir.pbrt").string()), 0);
+  std::filesystem::remove_all(dir);
+}
+
+// --16bit: the float .hfe of the same seed and size (written by the tool itself: an oracle independent of
+// the quantizer) quantized on purpose, offset = lowest height, step = relief / 65535, each sample the
+// nearest step, in a uint16 file of 64 + 2*nx*ny bytes; the summary reports the largest error.
+TEST(HfTerrain, SixteenBitHfeIsTheFloatHeightsToTheNearestStep) {
+  const auto dir = toolDir();
+  const uint32_t nx = 61, ny = 47;
+  const std::string args = "--nx 61 --ny 47 --seed 987654321 --octaves 6 --amplitude 0.25 --sea-fraction 0.2 ";
+  const std::string floatFile = (dir / "f.hfe").string(), sixteenFile = (dir / "q.hfe").string();
+  ASSERT_EQ(runTool(args + "-o " + floatFile), 0);
+  std::string summary;
+  ASSERT_EQ(runTool(args + "--16bit -o " + sixteenFile, &summary), 0) << summary;
+
+  const hfe::io::HeightGrid f = hfe::io::loadHfe(floatFile);
+  ASSERT_FALSE(f.is16Bit());
+  ASSERT_EQ(f.heights.size(), size_t(nx) * ny);
+  FbmParams p;
+  p.nx = nx, p.ny = ny, p.seed = 987654321, p.octaves = 6, p.amplitude = 0.25f, p.seaFraction = 0.2f;
+  EXPECT_TRUE(bitwiseEqual(f.heights, fbm(p)));  // the float file holds the generator's heights
+
+  const size_t n = size_t(nx) * ny;
+  EXPECT_EQ(std::filesystem::file_size(sixteenFile), 64 + 2 * n);
+  const hfe::io::HeightGrid q = hfe::io::loadHfe(sixteenFile);
+  ASSERT_TRUE(q.is16Bit());
+  EXPECT_EQ(q.nx, nx);
+  EXPECT_EQ(q.ny, ny);
+  ASSERT_EQ(q.samples16.size(), n);
+  ASSERT_EQ(q.heights.size(), n);
+  const hfe::Placement unit = hfe::io::unitSquarePlacement(nx, ny);
+  EXPECT_EQ(q.placement.x0, unit.x0);
+  EXPECT_EQ(q.placement.y0, unit.y0);
+  EXPECT_EQ(q.placement.dx, unit.dx);
+  EXPECT_EQ(q.placement.dy, unit.dy);
+
+  const auto [lo, hi] = std::minmax_element(f.heights.begin(), f.heights.end());
+  EXPECT_EQ(q.quantization.offset, *lo);
+  EXPECT_EQ(q.quantization.scale, float((double(*hi) - double(*lo)) / 65535.0));
+  // Within half a step, plus the rounding of offset + scale * q in float.
+  const double halfStep = 0.5 * double(q.quantization.scale);
+  const double rounding =
+      2 * double(std::numeric_limits<float>::epsilon()) * std::max(std::abs(double(*lo)), std::abs(double(*hi)));
+  auto decoded = [&](int s) { return q.quantization.offset + q.quantization.scale * float(s); };
+  double worst = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const double error = std::abs(double(q.heights[k]) - double(f.heights[k]));
+    ASSERT_LE(error, halfStep + rounding) << "sample " << k;
+    worst = std::max(worst, error);
+    // The nearest step: neither neighbour of the stored one is nearer.
+    const int s = q.samples16[k];
+    ASSERT_NEAR(q.heights[k], decoded(s), rounding) << k;
+    for (const int m : {s - 1, s + 1})
+      if (m >= 0 && m <= 65535) ASSERT_GE(std::abs(double(decoded(m)) - double(f.heights[k])) + rounding, error) << k;
+  }
+  EXPECT_GT(worst, 0.0);  // fBm heights are not on the steps: the file is lossy, as asked
+  EXPECT_NE(summary.find("uint16"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("--16bit"), std::string::npos) << summary;  // the command that remakes the file
+  EXPECT_FLOAT_EQ(float(reportedMaxError(summary)), float(worst)) << summary;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(HfTerrain, SixteenBitIsAnErrorWithOtherOutputs) {
+  const auto dir = toolDir();
+  for (const char* name : {"x.png", "x.pbrt"}) {
+    const std::string out = (dir / name).string();
+    std::string err;
+    EXPECT_NE(runTool("--nx 20 --ny 20 --16bit -o " + out, &err), 0) << name;
+    EXPECT_NE(err.find("--16bit"), std::string::npos) << err;
+    EXPECT_NE(err.find(".hfe"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << name;
+    if (std::string(name) == "x.png") EXPECT_NE(err.find("already 16-bit"), std::string::npos) << err;
+  }
   std::filesystem::remove_all(dir);
 }
