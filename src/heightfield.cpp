@@ -1,6 +1,8 @@
 // Heightfield: validation, bounds and texture coordinates of the sampled terrain.
 #include <hfembree/hfembree.h>
 
+#include "large_array.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -59,7 +61,7 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
     : nx_(nx), ny_(ny), placement_(placement) {
   validateGrid(nx, ny, heights, placement);
   const size_t n = size_t(nx) * ny;
-  std::shared_ptr<float[]> copy(new float[n]);
+  std::shared_ptr<float[]> copy = detail::newLargeArray<float>(n);
   float lo = heights[0], hi = heights[0];
   for (size_t k = 0; k < n; ++k) {
     const float h = heights[k];
@@ -67,8 +69,9 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
       throw Error("heightfield sample (" + std::to_string(k % nx) + ", " + std::to_string(k / nx) +
                   ") is not finite: " + describeFloat(h));
     copy[k] = h;
-    lo = std::fmin(lo, h);
-    hi = std::fmax(hi, h);
+    // Finite here, so plain compares (single instructions) do what std::fmin/fmax (library calls) would.
+    lo = h < lo ? h : lo;
+    hi = h > hi ? h : hi;
   }
   heights_ = std::move(copy);
   zmin_ = lo;
@@ -89,7 +92,7 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, cons
     throw Error("heightfield quantization overflows float: offset=" + describeFloat(q.offset) +
                 " + scale=" + describeFloat(q.scale) + " * 65535");
   const size_t n = size_t(nx) * ny;
-  std::shared_ptr<uint16_t[]> copy(new uint16_t[n]);
+  std::shared_ptr<uint16_t[]> copy = detail::newLargeArray<uint16_t>(n);
   uint16_t lo = samples[0], hi = samples[0];
   for (size_t k = 0; k < n; ++k) {
     copy[k] = samples[k];

@@ -3,6 +3,7 @@
 // lane; inactive lanes are never read for tracing nor written.
 #include <hfembree/hfembree.h>
 
+#include "large_array.h"
 #include "traversal.h"
 
 #include <atomic>
@@ -23,6 +24,10 @@ struct HeightfieldAccess {
 namespace {
 
 constexpr uint32_t kTopBlocks = 32;
+// Samples beyond this many bytes get their rows prefetched (GeometryOptions::prefetchSamples). Measured,
+// camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB) 0.97 and 1.00,
+// 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09.
+constexpr size_t kPrefetchSampleBytes = size_t(8) << 20;
 
 struct GeometryData {
   // The samples, one of the two kinds (the other is null), as the callbacks of that kind read them.
@@ -30,7 +35,7 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> samples16;
   detail::FloatSamples floatSamples{};
   detail::Uint16Samples uint16Samples{};
-  std::unique_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
+  std::shared_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
   detail::TraversalGrid grid;
   detail::TraversalConfig config;
   Bounds bounds;
@@ -235,12 +240,12 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
 // [min, max] of each block of a level: from the samples of its cells at level 1 (corners included), from
 // its 2x2 children's ranges above. Edge blocks may have fewer children.
 template <class Samples>
-std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, const Samples& samples, int level) {
+std::shared_ptr<float[]> blockRanges(const detail::TraversalGrid& g, const Samples& samples, int level) {
   const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
   const uint32_t cx = g.blocksX[level - 1], cy = g.blocksY[level - 1];
   const uint32_t fanout = 1u << (g.shift[level] - g.shift[level - 1]);
   const uint32_t nx = g.x.count + 1;
-  std::unique_ptr<float[]> ranges(new float[2 * size_t(bx) * by]);
+  std::shared_ptr<float[]> ranges = detail::newLargeArray<float>(2 * size_t(bx) * by);
   for (uint32_t bj = 0; bj < by; ++bj)
     for (uint32_t bi = 0; bi < bx; ++bi) {
       float lo = detail::kInf, hi = -detail::kInf;
@@ -249,14 +254,14 @@ std::unique_ptr<float[]> blockRanges(const detail::TraversalGrid& g, const Sampl
         for (uint32_t j = fanout * bj; j <= j1; ++j)
           for (uint32_t i = fanout * bi; i <= i1; ++i) {
             const float h = samples.at(size_t(j) * nx + i);
-            lo = std::fmin(lo, h), hi = std::fmax(hi, h);
+            lo = detail::minf(lo, h), hi = detail::maxf(hi, h);
           }
       } else {
         const float* child = g.ranges[level - 1];
         for (uint32_t j = fanout * bj; j < j1; ++j)
           for (uint32_t i = fanout * bi; i < i1; ++i) {
-            lo = std::fmin(lo, child[2 * (size_t(j) * cx + i)]);
-            hi = std::fmax(hi, child[2 * (size_t(j) * cx + i) + 1]);
+            lo = detail::minf(lo, child[2 * (size_t(j) * cx + i)]);
+            hi = detail::maxf(hi, child[2 * (size_t(j) * cx + i) + 1]);
           }
       }
       ranges[2 * (size_t(bj) * bx + bi)] = lo;
@@ -296,7 +301,7 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.y = detail::cellAxis(p.y0, p.dy, ny);
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
-  d->config = {options.cellBounds};
+  d->config = {options.cellBounds, options.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes};
   // Levels up to the first with at most kTopBlocks blocks a side: the top is walked as a plain DDA.
   // Measured (callgrind, land64 and fBm 1000^2): 32 blocks a side at the top took 5-12 % fewer
   // instructions than 2 or 8, and was as fast or faster; more levels only add descents.

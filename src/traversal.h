@@ -27,11 +27,13 @@ constexpr int kMaxLevels = 25;
 struct FloatSamples {
   const float* p;
   HFE_INLINE float at(size_t k) const { return p[k]; }
+  HFE_INLINE void prefetch(size_t k) const { __builtin_prefetch(p + k); }
 };
 struct Uint16Samples {
   const uint16_t* p;
   float offset, scale;
   HFE_INLINE float at(size_t k) const { return offset + scale * float(p[k]); }
+  HFE_INLINE void prefetch(size_t k) const { __builtin_prefetch(p + k); }
 };
 
 // What the walk reads besides the samples: the cell axes, and per block level the blocks a side and the
@@ -54,7 +56,8 @@ struct NoCounters {};
 
 // How a traversal is configured, fixed per geometry so the loop has no branch on it.
 struct TraversalConfig {
-  bool cellBounds;  // test a cell's corner range before its triangles
+  bool cellBounds;    // test a cell's corner range before its triangles
+  bool prefetchRows;  // on entering a finest block, prefetch the rows of samples the ray crosses in it
 };
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
@@ -146,9 +149,11 @@ HFE_INLINE uint32_t cellAt(const Axis& a, const AxisWalk& w, float d, uint32_t p
 // lower). visitCell(i, j, t0, t1, tMax) tests a cell and returns the new tMax (-inf to stop).
 // The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
 // down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
-template <bool kStats, class Counters, class VisitCell>
+// prefetchRows(bi, bj, bits, i, j, t1): the walk entered finest block (bi, bj) in cell (i, j) and leaves it
+// at or before t1.
+template <bool kStats, class Counters, class VisitCell, class PrefetchRows>
 WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax, Counters& counters,
-             VisitCell& visitCell) {
+             VisitCell& visitCell, PrefetchRows& prefetchRows) {
   const Axis &ax = w.g.x, &ay = w.g.y;
   const int* shift = w.g.shift;
   float tx = w.wx.exitT(ax, i, shift[level]), ty = w.wy.exitT(ay, j, shift[level]);
@@ -189,8 +194,10 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
           i = childAt(ax, w.wx, i, shift[level], w.g.blocksX[level], t, tx, tx);
           j = childAt(ay, w.wy, j, shift[level], w.g.blocksY[level], t, ty, ty);
         } else {  // only from the finest blocks to their cells
-          i = cellAt(ax, w.wx, w.r.dir.x, i, bits, t, tx);
-          j = cellAt(ay, w.wy, w.r.dir.y, j, bits, t, ty);
+          const uint32_t bi = i, bj = j;
+          i = cellAt(ax, w.wx, w.r.dir.x, bi, bits, t, tx);
+          j = cellAt(ay, w.wy, w.r.dir.y, bj, bits, t, ty);
+          prefetchRows(bi, bj, bits, i, j, t1);
         }
         continue;
       }
@@ -294,6 +301,26 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
     return onHit(hits[k], prim0 + k, tCur);
   };
 
+  // The rows of samples of the cells from (i, j) to where the ray is at t1, clamped to finest block (bi,
+  // bj), at both ends of that span of columns: on a large grid each row is a cache miss, and the walk
+  // would take them one after the other. Always inline: GCC finds a call that only prefetches free of
+  // side effects and drops it.
+  auto prefetchRows = [&](uint32_t bi, uint32_t bj, int bits, uint32_t i, uint32_t j, float t1)
+      __attribute__((always_inline)) {
+    if (!cfg.prefetchRows) return;
+    auto cellAtEnd = [&](const Axis& a, float p, uint32_t b) {  // a guess suffices: no rounding fix-up
+      const uint32_t lo = b << bits, hi = std::min(lo + (1u << bits) - 1, a.count - 1);
+      const float g = (p - a.x0) * a.invDx;
+      return !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
+    };
+    const uint32_t ie = cellAtEnd(ax, r.org.x + t1 * r.dir.x, bi), je = cellAtEnd(ay, r.org.y + t1 * r.dir.y, bj);
+    const uint32_t i0 = std::min(i, ie), i1 = std::max(i, ie) + 1, j1 = std::max(j, je) + 1;
+    for (uint32_t row = std::min(j, je); row <= j1; ++row) {
+      samples.prefetch(size_t(row) * w.nx + i0);
+      samples.prefetch(size_t(row) * w.nx + i1);
+    }
+  };
+
   const float px = r.org.x + tEnter * r.dir.x, py = r.org.y + tEnter * r.dir.y;
   const uint32_t i = startCell(ax, w.wx, px, tEnter, 0, ax.count - 1);
   const uint32_t j = startCell(ay, w.wy, py, tEnter, 0, ay.count - 1);
@@ -301,8 +328,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   // From the top block that holds the start cell. (Starting at the smallest block that holds the whole
   // segment measured no faster on any set, shadow rays included: docs/PERFORMANCE.md.)
   const int level = g.top;
-  if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell) ==
-      WalkEnd::Stopped)
+  if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell,
+                   prefetchRows) == WalkEnd::Stopped)
     return;
 
   // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
@@ -317,7 +344,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   };
   const uint32_t i2 = neighbour(ax, w.wx, i, px), j2 = neighbour(ay, w.wy, j, py);
   auto walkCells = [&](uint32_t ci, uint32_t cj) {
-    return walk<kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell) == WalkEnd::Stopped;
+    return walk<kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell, prefetchRows) == WalkEnd::Stopped;
   };
   if (i2 != i && walkCells(i2, j)) return;
   if (j2 != j && walkCells(i, j2)) return;

@@ -192,6 +192,33 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   }
 }
 
+// Prefetching the sample rows (on by default where the samples exceed 8 MiB, as both layouts do here)
+// only reads ahead: every hit is bit for bit the same without it, and so is the work counted.
+TEST_F(EmbreeApi, PrefetchingRowsChangesNoHit) {
+  const uint32_t n = 2100;  // 17.6 MB of floats, 8.8 MB of 16-bit samples
+  const auto h = terrainHeights(n, 36);
+  const Heightfield floatField(n, n, h.data(), Placement{0, 0, 1, 1});
+  float maxError = 0;
+  const Heightfield quantized = quantizeHeightsLossy(floatField, &maxError);
+  for (const Heightfield* hf : {&floatField, &quantized}) {
+    ASSERT_GT(hf->sampleBytes(), size_t(8) << 20);
+    GeometryOptions without = statsOn();
+    without.prefetchSamples = false;
+    DdaScene with(device_.get(), *hf, statsOn()), other(device_.get(), *hf, without);
+    const auto rays = mixedRays(*hf, 6000);
+    size_t differ = 0;
+    for (Path p : kAllPaths) {
+      const auto a = trace(with.scene, rays, p), b = trace(other.scene, rays, p);
+      for (size_t i = 0; i < rays.size(); ++i) differ += !sameBits(a[i], b[i]);
+    }
+    EXPECT_EQ(differ, 0u) << (hf->isQuantized() ? "16-bit" : "float");
+    const TraversalStats sa = traversalStats(with.geometry), sb = traversalStats(other.geometry);
+    EXPECT_EQ(sa.cellsVisited, sb.cellsVisited);
+    EXPECT_EQ(sa.triangleTests, sb.triangleTests);
+    EXPECT_GT(sa.triangleTests, 0u);
+  }
+}
+
 TEST_F(EmbreeApi, FinestBlockCellsOtherThan248IsAnError) {
   const auto h = terrainHeights(16, 35);
   const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});

@@ -141,6 +141,10 @@ struct GeometryOptions {
   // Cells a side of the finest blocks: 8 (0.17 bytes a sample for the whole hierarchy), 4 or 2 (2.7).
   // Other than 8 only to measure the shape (hf_bench's dda-finest2, dda-finest4).
   uint32_t finestBlockCells = 8;
+  // On entering a finest block, prefetch the rows of samples the ray will cross in it, where the samples
+  // take more than 8 MiB and so mostly miss the caches (below that it cost up to 3 %). Off only to
+  // measure what it earns (hf_bench's dda-noprefetch).
+  bool prefetchSamples = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;

@@ -1,14 +1,14 @@
 // Raster order to HeightGrid: row flip, scale, voids, finiteness (see raster_grid.h).
 #include "raster_grid.h"
 
+#include "../large_array.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
-
-#include <sys/mman.h>
 
 namespace hfe::io::detail {
 
@@ -189,12 +189,7 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
 template <typename T>
 void resizeSamples(std::vector<T>& v, size_t n) {
   v.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  const uintptr_t huge = uintptr_t(2) << 20;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
-  const uintptr_t end = reinterpret_cast<uintptr_t>(v.data() + n) & ~(huge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
-#endif
+  hfe::detail::adviseHugePages(v.data(), n * sizeof(T));  // before the first touch
   v.resize(n);
 }
 template void resizeSamples(std::vector<float>&, size_t);
