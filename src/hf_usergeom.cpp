@@ -24,6 +24,9 @@ struct HeightfieldAccess {
 namespace {
 
 constexpr uint32_t kTopBlocks = 32;
+// Grids up to this many cells a side get finest blocks of 2x2 cells by default, larger ones 8x8
+// (GeometryOptions::finestBlockCells).
+constexpr uint32_t kSmallGridCells = 128;
 // Samples beyond this many bytes get their rows prefetched (GeometryOptions::prefetchSamples). Measured,
 // camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB) 0.97 and 1.00,
 // 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09.
@@ -286,8 +289,10 @@ GeometryData* dataOf(RTCGeometry geometry) {
 
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
-  if (options.finestBlockCells != 2 && options.finestBlockCells != 4 && options.finestBlockCells != 8)
-    throw Error("GeometryOptions::finestBlockCells must be 2, 4 or 8, got " + std::to_string(options.finestBlockCells));
+  if (options.finestBlockCells != 0 && options.finestBlockCells != 2 && options.finestBlockCells != 4 &&
+      options.finestBlockCells != 8)
+    throw Error("GeometryOptions::finestBlockCells must be 0 (chosen by the grid), 2, 4 or 8, got " +
+                std::to_string(options.finestBlockCells));
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
@@ -307,7 +312,10 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   // instructions than 2 or 8, and was as fast or faster; more levels only add descents.
   size_t rangeBytes = 0;
   int top = 0;
-  const int baseShift = options.finestBlockCells == 2 ? 1 : options.finestBlockCells == 4 ? 2 : 3;
+  const uint32_t finest = options.finestBlockCells != 0                             ? options.finestBlockCells
+                          : std::max(grid.x.count, grid.y.count) <= kSmallGridCells ? 2
+                                                                                    : 8;
+  const int baseShift = finest == 2 ? 1 : finest == 4 ? 2 : 3;
   grid.shift[0] = 0;
   grid.blocksX[0] = grid.x.count;
   grid.blocksY[0] = grid.y.count;

@@ -268,12 +268,16 @@ TEST_F(Agreement, CellBoundsOffAgrees) {
 }
 
 // The hierarchy's other shapes trace the same surface.
+// (The default is 2 up to 128 cells a side, 8 above: each grid here also runs the other shapes.)
 TEST_F(Agreement, OtherHierarchyShapesAgree) {
-  const Heightfield hf = fbmField(300, 24, 30);
-  for (uint32_t finest : {2u, 4u}) {
-    SceneSetup setup;
-    setup.options.finestBlockCells = finest;
-    checkTerrain("finest" + std::to_string(finest), device_.get(), hf, 6000, 1100 + finest, setup);
+  for (const uint32_t n : {100u, 300u}) {
+    const Heightfield hf = fbmField(n, 24, 30);
+    for (uint32_t finest : {2u, 4u, 8u}) {
+      SceneSetup setup;
+      setup.options.finestBlockCells = finest;
+      checkTerrain("finest" + std::to_string(finest) + " at " + std::to_string(n), device_.get(), hf, 6000,
+                   1100 + finest + n, setup);
+    }
   }
 }
 

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cstring>
 #include <iostream>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "agreement.h"
@@ -219,10 +221,30 @@ TEST_F(EmbreeApi, PrefetchingRowsChangesNoHit) {
   }
 }
 
-TEST_F(EmbreeApi, FinestBlockCellsOtherThan248IsAnError) {
+// finestBlockCells = 0 (the default) picks 2x2 finest blocks up to 128 cells a side and 8x8 above: the
+// default walk does exactly the work of the explicit choice, and not that of the other one.
+TEST_F(EmbreeApi, DefaultFinestBlocksFollowTheGridSize) {
+  for (const auto& [n, expected, other] : {std::tuple{129u, 2u, 8u}, std::tuple{130u, 8u, 2u}}) {
+    const auto h = terrainHeights(n, 37);
+    const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+    const auto rays = mixedRays(hf, 3000);
+    auto work = [&](uint32_t finest) {
+      GeometryOptions o = statsOn();
+      o.finestBlockCells = finest;
+      DdaScene s(device_.get(), hf, o);
+      trace(s.scene, rays, Path::Intersect1);
+      const TraversalStats st = traversalStats(s.geometry);
+      return std::pair{st.cellsVisited, st.blocksVisited[0]};
+    };
+    EXPECT_EQ(work(0), work(expected)) << n << " samples a side";
+    EXPECT_NE(work(0), work(other)) << n << " samples a side";
+  }
+}
+
+TEST_F(EmbreeApi, FinestBlockCellsOtherThan0248IsAnError) {
   const auto h = terrainHeights(16, 35);
   const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});
-  for (uint32_t bad : {0u, 1u, 3u, 16u}) {
+  for (uint32_t bad : {1u, 3u, 16u}) {
     GeometryOptions o;
     o.finestBlockCells = bad;
     EXPECT_THROW(newHeightfieldGeometry(device_.get(), hf, o), Error) << bad;

@@ -138,9 +138,11 @@ struct GeometryOptions {
   // every level twice as wide, up to a level of at most 32 blocks a side; each block keeps its height
   // range. Off only to measure what it earns (hf_bench's dda-flat).
   bool blockLevels = true;
-  // Cells a side of the finest blocks: 8 (0.17 bytes a sample for the whole hierarchy), 4 or 2 (2.7).
-  // Other than 8 only to measure the shape (hf_bench's dda-finest2, dda-finest4).
-  uint32_t finestBlockCells = 8;
+  // Cells a side of the finest blocks: 2, 4 or 8, or 0 to let the grid choose: 2 up to 128 cells a side
+  // (faster there, by 2-19 % on hf_bench's rays over land64 and fBm 128^2, for 2.5 more bytes a sample:
+  // under 45 kB), 8 above (0.17 bytes a sample for the whole hierarchy; 2 costs 2.7 and was slower from
+  // 512^2 up). Other values only to measure the shape (hf_bench's dda-finest2, -finest4, -finest8).
+  uint32_t finestBlockCells = 0;
   // On entering a finest block, prefetch the rows of samples the ray will cross in it, where the samples
   // take more than 8 MiB and so mostly miss the caches (below that it cost up to 3 %). Off only to
   // measure what it earns (hf_bench's dda-noprefetch).

@@ -7,10 +7,10 @@
 namespace hfe::bench {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,     Method::Dda16,      Method::DdaNormals, Method::DdaNoCellBounds,
-      Method::DdaFlat, Method::DdaFinest2, Method::DdaFinest4, Method::DdaNoPrefetch,
-      Method::Bvh,     Method::BvhCompact, Method::BvhRobust,  Method::BvhHigh,
-      Method::Grid,    Method::Floor};
+      Method::Dda,           Method::Dda16,      Method::DdaNormals, Method::DdaNoCellBounds,
+      Method::DdaFlat,       Method::DdaFinest2, Method::DdaFinest4, Method::DdaFinest8,
+      Method::DdaNoPrefetch, Method::Bvh,        Method::BvhCompact, Method::BvhRobust,
+      Method::BvhHigh,       Method::Grid,       Method::Floor};
   return methods;
 }
 
@@ -23,6 +23,7 @@ std::string methodName(Method m) {
     case Method::DdaFlat: return "dda-flat";
     case Method::DdaFinest2: return "dda-finest2";
     case Method::DdaFinest4: return "dda-finest4";
+    case Method::DdaFinest8: return "dda-finest8";
     case Method::DdaNoPrefetch: return "dda-noprefetch";
     case Method::Bvh: return "bvh";
     case Method::BvhCompact: return "bvh-compact";
@@ -51,7 +52,8 @@ Method parseMethod(const std::string& name) {
 
 bool isDda(Method m) {
   return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNormals || m == Method::DdaNoCellBounds ||
-         m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4 || m == Method::DdaNoPrefetch;
+         m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4 || m == Method::DdaFinest8 ||
+         m == Method::DdaNoPrefetch;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
@@ -72,6 +74,7 @@ MemoryEstimate estimateMemory(Method m, uint64_t samples) {
     case Method::Dda:
     case Method::Dda16:
     case Method::DdaNoCellBounds:
+    case Method::DdaFinest8:
     case Method::DdaNoPrefetch: e = {0.17, 0.17}; break;
   }
   e.heldBytes = e.heldPerSample * double(samples);
@@ -99,6 +102,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
       case Method::DdaFlat:
       case Method::DdaFinest2:
       case Method::DdaFinest4:
+      case Method::DdaFinest8:
       case Method::DdaNoPrefetch:
       case Method::Floor: {
         // Each ablation turns off one trick of the default configuration (dda-normals adds the normals);
@@ -107,7 +111,10 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
         options.shadingNormals = method == Method::DdaNormals;
         options.cellBounds = method != Method::DdaNoCellBounds;
         options.blockLevels = method != Method::DdaFlat;
-        options.finestBlockCells = method == Method::DdaFinest2 ? 2 : method == Method::DdaFinest4 ? 4 : 8;
+        options.finestBlockCells = method == Method::DdaFinest2   ? 2
+                                   : method == Method::DdaFinest4 ? 4
+                                   : method == Method::DdaFinest8 ? 8
+                                                                  : 0;
         options.prefetchSamples = method != Method::DdaNoPrefetch;
         options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;

@@ -24,6 +24,7 @@ enum class Method {
   DdaFlat,
   DdaFinest2,
   DdaFinest4,
+  DdaFinest8,
   DdaNoPrefetch,
   Bvh,
   BvhCompact,
