@@ -27,9 +27,10 @@ constexpr uint32_t kTopBlocks = 32;
 // Grids up to this many cells a side get finest blocks of 2x2 cells by default, larger ones 8x8
 // (GeometryOptions::finestBlockCells).
 constexpr uint32_t kSmallGridCells = 128;
-// Samples beyond this many bytes get their rows prefetched (GeometryOptions::prefetchSamples). Measured,
-// camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB) 0.97 and 1.00,
-// 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09.
+// Samples beyond this many bytes get prefetched (GeometryOptions::prefetchSamples). Measured for the rows
+// of samples alone, camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB)
+// 0.97 and 1.00, 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09; the children's
+// ranges on top of that: 4096^2 1.01 and 1.08, 16385^2 1.06 and 1.07.
 constexpr size_t kPrefetchSampleBytes = size_t(8) << 20;
 
 struct GeometryData {

@@ -56,8 +56,8 @@ struct NoCounters {};
 
 // How a traversal is configured, fixed per geometry so the loop has no branch on it.
 struct TraversalConfig {
-  bool cellBounds;    // test a cell's corner range before its triangles
-  bool prefetchRows;  // on entering a finest block, prefetch the rows of samples the ray crosses in it
+  bool cellBounds;  // test a cell's corner range before its triangles
+  bool prefetch;    // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
 };
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
@@ -102,7 +102,8 @@ struct Walker {
   AxisWalk wx, wy;
   RayHeights rz;
   float tnear;
-  uint32_t nx;  // samples per row
+  uint32_t nx;    // samples per row
+  bool prefetch;  // TraversalConfig::prefetch
 };
 
 // Why a walk ended: out of segment or grid, or stopped by an occlusion hit.
@@ -191,6 +192,11 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
         --level;
         const int bits = shift[level + 1] - shift[level];
         if (bits == 1) {
+          if (w.prefetch) {  // both rows of the 2x2 children: the walk may step from one to the other
+            const float* children = w.g.ranges[level] + 4 * (size_t(j) * w.g.blocksX[level] + i);
+            __builtin_prefetch(children);
+            __builtin_prefetch(children + 2 * size_t(w.g.blocksX[level]));
+          }
           i = childAt(ax, w.wx, i, shift[level], w.g.blocksX[level], t, tx, tx);
           j = childAt(ay, w.wy, j, shift[level], w.g.blocksY[level], t, ty, ty);
         } else {  // only from the finest blocks to their cells
@@ -272,7 +278,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
                  {r.org.z, r.dir.z,
                   kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))},
                  tnear,
-                 ax.count + 1};
+                 ax.count + 1,
+                 cfg.prefetch};
 
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     if constexpr (kStats) ++counters.cellsVisited;
@@ -307,7 +314,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   // side effects and drops it.
   auto prefetchRows = [&](uint32_t bi, uint32_t bj, int bits, uint32_t i, uint32_t j, float t1)
       __attribute__((always_inline)) {
-    if (!cfg.prefetchRows) return;
+    if (!cfg.prefetch) return;
     auto cellAtEnd = [&](const Axis& a, float p, uint32_t b) {  // a guess suffices: no rounding fix-up
       const uint32_t lo = b << bits, hi = std::min(lo + (1u << bits) - 1, a.count - 1);
       const float g = (p - a.x0) * a.invDx;

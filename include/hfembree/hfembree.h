@@ -143,9 +143,10 @@ struct GeometryOptions {
   // under 45 kB), 8 above (0.17 bytes a sample for the whole hierarchy; 2 costs 2.7 and was slower from
   // 512^2 up). Other values only to measure the shape (hf_bench's dda-finest2, -finest4, -finest8).
   uint32_t finestBlockCells = 0;
-  // On entering a finest block, prefetch the rows of samples the ray will cross in it, where the samples
-  // take more than 8 MiB and so mostly miss the caches (below that it cost up to 3 %). Off only to
-  // measure what it earns (hf_bench's dda-noprefetch).
+  // Where the samples take more than 8 MiB, and so mostly miss the caches: on each descent, prefetch the
+  // ranges of both rows of the children, and on entering a finest block the rows of samples the ray will
+  // cross in it (below 8 MiB it cost up to 3 %). Off only to measure what it earns (hf_bench's
+  // dda-noprefetch).
   bool prefetchSamples = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
