@@ -58,6 +58,7 @@ struct NoCounters {};
 struct TraversalConfig {
   bool cellBounds;  // test a cell's corner range before its triangles
   bool prefetch;    // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
+  bool lowStart;    // a ray that starts at or below its finest block's maximum starts its walk there
 };
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
@@ -332,9 +333,15 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   const uint32_t i = startCell(ax, w.wx, px, tEnter, 0, ax.count - 1);
   const uint32_t j = startCell(ay, w.wy, py, tEnter, 0, ay.count - 1);
   float tMax = minf(tfar, tExit);
-  // From the top block that holds the start cell. (Starting at the smallest block that holds the whole
-  // segment measured no faster on any set, shadow rays included: docs/PERFORMANCE.md.)
-  const int level = g.top;
+  // From the top block that holds the start cell, or, for a ray that starts at or below the highest
+  // sample of its finest block (a shadow ray, or any ray leaving the surface), from that block: every
+  // level above would pass its test there and descend. (Starting at the smallest block that holds the
+  // whole segment measured no faster on any set, shadow rays included: docs/PERFORMANCE.md.)
+  int level = g.top;
+  if (cfg.lowStart && level > 1) {
+    const float* finest = g.ranges[1] + 2 * (size_t(j >> g.shift[1]) * g.blocksX[1] + (i >> g.shift[1]));
+    if (r.org.z + tEnter * r.dir.z <= finest[1] + w.rz.pad) level = 1;
+  }
   if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell,
                    prefetchRows) == WalkEnd::Stopped)
     return;

@@ -52,9 +52,11 @@ class BenchCommandLine : public ::testing::Test {
 
 TEST_F(BenchCommandLine, Dda16IsExactOnIntegerSamples) {
   // A 16-bit grid of integer steps (as a DEM tile holds them), written as .hfe: hf_bench scales it to the
-  // unit square and keeps the quantization, so dda16's heights are the float terrain's exactly.
+  // unit square and keeps the quantization, so dda16's heights are the float terrain's exactly. More than
+  // 128 cells a side, where the default hierarchy is the 0.17 B/sample one (up to 128, 2x2 finest blocks
+  // take 2.7 B/sample more, for speed).
   hfe::io::HeightGrid g;
-  g.nx = 97, g.ny = 81;
+  g.nx = 161, g.ny = 131;
   g.placement = {0, 0, 30, 30};
   g.quantization = {-120, 1};
   for (uint32_t j = 0; j < g.ny; ++j)

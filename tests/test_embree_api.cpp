@@ -164,17 +164,18 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   const auto rays = mixedRays(hf, 12000);
   GeometryOptions full;
   full.collectStats = true;
-  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full;
+  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full, topStart = full;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
   finest2.finestBlockCells = 2;
   finest4.finestBlockCells = 4;
+  topStart.lowStart = false;
   DdaScene ref(device_.get(), hf, full);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4}) {
+  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart}) {
     DdaScene other(device_.get(), hf, *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
@@ -183,14 +184,21 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
     }
     const TraversalStats s = traversalStats(other.geometry);
     std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
-              << o->finestBlockCells << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
-              << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
+              << o->finestBlockCells << " lowStart " << o->lowStart << ": cellsVisited " << s.cellsVisited
+              << " triangleTests " << s.triangleTests << " (all on: " << refStats.cellsVisited << ", "
+              << refStats.triangleTests << ")\n";
     EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
                           << o->finestBlockCells;
     EXPECT_EQ(s.rays, refStats.rays);
     EXPECT_GE(s.triangleTests, refStats.triangleTests);
     if (!o->cellBounds) EXPECT_GT(s.triangleTests, refStats.triangleTests);
     if (!o->blockLevels) EXPECT_GT(s.cellsVisited, refStats.cellsVisited);
+    if (!o->lowStart) {  // the same walk, but with the descents a low start skips
+      EXPECT_EQ(s.cellsVisited, refStats.cellsVisited);
+      EXPECT_EQ(s.triangleTests, refStats.triangleTests);
+      ASSERT_GE(refStats.blockLevels, 2);
+      EXPECT_GT(s.blocksVisited[refStats.blockLevels - 1], refStats.blocksVisited[refStats.blockLevels - 1]);
+    }
   }
 }
 

@@ -148,6 +148,10 @@ struct GeometryOptions {
   // cross in it (below 8 MiB it cost up to 3 %). Off only to measure what it earns (hf_bench's
   // dda-noprefetch).
   bool prefetchSamples = true;
+  // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
+  // leaves the surface) starts its walk in that block rather than descending from the top level, where
+  // every level's test would pass. Off only to measure what it earns (hf_bench's dda-topstart).
+  bool lowStart = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;

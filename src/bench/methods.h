@@ -26,6 +26,7 @@ enum class Method {
   DdaFinest4,
   DdaFinest8,
   DdaNoPrefetch,
+  DdaTopStart,
   Bvh,
   BvhCompact,
   BvhRobust,
