@@ -25,7 +25,8 @@ void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& 
      << fmt("%.0f", data.renderSeconds) << " s.\n\n"
      << "Every method traces the same rays through Embree (`rtcIntersect1`, `rtcOccluded1` for shadow rays) on "
      << "the same threads; " << config.run.rays << " rays per set (shadow: one per camera hit), " << config.run.repeats
-     << " timed repeats after one untimed pass, median [min, max] in Mrays/s, "
+     << " timed repeats, each right after an untimed pass of the same method (the method before it in the round "
+        "has evicted its data; a renderer runs warm), median [min, max] in Mrays/s, "
      << "×bvh = ratio to bvh's median in the same run. Embree builds on all cores.\n\n";
 }
 
