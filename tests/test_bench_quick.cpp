@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -93,8 +94,9 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     EXPECT_NEAR(mem.at("bytes_per_sample").get<double>(), bytes / r.at("samples").get<double>(), 1e-6) << id;
     // Every method stores at least the heights: 4 bytes a sample, 2 for dda16's 16-bit ones.
     EXPECT_GE(mem.at("bytes_per_sample").get<double>(), r.at("method") == "dda16" ? 2.0 : 4.0) << id;
-    // The 2.5 B/sample for 16-bit heights, on all but tiny fields (whose fixed costs dominate).
-    if (r.at("method") == "dda16" && r.at("samples").get<double>() >= 128 * 128)
+    // The 2.5 B/sample for 16-bit heights, on grids of more than 128 cells a side (smaller ones
+    // get the 2x2-block hierarchy by default, 2.7 B/sample more, for speed).
+    if (r.at("method") == "dda16" && std::max(r.at("nx").get<int>(), r.at("ny").get<int>()) - 1 > 128)
       EXPECT_LE(mem.at("bytes_per_sample").get<double>(), 2.5) << id;
     EXPECT_GT(r.at("terrain_s").get<double>(), 0) << id;
     EXPECT_GT(r.at("peak_process_bytes").get<double>(), bytes) << id;

@@ -141,9 +141,9 @@ TEST(RenderDem, Png16ShapeStays16BitAndRendersAsItsPzOracle) {
   EXPECT_EQ(differing(ia, ib), 0u);
   EXPECT_EQ(differing(render(a, Accel::Bvh), render(b, Accel::Bvh)), 0u);
 
-  // 16-bit holds half the library bytes of the same surface in floats.
+  // 16-bit holds 2 bytes a sample where floats hold 4; everything else (the hierarchy) is the same.
   const RenderScene ra(a, {}), rb(b, {});
-  EXPECT_LT(double(ra.stats().hfeBytes), 0.6 * double(rb.stats().hfeBytes));
+  EXPECT_EQ(rb.stats().hfeBytes - ra.stats().hfeBytes, 2 * size_t(w) * size_t(h));
   fs::remove_all(dir);
 }
 
