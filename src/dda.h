@@ -45,9 +45,13 @@ inline uint32_t blockCount(const Axis& a, int shift) { return ((a.count - 1) >> 
 
 // The index along one axis of the cell that contains coordinate p, clamped to [lo, hi], consistent with
 // line(): line(k) <= p < line(k+1) unless clamped.
-HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
+// Its first guess, from 1/dx: off by one near a line, far from the origin by more.
+HFE_INLINE uint32_t cellGuess(const Axis& a, float p, uint32_t lo, uint32_t hi) {
   const float g = (p - a.x0) * a.invDx;
-  uint32_t k = !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
+  return !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
+}
+HFE_INLINE uint32_t cellIndex(const Axis& a, float p, uint32_t lo, uint32_t hi) {
+  uint32_t k = cellGuess(a, p, lo, hi);
   while (k < hi && a.line(k + 1) <= p) ++k;
   while (k > lo && a.line(k) > p) --k;
   return k;

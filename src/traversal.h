@@ -151,8 +151,8 @@ HFE_INLINE uint32_t cellAt(const Axis& a, const AxisWalk& w, float d, uint32_t p
 // lower). visitCell(i, j, t0, t1, tMax) tests a cell and returns the new tMax (-inf to stop).
 // The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
 // down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
-// prefetchRows(bi, bj, bits, i, j, t1): the walk entered finest block (bi, bj) in cell (i, j) and leaves it
-// at or before t1.
+// prefetchRows(bi, bj, bits, i, j, t1), called where w.prefetch: the walk entered finest block (bi, bj) in
+// cell (i, j) and leaves it at or before t1.
 template <bool kStats, class Counters, class VisitCell, class PrefetchRows>
 WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax, Counters& counters,
              VisitCell& visitCell, PrefetchRows& prefetchRows) {
@@ -204,7 +204,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
           const uint32_t bi = i, bj = j;
           i = cellAt(ax, w.wx, w.r.dir.x, bi, bits, t, tx);
           j = cellAt(ay, w.wy, w.r.dir.y, bj, bits, t, ty);
-          prefetchRows(bi, bj, bits, i, j, t1);
+          if (w.prefetch) prefetchRows(bi, bj, bits, i, j, t1);
         }
         continue;
       }
@@ -315,11 +315,9 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   // side effects and drops it.
   auto prefetchRows = [&](uint32_t bi, uint32_t bj, int bits, uint32_t i, uint32_t j, float t1)
       __attribute__((always_inline)) {
-    if (!cfg.prefetch) return;
-    auto cellAtEnd = [&](const Axis& a, float p, uint32_t b) {  // a guess suffices: no rounding fix-up
-      const uint32_t lo = b << bits, hi = std::min(lo + (1u << bits) - 1, a.count - 1);
-      const float g = (p - a.x0) * a.invDx;
-      return !(g > float(lo)) ? lo : g >= float(hi) ? hi : uint32_t(g);
+    auto cellAtEnd = [&](const Axis& a, float p, uint32_t b) {  // a guess suffices for a prefetch
+      const uint32_t lo = b << bits;
+      return cellGuess(a, p, lo, std::min(lo + (1u << bits) - 1, a.count - 1));
     };
     const uint32_t ie = cellAtEnd(ax, r.org.x + t1 * r.dir.x, bi), je = cellAtEnd(ay, r.org.y + t1 * r.dir.y, bj);
     const uint32_t i0 = std::min(i, ie), i1 = std::max(i, ie) + 1, j1 = std::max(j, je) + 1;
