@@ -56,9 +56,10 @@ struct NoCounters {};
 
 // How a traversal is configured, fixed per geometry so the loop has no branch on it.
 struct TraversalConfig {
-  bool cellBounds;  // test a cell's corner range before its triangles
-  bool prefetch;    // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
-  bool lowStart;    // a ray that starts at or below its finest block's maximum starts its walk there
+  bool cellBounds;    // test a cell's corner range before its triangles
+  bool prefetch;      // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
+  bool lowStart;      // a ray that starts at or below its finest block's maximum starts its walk there
+  bool topLevelLoop;  // steps at the top level by a loop of their own
 };
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
@@ -103,8 +104,9 @@ struct Walker {
   AxisWalk wx, wy;
   RayHeights rz;
   float tnear;
-  uint32_t nx;    // samples per row
-  bool prefetch;  // TraversalConfig::prefetch
+  uint32_t nx;        // samples per row
+  bool prefetch;      // TraversalConfig::prefetch
+  bool topLevelLoop;  // TraversalConfig::topLevelLoop
 };
 
 // Why a walk ended: out of segment or grid, or stopped by an occlusion hit.
@@ -164,7 +166,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   const int finestShift = topLevel > 0 ? shift[1] : 31;  // cells a side of a finest block, as a shift
   for (;;) {
     float tOut = minf(tx, ty);
-    const float t1 = minf(tOut, tMax);
+    float t1 = minf(tOut, tMax);
     if (level == 0) {
       // Most steps are between the cells of one finest block and need none of the block machinery: a
       // loop of their own, left for the general step below at a block's edge, the grid's or a corner.
@@ -185,10 +187,37 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
         tOut = minf(tx, ty);
       }
     } else {
-      if constexpr (kStats) ++counters.blocksVisited[level];
-      const float* range = w.g.ranges[level] + 2 * (size_t(j) * w.g.blocksX[level] + i);
-      const RayHeights::Span z = w.rz.over(t, t1);
-      if (!(z.lo > range[1] || z.hi < range[0])) {  // overlap: into the child the ray is in at t
+      // Whether the ray's heights over [t0, t1] overlap the range of block (bi, bj) of this level.
+      auto overlaps = [&](uint32_t bi, uint32_t bj, float t0, float t1) {
+        if constexpr (kStats) ++counters.blocksVisited[level];
+        const float* range = w.g.ranges[level] + 2 * (size_t(bj) * w.g.blocksX[level] + bi);
+        const RayHeights::Span z = w.rz.over(t0, t1);
+        return !(z.lo > range[1] || z.hi < range[0]);
+      };
+      bool overlap = overlaps(i, j, t, t1);
+      if (w.topLevelLoop && level == topLevel) {
+        // The top level is a plain 2D DDA: a step there needs no climb and no saved crossing. Most rays
+        // pass several top blocks before one overlaps (land64 camera rays 8.7). Left for the general step
+        // below at the segment's end or a corner.
+        const uint32_t bx = w.g.blocksX[level], by = w.g.blocksY[level];
+        const int s = shift[level];
+        while (!overlap && tOut < tMax && !(std::fabs(tx - ty) <= kCornerTie * tOut)) {
+          t = tOut;
+          if (tx <= ty) {
+            i += uint32_t(w.wx.step);
+            if (i >= bx) return WalkEnd::Done;  // unsigned: also below 0
+            tx = w.wx.exitT(ax, i, s);
+          } else {
+            j += uint32_t(w.wy.step);
+            if (j >= by) return WalkEnd::Done;
+            ty = w.wy.exitT(ay, j, s);
+          }
+          tOut = minf(tx, ty);
+          t1 = minf(tOut, tMax);
+          overlap = overlaps(i, j, t, t1);
+        }
+      }
+      if (overlap) {  // into the child the ray is in at t
         savedX[level] = tx, savedY[level] = ty;
         --level;
         const int bits = shift[level + 1] - shift[level];
@@ -280,7 +309,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
                   kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))},
                  tnear,
                  ax.count + 1,
-                 cfg.prefetch};
+                 cfg.prefetch,
+                 cfg.topLevelLoop};
 
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     if constexpr (kStats) ++counters.cellsVisited;

@@ -164,18 +164,20 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   const auto rays = mixedRays(hf, 12000);
   GeometryOptions full;
   full.collectStats = true;
-  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full, topStart = full;
+  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full, topStart = full,
+                  noTopLoop = full;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
   finest2.finestBlockCells = 2;
   finest4.finestBlockCells = 4;
   topStart.lowStart = false;
+  noTopLoop.topLevelLoop = false;
   DdaScene ref(device_.get(), hf, full);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart}) {
+  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart, &noTopLoop}) {
     DdaScene other(device_.get(), hf, *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
@@ -184,9 +186,9 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
     }
     const TraversalStats s = traversalStats(other.geometry);
     std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
-              << o->finestBlockCells << " lowStart " << o->lowStart << ": cellsVisited " << s.cellsVisited
-              << " triangleTests " << s.triangleTests << " (all on: " << refStats.cellsVisited << ", "
-              << refStats.triangleTests << ")\n";
+              << o->finestBlockCells << " lowStart " << o->lowStart << " topLevelLoop " << o->topLevelLoop
+              << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
+              << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
     EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
                           << o->finestBlockCells;
     EXPECT_EQ(s.rays, refStats.rays);
@@ -198,6 +200,11 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
       EXPECT_EQ(s.triangleTests, refStats.triangleTests);
       ASSERT_GE(refStats.blockLevels, 2);
       EXPECT_GT(s.blocksVisited[refStats.blockLevels - 1], refStats.blocksVisited[refStats.blockLevels - 1]);
+    }
+    if (!o->topLevelLoop) {  // the same walk, its top-level steps taken by the general loop
+      EXPECT_EQ(s.cellsVisited, refStats.cellsVisited);
+      EXPECT_EQ(s.triangleTests, refStats.triangleTests);
+      for (int l = 0; l < refStats.blockLevels; ++l) EXPECT_EQ(s.blocksVisited[l], refStats.blocksVisited[l]) << l;
     }
   }
 }

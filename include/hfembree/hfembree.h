@@ -152,6 +152,10 @@ struct GeometryOptions {
   // leaves the surface) starts its walk in that block rather than descending from the top level, where
   // every level's test would pass. Off only to measure what it earns (hf_bench's dda-topstart).
   bool lowStart = true;
+  // The top level of blocks walked by a loop of its own, a plain 2D DDA with no climbing or saved
+  // crossings, until the ray overlaps a block, reaches a corner or ends. Off only to measure what it
+  // earns (hf_bench's dda-notoploop).
+  bool topLevelLoop = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;

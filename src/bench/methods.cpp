@@ -7,10 +7,10 @@
 namespace hfe::bench {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,           Method::Dda16,       Method::DdaNormals, Method::DdaNoCellBounds,
-      Method::DdaFlat,       Method::DdaFinest2,  Method::DdaFinest4, Method::DdaFinest8,
-      Method::DdaNoPrefetch, Method::DdaTopStart, Method::Bvh,        Method::BvhCompact,
-      Method::BvhRobust,     Method::BvhHigh,     Method::Grid,       Method::Floor};
+      Method::Dda,          Method::Dda16,      Method::DdaNormals, Method::DdaNoCellBounds, Method::DdaFlat,
+      Method::DdaFinest2,   Method::DdaFinest4, Method::DdaFinest8, Method::DdaNoPrefetch,   Method::DdaTopStart,
+      Method::DdaNoTopLoop, Method::Bvh,        Method::BvhCompact, Method::BvhRobust,       Method::BvhHigh,
+      Method::Grid,         Method::Floor};
   return methods;
 }
 
@@ -26,6 +26,7 @@ std::string methodName(Method m) {
     case Method::DdaFinest8: return "dda-finest8";
     case Method::DdaNoPrefetch: return "dda-noprefetch";
     case Method::DdaTopStart: return "dda-topstart";
+    case Method::DdaNoTopLoop: return "dda-notoploop";
     case Method::Bvh: return "bvh";
     case Method::BvhCompact: return "bvh-compact";
     case Method::BvhRobust: return "bvh-robust";
@@ -54,7 +55,7 @@ Method parseMethod(const std::string& name) {
 bool isDda(Method m) {
   return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNormals || m == Method::DdaNoCellBounds ||
          m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4 || m == Method::DdaFinest8 ||
-         m == Method::DdaNoPrefetch || m == Method::DdaTopStart;
+         m == Method::DdaNoPrefetch || m == Method::DdaTopStart || m == Method::DdaNoTopLoop;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
@@ -77,7 +78,8 @@ MemoryEstimate estimateMemory(Method m, uint64_t samples) {
     case Method::DdaNoCellBounds:
     case Method::DdaFinest8:
     case Method::DdaNoPrefetch:
-    case Method::DdaTopStart: e = {0.17, 0.17}; break;
+    case Method::DdaTopStart:
+    case Method::DdaNoTopLoop: e = {0.17, 0.17}; break;
   }
   e.heldBytes = e.heldPerSample * double(samples);
   e.peakBytes = e.peakPerSample * double(samples);
@@ -107,6 +109,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
       case Method::DdaFinest8:
       case Method::DdaNoPrefetch:
       case Method::DdaTopStart:
+      case Method::DdaNoTopLoop:
       case Method::Floor: {
         // Each ablation turns off one trick of the default configuration (dda-normals adds the normals);
         // floor keeps only the box clip.
@@ -120,6 +123,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
                                                                   : 0;
         options.prefetchSamples = method != Method::DdaNoPrefetch;
         options.lowStart = method != Method::DdaTopStart;
+        options.topLevelLoop = method != Method::DdaNoTopLoop;
         options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;
         heightfield_ = newHeightfieldGeometry(device, hf, options);

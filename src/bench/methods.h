@@ -27,6 +27,7 @@ enum class Method {
   DdaFinest8,
   DdaNoPrefetch,
   DdaTopStart,
+  DdaNoTopLoop,
   Bvh,
   BvhCompact,
   BvhRobust,
