@@ -5,6 +5,7 @@
 #include "record_output.h"
 #include "report.h"
 #include "targets.h"
+#include "tracer_target.h"
 #include "util/memory_monitor.h"
 #include "util/shared_data.h"
 
@@ -38,7 +39,7 @@ int64_t physicalMemory() {
 
 struct Options {
   bool quick = false, targets = false;
-  std::string jsonPath, csvPath, reportDir, sharedOption, methods, raySets;
+  std::string jsonPath, csvPath, reportDir, sharedOption, methods, raySets, viewer;
   std::vector<std::string> terrainFiles, fbmSizes, scenes, includeDirs;
   std::vector<int> threads;
   size_t rays = RunConfig().rays;
@@ -71,7 +72,11 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   app.add_flag("--targets", o->targets,
                "issue 8's traversal targets: fbm 1000^2 and 4096^2, puget1k, land64 and kauai-srtm; camera, "
                "topdown, grazing, random and shadow rays; dda, bvh, grid and floor; prints dda/bvh and dda/grid "
-               "against the targets (--report has the same section)");
+               "against the targets; then times viewer_offline on landsea-big with dda and bvh, --repeats rounds "
+               "(issue 8's tracer target). --report has the same sections");
+  app.add_option("--viewer", o->viewer,
+                 "the viewer_offline that --targets and --report time on landsea-big (default: the build's, else "
+                 "the one beside hf_bench)");
   app.add_option("--json", o->jsonPath, "every record as JSON (with the machine)");
   app.add_option("--csv", o->csvPath, "every record as CSV");
   CLI::Option* terrain = chooses(
@@ -185,6 +190,7 @@ int main(int argc, char** argv) {
     const int cores = std::max(1, int(std::thread::hardware_concurrency()));
     if (config.threads.empty()) config.threads = cores > 1 ? std::vector<int>{1, cores} : std::vector<int>{1};
     const fs::path shared = hfe::util::sharedDir(o.sharedOption, HFE_SHARED_DIR_DEFAULT);
+    const fs::path viewer = o.viewer.empty() ? defaultViewerPath(HFE_VIEWER_OFFLINE_DEFAULT) : fs::path(o.viewer);
     const bool report = !o.reportDir.empty();
     if (report && !o.scenes.empty()) scenePath = o.scenes.front();
     if (report && o.scenes.size() > 1) throw hfe::Error("--report takes one --scene");
@@ -205,7 +211,8 @@ int main(int argc, char** argv) {
       hfe::util::MemoryMonitor monitor(device);
       const Machine machine = describeMachine(device);
       if (report) {
-        ReportConfig rc{o.reportDir, shared, scenePath, command, machine, config, o.sweepMax, o.referenceSpp, o.maxSpp};
+        ReportConfig rc{o.reportDir, shared, scenePath,  command,        machine,
+                        config,      viewer, o.sweepMax, o.referenceSpp, o.maxSpp};
         writeReport(rc, device, monitor);
       } else {
         const std::vector<Record> records = runBenchmark(config, device, monitor);
@@ -217,6 +224,22 @@ int main(int argc, char** argv) {
           writeTargetsTable(std::cout, rows);
           for (const std::string& m : missing) std::cout << "not measured: " << m << "\n";
           extra["targets"] = targetsJson(rows);
+          TracerTargetConfig tracerConfig;
+          tracerConfig.viewer = viewer;
+          tracerConfig.shared = shared;
+          tracerConfig.rounds = config.repeats;
+          tracerConfig.log = config.log;
+          TracerTargetResult tracer;
+          try {
+            tracer = measureTracerTarget(tracerConfig);
+          } catch (const hfe::Error& e) {
+            // The ray targets above stand; the run fails, saying why.
+            tracer = tracerTargetNotMeasured(tracerConfig, std::string("viewer_offline failed: ") + e.what());
+            status = 1;
+          }
+          std::cout << "\n";
+          writeTracerTargetTable(std::cout, tracer);
+          extra["tracer_target"] = tracerTargetJson(tracer);
         } else {
           writeTable(std::cout, records);
           writeTerrainSummary(std::cout, records);

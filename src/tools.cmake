@@ -14,6 +14,9 @@ if(TARGET hfe_bench)
   target_link_libraries(hf_bench PRIVATE hfe_bench hfe_util CLI11::CLI11)
   # Where the benchmark finds ../shared when neither --shared nor HFE_SHARED_DIR says otherwise.
   target_compile_definitions(hf_bench PRIVATE HFE_SHARED_DIR_DEFAULT="${HFE_SHARED_DIR}")
+  # The tracer target (--targets, --report) runs the build's viewer_offline unless --viewer says otherwise.
+  target_compile_definitions(hf_bench PRIVATE HFE_VIEWER_OFFLINE_DEFAULT="$<TARGET_FILE:viewer_offline>")
+  add_dependencies(hf_bench viewer_offline)
 endif()
 
 foreach(tool viewer_offline hf_terrain hf_bench)

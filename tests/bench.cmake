@@ -1,10 +1,14 @@
 # hf_bench: its grid geometry and accuracy measure against Embree's triangle BVH, a --quick run whose
 # JSON is checked for shape and sane accuracy (never for speed), and small command-line cases (dda16,
-# the memory skip, --fbm sizes).
+# the memory skip, --fbm sizes); the tracer target, on the build's viewer_offline and stand-in scripts.
 if(TARGET hfe_bench)
   find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev, for reading the JSON back
   hfe_add_test(test_bench_grid SOURCES test_bench_grid.cpp LIBS hfe_bench embree)
   hfe_add_test(test_bench_targets SOURCES test_bench_targets.cpp LIBS hfe_bench)
+  # One round of landsea-big at most: the tracer target's real runs take about 1.2 s each.
+  hfe_add_test(test_bench_tracer SOURCES test_bench_tracer.cpp LIBS hfe_bench)
+  target_compile_definitions(test_bench_tracer PRIVATE HFE_VIEWER_OFFLINE="$<TARGET_FILE:viewer_offline>")
+  add_dependencies(test_bench_tracer viewer_offline)
   hfe_add_test(test_bench_quick SOURCES test_bench_quick.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bench_quick PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
   add_dependencies(test_bench_quick hf_bench)

@@ -20,7 +20,8 @@ add_library(hfe_bench STATIC
   targets.cpp
   terrain_files.cpp
   terrains.cpp
-  trace.cpp)
+  trace.cpp
+  tracer_target.cpp)
 target_include_directories(hfe_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hfe_bench PUBLIC hfembree hfembree_io hfe_terrain hfe_util nlohmann_json::nlohmann_json
   PRIVATE hfembree_render TBB::tbb)

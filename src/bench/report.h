@@ -18,6 +18,7 @@ struct ReportConfig {
   std::string command;  // as typed, written into the report
   Machine machine;
   RunConfig run;                        // the main run (terrains, ray sets, methods, threads, repeats)
+  std::filesystem::path viewer;         // the viewer_offline of the tracer target
   uint32_t sweepMax = 8192;             // largest fBm side of the size sweep
   int referenceSpp = 256, maxSpp = 64;  // render-error part: reference and largest measured spp
 };

@@ -4,6 +4,7 @@
 #include "record.h"
 #include "render_error.h"
 #include "report.h"
+#include "tracer_target.h"
 
 #include <cstdint>
 #include <ostream>
@@ -32,6 +33,7 @@ struct ReportData {
   std::vector<Record> sweep;              // the size sweep, reused main-run rows included
   std::vector<std::string> notFit;        // sweep sizes and methods that did not fit, failed or were not run
   uint32_t sweepMax = 0;                  // the sweep's largest side, as asked
+  TracerTargetResult tracer;              // issue 8's target 4, beside the traversal targets
   RenderErrorResult render;
   double mainSeconds = 0, sweepSeconds = 0, renderSeconds = 0;
 
@@ -39,7 +41,7 @@ struct ReportData {
   std::vector<Record> allRecords() const;     // main run and sweep, each record once
 };
 
-// Runs the main benchmark, the size sweep and the render-error part.
+// Runs the main benchmark, the tracer target, the size sweep and the render-error part.
 ReportData runReport(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& monitor);
 
 // DIR/geometric_error_vs_time.png, cost_vs_size.png and render_error_vs_time.png, with their data in DIR/data/.

@@ -20,7 +20,7 @@ void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& 
      << "(1, 5, 15 min) at the start " << mc.loadAverage << ", at the end " << endLoad
      << ": other work on the machine slows the figures down.\n\n"
      << "**Command:** `" << config.command << "` (regenerate everything, this file included, with "
-     << "`scripts/bench-report.sh`). Wall time " << fmt("%.0f", wallSeconds) << " s: main run "
+     << "`scripts/bench-report.sh`). Wall time " << fmt("%.0f", wallSeconds) << " s: main run and tracer target "
      << fmt("%.0f", data.mainSeconds) << " s, size sweep " << fmt("%.0f", data.sweepSeconds) << " s, renders "
      << fmt("%.0f", data.renderSeconds) << " s.\n\n"
      << "Every method traces the same rays through Embree (`rtcIntersect1`, `rtcOccluded1` for shadow rays) on "
@@ -352,6 +352,7 @@ void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const Rep
   writeIntro(md, config, data, endLoadAverage, wallSeconds);
   writeHeadline(md, config, data.records);
   writeTargetsMarkdown(md, targetRows(data.records));
+  writeTracerTargetMarkdown(md, data.tracer);
   writeSixteenBit(md, config, data);
   md << "\n## Geometric error against time per ray\n\n![geometric error against ns per "
         "ray](geometric_error_vs_time.png)\n\n"

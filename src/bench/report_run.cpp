@@ -1,4 +1,4 @@
-// hf_bench --report, running: the main run, the size sweep and the render-error part.
+// hf_bench --report, running: the main run, the tracer target, the size sweep and the render-error part.
 #include "report_data.h"
 
 #include <algorithm>
@@ -59,6 +59,23 @@ void runMain(const ReportConfig& config, RTCDevice device, util::MemoryMonitor& 
   if (!config.scene.empty())
     mainRun.terrains.push_back(sceneTerrain(config.scene, {fs::path(config.scene).parent_path(), scratchDir()}));
   data->records = runBenchmark(mainRun, device, monitor, &data->descriptions);
+}
+
+// viewer_offline on landsea-big, timed as hf_bench --targets times it. A failing run is reported in the
+// report's section, not thrown: the rest of the report stands.
+TracerTargetResult runTracerTarget(const ReportConfig& config) {
+  config.run.log("== tracer target");
+  TracerTargetConfig tc;
+  tc.viewer = config.viewer;
+  tc.shared = config.shared;
+  tc.rounds = config.run.repeats;
+  tc.log = config.run.log;
+  try {
+    return measureTracerTarget(tc);
+  } catch (const Error& e) {
+    config.run.log(std::string("  viewer_offline failed: ") + e.what());
+    return tracerTargetNotMeasured(tc, std::string("viewer_offline failed: ") + e.what());
+  }
 }
 
 // One size of the sweep that the main run did not measure. runBenchmark skips the methods that do not
@@ -126,6 +143,7 @@ ReportData runReport(const ReportConfig& config, RTCDevice device, util::MemoryM
   ReportData data;
   auto t = Clock::now();
   runMain(config, device, monitor, &data);
+  data.tracer = runTracerTarget(config);
   data.mainSeconds = since(t);
   t = Clock::now();
   runSweep(config, device, monitor, &data);

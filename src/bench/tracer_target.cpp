@@ -1,0 +1,378 @@
+#include "tracer_target.h"
+
+#include <hfembree/hfembree.h>
+
+#include "render_error.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace hfe::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string fmt(const char* f, double v) {
+  char s[64];
+  std::snprintf(s, sizeof s, f, v);
+  return s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+// Closes its descriptor when it goes, so that no early return or throw leaks a pipe end.
+struct Descriptor {
+  int fd = -1;
+  Descriptor() = default;
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  ~Descriptor() { reset(); }
+  void reset() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+// Removes a folder it was given when it goes (empty: nothing).
+struct RemovedAfterwards {
+  fs::path dir;
+  ~RemovedAfterwards() {
+    std::error_code ignored;
+    if (!dir.empty()) fs::remove_all(dir, ignored);
+  }
+};
+
+struct ChildOutput {
+  int status = 0;  // as waitpid gives it
+  double wall = 0;
+  std::string out, err;
+};
+
+std::string joined(const std::vector<std::string>& args) {
+  std::string s;
+  for (const std::string& a : args) s += (s.empty() ? "" : " ") + a;
+  return s;
+}
+
+std::string describeStatus(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  return "wait status " + std::to_string(status);
+}
+
+// The last few lines of a child's output, enough to see its error.
+std::string tail(const std::string& text, const char* name) {
+  constexpr size_t kChars = 1500;
+  if (text.empty()) return std::string("\n  (") + name + " empty)";
+  const std::string t = text.size() > kChars ? "..." + text.substr(text.size() - kChars) : text;
+  return std::string("\n  ") + name + ":\n" + t;
+}
+
+std::string outputTails(const ChildOutput& c) { return tail(c.err, "stderr") + tail(c.out, "stdout"); }
+
+// Runs args[0] with the rest as its arguments, stdin from /dev/null, stdout and stderr captured; the wall
+// clock is from just before the spawn to the child's exit. A child still running after timeoutSeconds is
+// killed, and that throws.
+ChildOutput runChild(const std::vector<std::string>& args, double timeoutSeconds) {
+  Descriptor outRead, outWrite, errRead, errWrite;
+  {
+    int out[2], err[2];
+    if (::pipe2(out, O_CLOEXEC) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
+    outRead.fd = out[0], outWrite.fd = out[1];
+    if (::pipe2(err, O_CLOEXEC) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
+    errRead.fd = err[0], errWrite.fd = err[1];
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, outWrite.fd, STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, errWrite.fd, STDERR_FILENO);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+
+  ChildOutput child;
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  const int spawned = ::posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  // The child has its own copies; with ours closed, the pipes end when the child exits.
+  outWrite.reset();
+  errWrite.reset();
+  if (spawned != 0) throw Error(joined(args) + ": could not be started: " + std::strerror(spawned));
+
+  const auto deadline = start + std::chrono::duration<double>(timeoutSeconds);
+  bool timedOut = false;
+  while (outRead.fd >= 0 || errRead.fd >= 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      timedOut = true;
+      break;
+    }
+    pollfd fds[2] = {{outRead.fd, POLLIN, 0}, {errRead.fd, POLLIN, 0}};  // poll skips negative descriptors
+    const int ready = ::poll(fds, 2, int(std::min<long long>(left, 1000)));
+    if (ready < 0 && errno != EINTR) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      throw Error(std::string("poll: ") + std::strerror(errno));
+    }
+    for (int k = 0; k < 2 && ready > 0; ++k) {
+      if (!fds[k].revents) continue;
+      Descriptor& d = k == 0 ? outRead : errRead;
+      char buf[4096];
+      const ssize_t n = ::read(d.fd, buf, sizeof buf);
+      if (n > 0)
+        (k == 0 ? child.out : child.err).append(buf, size_t(n));
+      else if (n == 0 || errno != EINTR)
+        d.reset();
+    }
+  }
+  // A child may close its output and run on, so its exit is awaited within the same deadline; the short
+  // sleep keeps the wall clock's error far below a millisecond.
+  for (;;) {
+    if (timedOut) ::kill(pid, SIGKILL);
+    const pid_t exited = ::waitpid(pid, &child.status, timedOut ? 0 : WNOHANG);
+    if (exited == pid) break;
+    if (exited < 0 && errno != EINTR) throw Error(joined(args) + ": waitpid: " + std::strerror(errno));
+    timedOut = Clock::now() >= deadline;
+    if (!timedOut) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  child.wall = std::chrono::duration<double>(Clock::now() - start).count();
+  if (timedOut)
+    throw Error(joined(args) + ": still running after " + fmt("%g", timeoutSeconds) + " s, killed" +
+                outputTails(child));
+  if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0)
+    throw Error(joined(args) + " failed: " + describeStatus(child.status) + outputTails(child));
+  return child;
+}
+
+// The one "time" line of a run's stdout.
+TracerPhases phasesOf(const ChildOutput& child, const std::vector<std::string>& args) {
+  std::vector<std::string> lines;
+  std::istringstream in(child.out);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("time", 0) == 0) lines.push_back(line);
+  if (lines.empty()) throw Error(joined(args) + " printed no time line" + outputTails(child));
+  if (lines.size() > 1) throw Error(joined(args) + " printed " + std::to_string(lines.size()) + " time lines");
+  return parseTracerTimeLine(lines.front());
+}
+
+TracerFigures figuresOf(const std::vector<TracerRun>& runs, const std::string& accel) {
+  std::vector<double> wall, startup, parse, build, render, write, total;
+  for (const TracerRun& r : runs) {
+    if (r.accel != accel) continue;
+    wall.push_back(r.wall), startup.push_back(r.startup()), parse.push_back(r.phases.parse);
+    build.push_back(r.phases.build), render.push_back(r.phases.render), write.push_back(r.phases.write);
+    total.push_back(r.phases.total);
+  }
+  TracerFigures f;
+  f.wall = median(wall), f.startup = median(startup), f.parse = median(parse), f.build = median(build);
+  f.render = median(render), f.write = median(write), f.total = median(total);
+  return f;
+}
+
+bool isExecutable(const fs::path& p) {
+  std::error_code ec;
+  return !p.empty() && fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+const char* verdict(bool met) { return met ? "met" : "MISSED"; }
+
+}  // namespace
+
+TracerPhases parseTracerTimeLine(const std::string& line) {
+  // viewer_offline's printf: "time     %.3f s: parse %.3f s (heightfield files %.3f s), build %.3f s, ..."
+  static const std::regex kLine(R"(time {5}(\d+\.\d{3}) s: parse (\d+\.\d{3}) s \(heightfield files (\d+\.\d{3}) s\), )"
+                                R"(build (\d+\.\d{3}) s, render (\d+\.\d{3}) s, write (\d+\.\d{3}) s)");
+  std::smatch m;
+  if (!std::regex_match(line, m, kLine)) throw Error("not viewer_offline's time line: '" + line + "'");
+  TracerPhases p;
+  double* fields[] = {&p.total, &p.parse, &p.heightfieldFiles, &p.build, &p.render, &p.write};
+  for (size_t k = 0; k < 6; ++k) *fields[k] = std::stod(m[k + 1].str());
+  // The total is the four phases' sum; each figure is rounded to 1 ms, so they may differ by 2.5 ms.
+  if (std::abs(p.parse + p.build + p.render + p.write - p.total) > 0.003)
+    throw Error("viewer_offline's time line: its phases do not add up to its total: '" + line + "'");
+  return p;
+}
+
+namespace {
+
+fs::path workDirOf(const TracerTargetConfig& config) {
+  return config.workDir.empty() ? fs::temp_directory_path() / ("hf_bench-tracer-" + std::to_string(::getpid()))
+                                : config.workDir;
+}
+
+fs::path sceneOf(const TracerTargetConfig& config) { return config.shared / "scenes" / "cs348b" / "landsea-big.pbrt"; }
+
+std::vector<std::string> tracerArgs(const TracerTargetConfig& config, const std::string& accel) {
+  const fs::path workDir = workDirOf(config);
+  return {config.viewer.string(),
+          sceneOf(config).string(),
+          "-I",
+          workDir.string(),
+          "-o",
+          (workDir / ("landsea-big-" + accel + ".png")).string(),
+          "--accel",
+          accel,
+          "--threads",
+          std::to_string(config.threads),
+          "--quiet"};
+}
+
+}  // namespace
+
+TracerTargetResult tracerTargetNotMeasured(const TracerTargetConfig& config, const std::string& why) {
+  TracerTargetResult result;
+  result.rounds = config.rounds, result.threads = config.threads;
+  result.command = joined(tracerArgs(config, "<accel>"));
+  result.notMeasured = why;
+  return result;
+}
+
+TracerTargetResult measureTracerTarget(const TracerTargetConfig& config) {
+  const fs::path scene = sceneOf(config), workDir = workDirOf(config);
+  if (!fs::exists(scene))
+    return tracerTargetNotMeasured(config, "landsea-big is not in shared (" + scene.string() + " is absent)");
+  if (!isExecutable(config.viewer))
+    return tracerTargetNotMeasured(config,
+                                   "viewer_offline not found (no executable at '" + config.viewer.string() + "')");
+  if (config.rounds < 1 || config.threads < 1) throw Error("the tracer target needs at least 1 round and 1 thread");
+  TracerTargetResult result = tracerTargetNotMeasured(config, "");
+
+  const RemovedAfterwards removed{config.workDir.empty() ? workDir : fs::path()};
+  ensureSeaStandIn(workDir);
+  std::vector<double> helpWalls, ratios;
+  for (int round = 0; round < config.rounds; ++round) {
+    config.log("  tracer round " + std::to_string(round + 1) + " of " + std::to_string(config.rounds));
+    helpWalls.push_back(runChild({config.viewer.string(), "--help"}, config.timeoutSeconds).wall);
+    for (const std::string accel : {"dda", "bvh"}) {
+      const std::vector<std::string> args = tracerArgs(config, accel);
+      const ChildOutput child = runChild(args, config.timeoutSeconds);
+      result.runs.push_back({accel, round, child.wall, phasesOf(child, args)});
+    }
+    const double ddaRender = result.runs.end()[-2].phases.render, bvhRender = result.runs.back().phases.render;
+    if (ddaRender <= 0) throw Error("viewer_offline --accel dda printed a render phase of 0 s: no ratio to bvh");
+    ratios.push_back(bvhRender / ddaRender);
+  }
+  result.dda = figuresOf(result.runs, "dda");
+  result.bvh = figuresOf(result.runs, "bvh");
+  result.helpWall = median(helpWalls);
+  result.renderRatio = median(ratios);
+  return result;
+}
+
+fs::path defaultViewerPath(const fs::path& compiledDefault) {
+  std::error_code ec;
+  if (!compiledDefault.empty() && fs::exists(compiledDefault, ec)) return compiledDefault;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? compiledDefault : self.parent_path() / "viewer_offline";
+}
+
+void writeTracerTargetTable(std::ostream& out, const TracerTargetResult& r) {
+  out << "Tracer target (landsea-big, " << r.threads << " threads, " << r.rounds << (r.rounds == 1 ? " run" : " runs")
+      << " each)\n";
+  if (!r.measured()) {
+    out << "not measured: " << r.notMeasured << "\n";
+    return;
+  }
+  char line[200];
+  std::snprintf(line, sizeof line, "%-6s %8s %8s %8s %8s %8s %8s\n", "accel", "wall", "start-up", "parse", "build",
+                "render", "write");
+  out << "medians in s; start-up: wall - the tracer's own timed phases\n" << line;
+  for (const auto& [name, f] : {std::pair{"dda", r.dda}, std::pair{"bvh", r.bvh}}) {
+    std::snprintf(line, sizeof line, "%-6s %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f\n", name, f.wall, f.startup, f.parse,
+                  f.build, f.render, f.write);
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "%-6s %8.3f (viewer_offline --help: start-up alone)\n", "--help", r.helpWall);
+  out << line << "render bvh/dda " << fmt("%.2f", r.renderRatio) << " (target ≥ "
+      << fmt("%.1f", TracerTargetResult::kTargetRatio) << "): " << verdict(r.ratioMet()) << "\n"
+      << "dda wall " << fmt("%.2f", r.dda.wall) << " s (target ≤ " << fmt("%.2f", TracerTargetResult::kTargetWall)
+      << " s): " << verdict(r.wallMet()) << "\n";
+}
+
+void writeTracerTargetMarkdown(std::ostream& md, const TracerTargetResult& r) {
+  md << "### Tracer target\n\n"
+     << "Issue 8's target 4: landsea-big traced by viewer_offline on " << r.threads
+     << " threads, its render phase with dda at least " << fmt("%.1f", TracerTargetResult::kTargetRatio)
+     << "× faster than with bvh, and the whole dda command within " << fmt("%.2f", TracerTargetResult::kTargetWall)
+     << " s of wall time. dda and bvh each run " << r.rounds << (r.rounds == 1 ? " time" : " times")
+     << ", alternating, as `" << r.command
+     << "`; medians in seconds, the ratio the median of the per-round ratios. Start-up is the wall time minus "
+        "the tracer's own timed phases (parse, build, render, write).\n\n";
+  if (!r.measured()) {
+    md << "Not measured: " << r.notMeasured << "\n\n";
+    return;
+  }
+  md << "| accel | wall | start-up | parse | build | render | write |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, f] : {std::pair{"dda", r.dda}, std::pair{"bvh", r.bvh}})
+    md << "| " << name << " | " << fmt("%.3f", f.wall) << " | " << fmt("%.3f", f.startup) << " | "
+       << fmt("%.3f", f.parse) << " | " << fmt("%.3f", f.build) << " | " << fmt("%.3f", f.render) << " | "
+       << fmt("%.3f", f.write) << " |\n";
+  const auto mdVerdict = [](bool met) { return met ? "met" : "**missed**"; };
+  md << "\n`viewer_offline --help` (start-up alone): " << fmt("%.3f", r.helpWall) << " s. Render bvh/dda "
+     << fmt("%.2f", r.renderRatio) << " (target ≥ " << fmt("%.1f", TracerTargetResult::kTargetRatio)
+     << "): " << mdVerdict(r.ratioMet()) << "; dda wall " << fmt("%.2f", r.dda.wall) << " s (target ≤ "
+     << fmt("%.2f", TracerTargetResult::kTargetWall) << " s): " << mdVerdict(r.wallMet()) << ".\n\n";
+}
+
+nlohmann::ordered_json tracerTargetJson(const TracerTargetResult& r) {
+  nlohmann::ordered_json j;
+  j["scene"] = "landsea-big";
+  j["command"] = r.command;
+  j["rounds"] = r.rounds;
+  j["threads"] = r.threads;
+  j["target_render_ratio_bvh_to_dda"] = TracerTargetResult::kTargetRatio;
+  j["target_dda_wall_s"] = TracerTargetResult::kTargetWall;
+  if (!r.measured()) {
+    j["not_measured"] = r.notMeasured;
+    return j;
+  }
+  const auto figures = [](const TracerFigures& f) {
+    return nlohmann::ordered_json{{"wall", f.wall},     {"startup", f.startup}, {"parse", f.parse}, {"build", f.build},
+                                  {"render", f.render}, {"write", f.write},     {"total", f.total}};
+  };
+  j["median_s"] = {{"dda", figures(r.dda)}, {"bvh", figures(r.bvh)}};
+  j["help_wall_s"] = r.helpWall;
+  j["render_ratio_bvh_to_dda"] = r.renderRatio;
+  j["ratio_met"] = r.ratioMet();
+  j["dda_wall_s"] = r.dda.wall;
+  j["wall_met"] = r.wallMet();
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const TracerRun& run : r.runs)
+    runs.push_back({{"accel", run.accel},
+                    {"round", run.round},
+                    {"wall_s", run.wall},
+                    {"total_s", run.phases.total},
+                    {"parse_s", run.phases.parse},
+                    {"heightfield_files_s", run.phases.heightfieldFiles},
+                    {"build_s", run.phases.build},
+                    {"render_s", run.phases.render},
+                    {"write_s", run.phases.write}});
+  j["runs"] = runs;
+  return j;
+}
+
+}  // namespace hfe::bench
