@@ -308,7 +308,7 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   grid.zmin = hf.minHeight();
   grid.zmax = hf.maxHeight();
   d->config = {options.cellBounds, options.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes, options.lowStart,
-               options.topLevelLoop};
+               options.topLevelLoop, options.risingExit};
   // Levels up to the first with at most kTopBlocks blocks a side: the top is walked as a plain DDA.
   // Measured (callgrind, land64 and fBm 1000^2): 32 blocks a side at the top took 5-12 % fewer
   // instructions than 2 or 8, and was as fast or faster; more levels only add descents.

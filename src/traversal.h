@@ -60,6 +60,7 @@ struct TraversalConfig {
   bool prefetch;      // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
   bool lowStart;      // a ray that starts at or below its finest block's maximum starts its walk there
   bool topLevelLoop;  // steps at the top level by a loop of their own
+  bool risingExit;    // a rising ray that is above its finest block's maximum leaves the block
 };
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
@@ -107,6 +108,7 @@ struct Walker {
   uint32_t nx;        // samples per row
   bool prefetch;      // TraversalConfig::prefetch
   bool topLevelLoop;  // TraversalConfig::topLevelLoop
+  bool risingExit;    // TraversalConfig::risingExit, for a ray with dz > 0
 };
 
 // Why a walk ended: out of segment or grid, or stopped by an occlusion hit.
@@ -164,12 +166,16 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   float savedX[kMaxLevels], savedY[kMaxLevels];  // the ancestors' exit crossings, up to `known`
   int known = level;
   const int finestShift = topLevel > 0 ? shift[1] : 31;  // cells a side of a finest block, as a shift
+  // The maximum of the finest block the walk is in, where w.risingExit: a rising ray above it at a cell's
+  // entry stays above it for the rest of the block. Set on each descent into cells.
+  float finestMax = kInf;
   for (;;) {
     float tOut = minf(tx, ty);
     float t1 = minf(tOut, tMax);
     if (level == 0) {
       // Most steps are between the cells of one finest block and need none of the block machinery: a
       // loop of their own, left for the general step below at a block's edge, the grid's or a corner.
+      bool leftBlock = false;
       for (;;) {
         tMax = visitCell(i, j, t, minf(tOut, tMax), tMax);
         if (tMax == -kInf) return WalkEnd::Stopped;
@@ -180,11 +186,21 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
             std::fabs(tx - ty) <= kCornerTie * tOut)
           break;
         t = tOut, i = ni, j = nj;
+        if (w.risingExit && w.rz.oz + t * w.rz.dz - w.rz.pad > finestMax) {
+          // Shadow rays leave the surface this way: without it they visit every cell to the block's edge
+          // (kauai-srtm: 5 of 6.5 cells a ray). Back to the block, whose test now fails, and on.
+          leftBlock = true;
+          break;
+        }
         if (stepX)
           tx = w.wx.exitT(ax, i);
         else
           ty = w.wy.exitT(ay, j);
         tOut = minf(tx, ty);
+      }
+      if (leftBlock) {
+        level = 1, i >>= finestShift, j >>= finestShift, tx = savedX[1], ty = savedY[1];
+        continue;
       }
     } else {
       // Whether the ray's heights over [t0, t1] overlap the range of block (bi, bj) of this level.
@@ -220,6 +236,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       if (overlap) {  // into the child the ray is in at t
         savedX[level] = tx, savedY[level] = ty;
         --level;
+        if (level == 0 && w.risingExit) finestMax = w.g.ranges[1][2 * (size_t(j) * w.g.blocksX[1] + i) + 1];
         const int bits = shift[level + 1] - shift[level];
         if (bits == 1) {
           if (w.prefetch) {  // both rows of the 2x2 children: the walk may step from one to the other
@@ -310,7 +327,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
                  tnear,
                  ax.count + 1,
                  cfg.prefetch,
-                 cfg.topLevelLoop};
+                 cfg.topLevelLoop,
+                 cfg.risingExit && r.dir.z > 0.0f};
 
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
     if constexpr (kStats) ++counters.cellsVisited;

@@ -165,7 +165,7 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   GeometryOptions full;
   full.collectStats = true;
   GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full, topStart = full,
-                  noTopLoop = full;
+                  noTopLoop = full, noRisingExit = full;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
@@ -173,11 +173,13 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   finest4.finestBlockCells = 4;
   topStart.lowStart = false;
   noTopLoop.topLevelLoop = false;
+  noRisingExit.risingExit = false;
   DdaScene ref(device_.get(), hf, full);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o : {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart, &noTopLoop}) {
+  for (const GeometryOptions* o :
+       {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart, &noTopLoop, &noRisingExit}) {
     DdaScene other(device_.get(), hf, *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
@@ -187,8 +189,8 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
     const TraversalStats s = traversalStats(other.geometry);
     std::cout << "[culling] cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
               << o->finestBlockCells << " lowStart " << o->lowStart << " topLevelLoop " << o->topLevelLoop
-              << ": cellsVisited " << s.cellsVisited << " triangleTests " << s.triangleTests
-              << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
+              << " risingExit " << o->risingExit << ": cellsVisited " << s.cellsVisited << " triangleTests "
+              << s.triangleTests << " (all on: " << refStats.cellsVisited << ", " << refStats.triangleTests << ")\n";
     EXPECT_EQ(differ, 0u) << "cellBounds " << o->cellBounds << " blockLevels " << o->blockLevels << " finest "
                           << o->finestBlockCells;
     EXPECT_EQ(s.rays, refStats.rays);
@@ -200,6 +202,10 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
       EXPECT_EQ(s.triangleTests, refStats.triangleTests);
       ASSERT_GE(refStats.blockLevels, 2);
       EXPECT_GT(s.blocksVisited[refStats.blockLevels - 1], refStats.blocksVisited[refStats.blockLevels - 1]);
+    }
+    if (!o->risingExit) {  // rising rays walk every cell to their finest block's edge: more cells, same tests
+      EXPECT_GT(s.cellsVisited, refStats.cellsVisited);
+      EXPECT_EQ(s.triangleTests, refStats.triangleTests);
     }
     if (!o->topLevelLoop) {  // the same walk, its top-level steps taken by the general loop
       EXPECT_EQ(s.cellsVisited, refStats.cellsVisited);

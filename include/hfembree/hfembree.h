@@ -156,6 +156,11 @@ struct GeometryOptions {
   // crossings, until the ray overlaps a block, reaches a corner or ends. Off only to measure what it
   // earns (hf_bench's dda-notoploop).
   bool topLevelLoop = true;
+  // A rising ray (dz > 0) that is above its finest block's highest sample where it enters a cell stays
+  // above it for the rest of that block: the walk leaves the block there instead of visiting each cell
+  // to its edge (shadow rays, leaving the surface, do this). Off only to measure what it earns (hf_bench's
+  // dda-norisingexit).
+  bool risingExit = true;
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;

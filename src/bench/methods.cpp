@@ -7,10 +7,11 @@
 namespace hfe::bench {
 const std::vector<Method>& allMethods() {
   static const std::vector<Method> methods{
-      Method::Dda,          Method::Dda16,      Method::DdaNormals, Method::DdaNoCellBounds, Method::DdaFlat,
-      Method::DdaFinest2,   Method::DdaFinest4, Method::DdaFinest8, Method::DdaNoPrefetch,   Method::DdaTopStart,
-      Method::DdaNoTopLoop, Method::Bvh,        Method::BvhCompact, Method::BvhRobust,       Method::BvhHigh,
-      Method::Grid,         Method::Floor};
+      Method::Dda,           Method::Dda16,       Method::DdaNormals,   Method::DdaNoCellBounds,
+      Method::DdaFlat,       Method::DdaFinest2,  Method::DdaFinest4,   Method::DdaFinest8,
+      Method::DdaNoPrefetch, Method::DdaTopStart, Method::DdaNoTopLoop, Method::DdaNoRisingExit,
+      Method::Bvh,           Method::BvhCompact,  Method::BvhRobust,    Method::BvhHigh,
+      Method::Grid,          Method::Floor};
   return methods;
 }
 
@@ -27,6 +28,7 @@ std::string methodName(Method m) {
     case Method::DdaNoPrefetch: return "dda-noprefetch";
     case Method::DdaTopStart: return "dda-topstart";
     case Method::DdaNoTopLoop: return "dda-notoploop";
+    case Method::DdaNoRisingExit: return "dda-norisingexit";
     case Method::Bvh: return "bvh";
     case Method::BvhCompact: return "bvh-compact";
     case Method::BvhRobust: return "bvh-robust";
@@ -55,7 +57,8 @@ Method parseMethod(const std::string& name) {
 bool isDda(Method m) {
   return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNormals || m == Method::DdaNoCellBounds ||
          m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4 || m == Method::DdaFinest8 ||
-         m == Method::DdaNoPrefetch || m == Method::DdaTopStart || m == Method::DdaNoTopLoop;
+         m == Method::DdaNoPrefetch || m == Method::DdaTopStart || m == Method::DdaNoTopLoop ||
+         m == Method::DdaNoRisingExit;
 }
 
 bool tracesSurface(Method m) { return m != Method::Floor; }
@@ -79,7 +82,8 @@ MemoryEstimate estimateMemory(Method m, uint64_t samples) {
     case Method::DdaFinest8:
     case Method::DdaNoPrefetch:
     case Method::DdaTopStart:
-    case Method::DdaNoTopLoop: e = {0.17, 0.17}; break;
+    case Method::DdaNoTopLoop:
+    case Method::DdaNoRisingExit: e = {0.17, 0.17}; break;
   }
   e.heldBytes = e.heldPerSample * double(samples);
   e.peakBytes = e.peakPerSample * double(samples);
@@ -110,6 +114,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
       case Method::DdaNoPrefetch:
       case Method::DdaTopStart:
       case Method::DdaNoTopLoop:
+      case Method::DdaNoRisingExit:
       case Method::Floor: {
         // Each ablation turns off one trick of the default configuration (dda-normals adds the normals);
         // floor keeps only the box clip.
@@ -124,6 +129,7 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
         options.prefetchSamples = method != Method::DdaNoPrefetch;
         options.lowStart = method != Method::DdaTopStart;
         options.topLevelLoop = method != Method::DdaNoTopLoop;
+        options.risingExit = method != Method::DdaNoRisingExit;
         options.clipOnly = method == Method::Floor;
         options.collectStats = collectStats;
         heightfield_ = newHeightfieldGeometry(device, hf, options);

@@ -28,6 +28,7 @@ enum class Method {
   DdaNoPrefetch,
   DdaTopStart,
   DdaNoTopLoop,
+  DdaNoRisingExit,
   Bvh,
   BvhCompact,
   BvhRobust,
