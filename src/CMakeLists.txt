@@ -1,10 +1,13 @@
 # The core library: Embree only.
 include(GNUInstallDirs)
+# Its parts are in core/ (the heightfield, the hierarchy, the walk, the cell test, the reference mesh,
+# shading normals); hf_usergeom.cpp is the Embree glue alone.
 add_library(hfembree
-  heightfield.cpp
-  shading_normals.cpp
-  hf_usergeom.cpp
-  triangle_mesh.cpp)
+  core/heightfield.cpp
+  core/hierarchy.cpp
+  core/shading_normals.cpp
+  core/triangle_mesh.cpp
+  hf_usergeom.cpp)
 add_library(hfembree::hfembree ALIAS hfembree)
 target_include_directories(hfembree PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -17,12 +20,23 @@ target_link_libraries(hfembree PUBLIC embree)
 # own flags cannot either (tests/consumer: consumer.clang_fma).
 target_compile_options(hfembree PRIVATE -ffp-contract=off -Wall -Wextra)
 set_target_properties(hfembree PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The core's own parts include each other as "core/header.h". hfembree_internal gives the same headers
+# (the walk configuration that hf_bench's ablations and the tests set, the tolerances) to the tools and tests
+# of this tree; it is never installed, and the public API does not depend on it.
+hfe_internal_headers(hfembree core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core SCOPE PRIVATE)
+add_library(hfembree_internal INTERFACE)
+hfe_internal_headers(hfembree_internal core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core SCOPE INTERFACE)
+target_link_libraries(hfembree_internal INTERFACE hfembree)
 
-# The parts below are clients of the core through its public header; each folder owns its targets.
-# hfe_util (shared helpers) and hfe_terrain (the fBm generator) serve the tools and the tests alike; the
-# tools' mains in this folder are built by tools.cmake.
+# The parts below are clients of the core through its public header; each folder owns its targets, the
+# tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) and
+# hfe_terrain (the fBm generator) serve the tools and the tests alike.
 if(HFE_BUILD_IO)
   add_subdirectory(io)
+endif()
+if(HFE_BUILD_TOOLS)
+  # All three tools parse their options with CLI11 (Debian libcli11-dev, header-only).
+  find_package(CLI11 CONFIG REQUIRED)
 endif()
 if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
   add_subdirectory(util)
@@ -30,10 +44,12 @@ if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
 endif()
 if(HFE_BUILD_TOOLS)
   add_subdirectory(render)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-    add_subdirectory(bench)
-  endif()
-  include(tools.cmake)
+  add_subdirectory(bench)
+  # viewer_offline, the tracer's command line, at build/viewer_offline as the README runs it.
+  add_executable(viewer_offline viewer_offline.cpp)
+  target_link_libraries(viewer_offline PRIVATE hfembree_render CLI11::CLI11)
+  target_compile_options(viewer_offline PRIVATE -Wall -Wextra)
+  set_target_properties(viewer_offline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
 # The installed package: hfembree::hfembree (needs Embree), and the component io, hfembree::io (needs

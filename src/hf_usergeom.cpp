@@ -3,8 +3,8 @@
 // lane; inactive lanes are never read for tracing nor written.
 #include <hfembree/hfembree.h>
 
-#include "large_array.h"
-#include "traversal.h"
+#include "core/hierarchy.h"
+#include "core/traversal.h"
 
 #include <atomic>
 #include <cmath>
@@ -23,10 +23,6 @@ struct HeightfieldAccess {
 
 namespace {
 
-constexpr uint32_t kTopBlocks = 32;
-// Grids up to this many cells a side get finest blocks of 2x2 cells by default, larger ones 8x8
-// (GeometryOptions::finestBlockCells).
-constexpr uint32_t kSmallGridCells = 128;
 // Samples beyond this many bytes get prefetched (GeometryOptions::prefetchSamples). Measured for the rows
 // of samples alone, camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB)
 // 0.97 and 1.00, 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09; the children's
@@ -39,8 +35,8 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> samples16;
   detail::FloatSamples floatSamples{};
   detail::Uint16Samples uint16Samples{};
-  std::shared_ptr<float[]> ranges[detail::kMaxLevels];  // level >= 1: [min, max] of each block
-  detail::TraversalGrid grid;
+  detail::Hierarchy hierarchy;
+  const detail::TraversalGrid& grid = hierarchy.grid;
   detail::TraversalConfig config;
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
@@ -241,39 +237,6 @@ void boundsOf(const RTCBoundsFunctionArguments* args) {
   b->upper_x = upper(d->bounds.upper.x), b->upper_y = upper(d->bounds.upper.y), b->upper_z = upper(d->bounds.upper.z);
 }
 
-// [min, max] of each block of a level: from the samples of its cells at level 1 (corners included), from
-// its 2x2 children's ranges above. Edge blocks may have fewer children.
-template <class Samples>
-std::shared_ptr<float[]> blockRanges(const detail::TraversalGrid& g, const Samples& samples, int level) {
-  const uint32_t bx = g.blocksX[level], by = g.blocksY[level];
-  const uint32_t cx = g.blocksX[level - 1], cy = g.blocksY[level - 1];
-  const uint32_t fanout = 1u << (g.shift[level] - g.shift[level - 1]);
-  const uint32_t nx = g.x.count + 1;
-  std::shared_ptr<float[]> ranges = detail::newLargeArray<float>(2 * size_t(bx) * by);
-  for (uint32_t bj = 0; bj < by; ++bj)
-    for (uint32_t bi = 0; bi < bx; ++bi) {
-      float lo = detail::kInf, hi = -detail::kInf;
-      const uint32_t i1 = std::min(cx, fanout * (bi + 1)), j1 = std::min(cy, fanout * (bj + 1));
-      if (level == 1) {
-        for (uint32_t j = fanout * bj; j <= j1; ++j)
-          for (uint32_t i = fanout * bi; i <= i1; ++i) {
-            const float h = samples.at(size_t(j) * nx + i);
-            lo = detail::minf(lo, h), hi = detail::maxf(hi, h);
-          }
-      } else {
-        const float* child = g.ranges[level - 1];
-        for (uint32_t j = fanout * bj; j < j1; ++j)
-          for (uint32_t i = fanout * bi; i < i1; ++i) {
-            lo = detail::minf(lo, child[2 * (size_t(j) * cx + i)]);
-            hi = detail::maxf(hi, child[2 * (size_t(j) * cx + i) + 1]);
-          }
-      }
-      ranges[2 * (size_t(bj) * bx + bi)] = lo;
-      ranges[2 * (size_t(bj) * bx + bi) + 1] = hi;
-    }
-  return ranges;
-}
-
 template <class Samples>
 void setWalkCallbacks(RTCGeometry g, bool collectStats) {
   rtcSetGeometryIntersectFunction(g, collectStats ? intersectN<true, Samples> : intersectN<false, Samples>);
@@ -290,10 +253,6 @@ GeometryData* dataOf(RTCGeometry geometry) {
 
 RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
-  if (options.finestBlockCells != 0 && options.finestBlockCells != 2 && options.finestBlockCells != 4 &&
-      options.finestBlockCells != 8)
-    throw Error("GeometryOptions::finestBlockCells must be 0 (chosen by the grid), 2, 4 or 8, got " +
-                std::to_string(options.finestBlockCells));
   auto d = std::make_unique<GeometryData>();
   const uint32_t nx = hf.nx(), ny = hf.ny();
   d->heights = HeightfieldAccess::heights(hf);
@@ -301,38 +260,10 @@ RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, cons
   d->floatSamples = {d->heights.get()};
   d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
   const bool quantized = hf.isQuantized();
-  const Placement& p = hf.placement();
-  detail::TraversalGrid& grid = d->grid;
-  grid.x = detail::cellAxis(p.x0, p.dx, nx);
-  grid.y = detail::cellAxis(p.y0, p.dy, ny);
-  grid.zmin = hf.minHeight();
-  grid.zmax = hf.maxHeight();
+  d->hierarchy = detail::buildHierarchy(hf, options.blockLevels, options.finestBlockCells);
   d->config = {options.cellBounds, options.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes, options.lowStart,
                options.topLevelLoop, options.risingExit};
-  // Levels up to the first with at most kTopBlocks blocks a side: the top is walked as a plain DDA.
-  // Measured (callgrind, land64 and fBm 1000^2): 32 blocks a side at the top took 5-12 % fewer
-  // instructions than 2 or 8, and was as fast or faster; more levels only add descents.
-  size_t rangeBytes = 0;
-  int top = 0;
-  const uint32_t finest = options.finestBlockCells != 0                             ? options.finestBlockCells
-                          : std::max(grid.x.count, grid.y.count) <= kSmallGridCells ? 2
-                                                                                    : 8;
-  const int baseShift = finest == 2 ? 1 : finest == 4 ? 2 : 3;
-  grid.shift[0] = 0;
-  grid.blocksX[0] = grid.x.count;
-  grid.blocksY[0] = grid.y.count;
-  while (options.blockLevels && top + 1 < detail::kMaxLevels &&
-         (detail::blockCount(grid.x, grid.shift[top]) > kTopBlocks ||
-          detail::blockCount(grid.y, grid.shift[top]) > kTopBlocks)) {
-    ++top;
-    grid.shift[top] = top + baseShift - 1;
-    grid.blocksX[top] = detail::blockCount(grid.x, grid.shift[top]);
-    grid.blocksY[top] = detail::blockCount(grid.y, grid.shift[top]);
-    d->ranges[top] = quantized ? blockRanges(grid, d->uint16Samples, top) : blockRanges(grid, d->floatSamples, top);
-    grid.ranges[top] = d->ranges[top].get();
-    rangeBytes += 2 * size_t(grid.blocksX[top]) * grid.blocksY[top] * sizeof(float);
-  }
-  grid.top = top;
+  const size_t rangeBytes = d->hierarchy.bytes;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes = sizeof(GeometryData) + hf.sampleBytes() + rangeBytes + (d->normals ? d->normals->memoryBytes() : 0);

@@ -2,13 +2,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # hfe_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary, each test a ctest entry. The harness's
-# headers (support/: shared data, error messages, the agreement harness) are included by their names.
+# headers (support/: shared data, error messages, the agreement harness) are included as "support/x.h".
 # Tests find the public data through HFE_SHARED_DIR (environment variable, else the configured path).
 function(hfe_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} hfe_util GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE HFE_SHARED_DIR_DEFAULT="${HFE_SHARED_DIR}"
                                              HFE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -25,7 +25,9 @@ endif()
 if(TARGET hfembree_render)
   include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
 endif()
-include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
+if(TARGET hfe_bench)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)
+endif()
 
 # Outside projects that use hfembree as an Embree application would (tests/consumer/), both ways, each
 # running consumer (a ray against the reference mesh) and consumer_vertices (hf.vertex() bit for bit

@@ -9,10 +9,10 @@
 #include <memory>
 #include <vector>
 
-#include "agreement.h"
-#include "brute_force.h"
-#include "fbm.h"
-#include "shared_data.h"
+#include "support/agreement.h"
+#include "support/brute_force.h"
+#include "support/shared_data.h"
+#include "terrain/fbm.h"
 
 namespace hfe::test {
 namespace {

@@ -1,13 +1,13 @@
 // hf_bench's grid method must trace the same triangles as the reference mesh (Embree's BVH over pbrt's
 // split), with its hits mapped to the same primIDs; and its accuracy measure must tell an error from a
 // hit on a shared edge.
-#include "accuracy.h"
-#include "grid_geometry.h"
-#include "methods.h"
-#include "rays.h"
-#include "trace.h"
+#include "bench/accuracy.h"
+#include "bench/grid_geometry.h"
+#include "bench/methods.h"
+#include "bench/rays.h"
+#include "bench/trace.h"
 
-#include "fbm.h"
+#include "terrain/fbm.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "targets.h"
+#include "bench/targets.h"
 
 namespace hfe::bench {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <hfembree/hfembree.h>
 
-#include "shared_data.h"
-#include "temp_dir.h"
-#include "tracer_target.h"
+#include "bench/tracer_target.h"
+#include "support/shared_data.h"
+#include "support/temp_dir.h"
 
 #include <filesystem>
 #include <fstream>

@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "agreement.h"
-#include "fbm.h"
+#include "support/agreement.h"
+#include "terrain/fbm.h"
 
 namespace hfe::test {
 namespace {

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "agreement.h"
-#include "brute_force.h"
-#include "error_message.h"
+#include "support/agreement.h"
+#include "support/brute_force.h"
+#include "support/error_message.h"
 
 namespace hfe::test {
 namespace {

@@ -16,8 +16,8 @@
 
 #include <unistd.h>
 
-#include "error_message.h"
-#include "temp_dir.h"
+#include "support/error_message.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;

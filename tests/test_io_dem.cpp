@@ -9,7 +9,7 @@
 #include <fstream>
 #include <set>
 
-#include "shared_data.h"
+#include "support/shared_data.h"
 
 using hfe::io::HeightGrid;
 using hfe::io::RasterOptions;

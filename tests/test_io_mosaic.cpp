@@ -14,10 +14,10 @@
 
 #include <unistd.h>
 
-#include "shared_data.h"
+#include "support/shared_data.h"
 
-#include "error_message.h"
-#include "temp_dir.h"
+#include "support/error_message.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "pbrt_heightfield.h"
-#include "pbrt_lexer.h"
+#include "io/pbrt_heightfield.h"
+#include "io/pbrt_lexer.h"
 
 #include <cmath>
 #include <cstdio>
@@ -17,9 +17,9 @@
 
 #include <unistd.h>
 
-#include "shared_data.h"
+#include "support/shared_data.h"
 
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;

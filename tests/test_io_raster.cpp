@@ -12,9 +12,9 @@
 #include <fstream>
 #include <random>
 
-#include "error_message.h"
+#include "support/error_message.h"
 
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;

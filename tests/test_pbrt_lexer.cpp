@@ -1,6 +1,6 @@
 // The pbrt tokenizer and parameter-list parser: token streams, numbers against strtod, the CS348B files,
 // and every malformed-input case giving "file:line: message".
-#include "pbrt_lexer.h"
+#include "io/pbrt_lexer.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <random>
 #include <sstream>
 
-#include "error_message.h"
-#include "shared_data.h"
+#include "support/error_message.h"
+#include "support/shared_data.h"
 
 using namespace hfe::pbrt;
 using hfe::test::errorOf;

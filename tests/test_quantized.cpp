@@ -9,9 +9,9 @@
 #include <limits>
 #include <vector>
 
-#include "agreement.h"
-#include "error_message.h"
-#include "fbm.h"
+#include "support/agreement.h"
+#include "support/error_message.h"
+#include "terrain/fbm.h"
 
 namespace hfe::test {
 namespace {

@@ -12,8 +12,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "shared_data.h"
-#include "temp_dir.h"
+#include "support/shared_data.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 

@@ -23,8 +23,8 @@
 
 #include <unistd.h>
 
-#include "shared_data.h"
-#include "temp_dir.h"
+#include "support/shared_data.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace hfe::render;

@@ -27,7 +27,7 @@
 #include <limits>
 #include <sstream>
 
-#include "shared_data.h"
+#include "support/shared_data.h"
 
 namespace fs = std::filesystem;
 using namespace hfe::render;

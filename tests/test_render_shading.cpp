@@ -8,7 +8,7 @@
 #include "render/materials.h"
 #include "render/scene_parser.h"
 #include "render/textures.h"
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>

@@ -12,9 +12,9 @@
 
 #include <unistd.h>
 
-#include "shared_data.h"
+#include "support/shared_data.h"
 
-#include "temp_dir.h"
+#include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using namespace hfe::render;

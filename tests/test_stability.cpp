@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "agreement.h"
-#include "brute_force.h"
-#include "fbm.h"
+#include "support/agreement.h"
+#include "support/brute_force.h"
+#include "terrain/fbm.h"
 
 namespace hfe::test {
 namespace {

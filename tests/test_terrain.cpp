@@ -1,7 +1,7 @@
 // The seeded fBm terrain: determinism across thread counts, seed sensitivity, the sea fraction, the range,
 // the frequency control and parameter validation; hf_terrain, the tool, and its files (--16bit included).
-#include "fbm.h"
-#include "temp_dir.h"
+#include "support/temp_dir.h"
+#include "terrain/fbm.h"
 
 #include <hfembree/hfembree.h>
 

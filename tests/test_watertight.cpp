@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "agreement.h"
-#include "brute_force.h"
-#include "fbm.h"
+#include "support/agreement.h"
+#include "support/brute_force.h"
+#include "terrain/fbm.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define HFE_TEST_SANITIZED 1

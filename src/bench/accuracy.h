@@ -1,6 +1,6 @@
 // How far one method's hits are from the reference's (the native BVH over the same triangles).
 #pragma once
-#include "rays.h"
+#include "bench/rays.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,7 +1,7 @@
-#include "benchmark_run.h"
+#include "bench/benchmark_run.h"
 
-#include "process_memory.h"
-#include "trace.h"
+#include "bench/process_memory.h"
+#include "bench/trace.h"
 
 #include <algorithm>
 #include <chrono>

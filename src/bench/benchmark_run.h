@@ -1,8 +1,8 @@
 // The benchmark proper: every method on every terrain with the same rays, timed, sized and compared.
 #pragma once
-#include "methods.h"
-#include "record.h"
-#include "terrains.h"
+#include "bench/methods.h"
+#include "bench/record.h"
+#include "bench/terrains.h"
 
 #include <embree3/rtcore.h>
 

@@ -1,4 +1,4 @@
-#include "grid_geometry.h"
+#include "bench/grid_geometry.h"
 
 #include <algorithm>
 #include <cmath>

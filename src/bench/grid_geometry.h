@@ -1,7 +1,7 @@
 // Embree's native RTC_GEOMETRY_TYPE_GRID over a heightfield's vertices, with the hits mapped back to
 // the pbrt primIDs of the reference triangle mesh.
 #pragma once
-#include "rays.h"
+#include "bench/rays.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,4 +1,4 @@
-#include "methods.h"
+#include "bench/methods.h"
 
 #include "util/embree_error.h"
 

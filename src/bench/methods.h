@@ -1,7 +1,7 @@
 // The ways of tracing a heightfield that hf_bench compares, each built into its own Embree scene.
 #pragma once
-#include "grid_geometry.h"
-#include "rays.h"
+#include "bench/grid_geometry.h"
+#include "bench/rays.h"
 #include "util/memory_monitor.h"
 
 #include <hfembree/hfembree.h>

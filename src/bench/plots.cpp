@@ -1,4 +1,4 @@
-#include "plots.h"
+#include "bench/plots.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,4 +1,4 @@
-#include "process_memory.h"
+#include "bench/process_memory.h"
 
 #include <sys/resource.h>
 

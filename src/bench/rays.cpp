@@ -1,4 +1,4 @@
-#include "rays.h"
+#include "bench/rays.h"
 
 #include "util/ray_sampling.h"
 #include "util/rng.h"

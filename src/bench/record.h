@@ -1,6 +1,6 @@
 // One row of hf_bench's figures: a terrain, a ray set, a method and a thread count.
 #pragma once
-#include "accuracy.h"
+#include "bench/accuracy.h"
 
 #include <cstdint>
 #include <string>

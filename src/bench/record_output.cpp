@@ -1,4 +1,4 @@
-#include "record_output.h"
+#include "bench/record_output.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,7 +1,7 @@
 // hf_bench's records as a table for people, and as JSON and CSV for programs.
 #pragma once
-#include "machine.h"
-#include "record.h"
+#include "bench/machine.h"
+#include "bench/record.h"
 
 // nlohmann/json (Debian nlohmann-json3-dev): a well-kept JSON library instead of hand-written escaping.
 #include <nlohmann/json.hpp>

@@ -1,14 +1,14 @@
-#include "render_error.h"
+#include "bench/render_error.h"
 
 #include <hfembree/hfembree.h>
 #include <hfembree/io.h>
 
-#include "fbm.h"
-#include "presets.h"
 #include "render/image_metrics.h"
 #include "render/render_scene.h"
 #include "render/scene_parser.h"
 #include "render/tile_renderer.h"
+#include "terrain/fbm.h"
+#include "terrain/presets.h"
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>

@@ -1,8 +1,8 @@
-#include "report.h"
+#include "bench/report.h"
 
-#include "record_output.h"
-#include "report_data.h"
-#include "targets.h"
+#include "bench/record_output.h"
+#include "bench/report_data.h"
+#include "bench/targets.h"
 
 #include <chrono>
 #include <fstream>

@@ -1,7 +1,7 @@
 // hf_bench --report DIR: the error-against-run-time report, DIR/report.md with PNG plots (gnuplot).
 #pragma once
-#include "benchmark_run.h"
-#include "machine.h"
+#include "bench/benchmark_run.h"
+#include "bench/machine.h"
 #include "util/memory_monitor.h"
 
 #include <embree3/rtcore.h>

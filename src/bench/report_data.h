@@ -1,10 +1,10 @@
 // The parts of hf_bench --report (report.cpp puts them together): running the measurements
 // (report_run.cpp), plotting them (report_plots.cpp) and writing report.md (report_markdown.cpp).
 #pragma once
-#include "record.h"
-#include "render_error.h"
-#include "report.h"
-#include "tracer_target.h"
+#include "bench/record.h"
+#include "bench/render_error.h"
+#include "bench/report.h"
+#include "bench/tracer_target.h"
 
 #include <cstdint>
 #include <ostream>

@@ -1,7 +1,7 @@
 // hf_bench --report, writing: report.md, one function per section.
-#include "record_output.h"
-#include "report_data.h"
-#include "targets.h"
+#include "bench/record_output.h"
+#include "bench/report_data.h"
+#include "bench/targets.h"
 
 #include <algorithm>
 

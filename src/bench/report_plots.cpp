@@ -1,6 +1,6 @@
 // hf_bench --report, plotting: error against time per ray, cost against size, render error against time.
-#include "plots.h"
-#include "report_data.h"
+#include "bench/plots.h"
+#include "bench/report_data.h"
 
 #include <algorithm>
 

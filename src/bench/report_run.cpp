@@ -1,5 +1,5 @@
 // hf_bench --report, running: the main run, the tracer target, the size sweep and the render-error part.
-#include "report_data.h"
+#include "bench/report_data.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "scene_rays.h"
+#include "bench/scene_rays.h"
 
 #include "render/camera.h"
 #include "render/scene_parser.h"

@@ -1,8 +1,8 @@
 // The camera rays of a pbrt scene, carried into the object space of its largest heightfield: a terrain
 // and a ray set as the scene's own camera sees them (landsea-big's view of its 1000^2 sea, say).
 #pragma once
-#include "rays.h"
-#include "terrains.h"
+#include "bench/rays.h"
+#include "bench/terrains.h"
 
 #include <filesystem>
 #include <string>

@@ -1,7 +1,7 @@
 // hf_bench --targets: issue 8's traversal targets, the DDA against Embree's BVH, its grid geometry and
 // the user-geometry floor, judged on one run in which all four are timed side by side.
 #pragma once
-#include "benchmark_run.h"
+#include "bench/benchmark_run.h"
 
 #include <nlohmann/json.hpp>
 

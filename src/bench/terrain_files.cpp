@@ -1,4 +1,4 @@
-#include "terrain_files.h"
+#include "bench/terrain_files.h"
 
 #include <hfembree/io.h>
 

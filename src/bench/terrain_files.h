@@ -1,6 +1,6 @@
 // Terrains read from files through the hfembree_io loaders.
 #pragma once
-#include "terrains.h"
+#include "bench/terrains.h"
 
 namespace hfe::bench {
 

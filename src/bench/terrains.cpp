@@ -1,8 +1,8 @@
-#include "terrains.h"
+#include "bench/terrains.h"
 
-#include "fbm.h"
-#include "scene_rays.h"
-#include "terrain_files.h"
+#include "bench/scene_rays.h"
+#include "bench/terrain_files.h"
+#include "terrain/fbm.h"
 
 #include <algorithm>
 #include <chrono>

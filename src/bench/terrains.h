@@ -1,6 +1,6 @@
 // The terrains hf_bench measures: seeded fBm fields and files the hfembree_io loaders read.
 #pragma once
-#include "rays.h"
+#include "bench/rays.h"
 
 #include <hfembree/hfembree.h>
 

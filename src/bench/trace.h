@@ -1,6 +1,6 @@
 // Tracing a ray set through an Embree scene on a given number of threads, timed.
 #pragma once
-#include "rays.h"
+#include "bench/rays.h"
 
 #include <embree3/rtcore.h>
 

@@ -1,8 +1,8 @@
-#include "tracer_target.h"
+#include "bench/tracer_target.h"
 
 #include <hfembree/hfembree.h>
 
-#include "render_error.h"
+#include "bench/render_error.h"
 
 #include <fcntl.h>
 #include <poll.h>

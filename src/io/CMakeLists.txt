@@ -14,11 +14,14 @@ add_library(hfembree_io
 add_library(hfembree::io ALIAS hfembree_io)
 set_target_properties(hfembree_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO)
+# The samples' huge-page arrays are the core's (core/large_array.h), and its own parts are "io/<header>.h".
+target_include_directories(hfembree_io PRIVATE $<TARGET_PROPERTY:hfembree_internal,INTERFACE_INCLUDE_DIRECTORIES>)
+hfe_internal_headers(hfembree_io io SCOPE PRIVATE)
 # Dequantized 16-bit heights (offset + scale*q) must round as the core's do: no FMA contraction.
 target_compile_options(hfembree_io PRIVATE -ffp-contract=off -Wall -Wextra)
 
 # The pbrt lexer (pbrt_lexer.h) and the heightfield of a parsed parameter list (pbrt_heightfield.h) are
 # internal: not installed, reached by the tracer and the tests of this tree through this target.
 add_library(hfembree_io_internal INTERFACE)
-target_include_directories(hfembree_io_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+hfe_internal_headers(hfembree_io_internal io SCOPE INTERFACE)
 target_link_libraries(hfembree_io_internal INTERFACE hfembree_io)

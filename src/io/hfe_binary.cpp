@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
 namespace hfe::io {
 

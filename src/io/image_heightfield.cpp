@@ -11,7 +11,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
 namespace hfe::io {
 

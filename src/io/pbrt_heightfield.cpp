@@ -1,9 +1,9 @@
 // pbrt's Shape "heightfield" / "heightfield2": Pz[j*nu + i] over the unit square.
-#include "pbrt_heightfield.h"
+#include "io/pbrt_heightfield.h"
 
 #include <hfembree/io.h>
 
-#include "pbrt_lexer.h"
+#include "io/pbrt_lexer.h"
 
 #include <algorithm>
 #include <charconv>

@@ -4,7 +4,7 @@
 
 #include <hfembree/io.h>
 
-#include "pbrt_lexer.h"
+#include "io/pbrt_lexer.h"
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 // Tokenizer and parameter-list parser for pbrt-v1/v2 scene syntax (see pbrt_lexer.h).
-#include "pbrt_lexer.h"
+#include "io/pbrt_lexer.h"
 
 #include <charconv>
 #include <cmath>

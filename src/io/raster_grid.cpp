@@ -1,7 +1,7 @@
 // Raster order to HeightGrid: row flip, scale, voids, finiteness (see raster_grid.h).
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
-#include "../large_array.h"
+#include "core/large_array.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
 namespace hfe::io {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
 namespace hfe::io {
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "raster_grid.h"
+#include "io/raster_grid.h"
 
 namespace fs = std::filesystem;
 

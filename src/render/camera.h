@@ -2,7 +2,7 @@
 // there), raster y pointing down the screen, rays from the eye through the z = 1 plane of camera space.
 #pragma once
 
-#include "scene.h"
+#include "render/scene.h"
 
 namespace hfe::render {
 

@@ -2,7 +2,7 @@
 // chosen by extension: .exr linear float RGB, .png sRGB 8-bit (through OpenImageIO).
 #pragma once
 
-#include "spectrum.h"
+#include "render/spectrum.h"
 
 #include <string>
 #include <vector>

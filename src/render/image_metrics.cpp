@@ -1,4 +1,4 @@
-#include "image_metrics.h"
+#include "render/image_metrics.h"
 
 #include <hfembree/hfembree.h>
 

@@ -2,7 +2,7 @@
 // measure it.
 #pragma once
 
-#include "film.h"
+#include "render/film.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
-#include "integrator.h"
+#include "render/integrator.h"
 
-#include "lights.h"
-#include "materials.h"
+#include "render/lights.h"
+#include "render/materials.h"
 
 #include <limits>
 

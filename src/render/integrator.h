@@ -3,7 +3,7 @@
 // bring nothing back (the scenes have no infinite lights).
 #pragma once
 
-#include "render_scene.h"
+#include "render/render_scene.h"
 
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-#include "lights.h"
+#include "render/lights.h"
 
 namespace hfe::render {
 

@@ -2,7 +2,7 @@
 // distant (radiance L from one direction).
 #pragma once
 
-#include "scene.h"
+#include "render/scene.h"
 
 #include <limits>
 

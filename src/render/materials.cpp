@@ -1,4 +1,4 @@
-#include "materials.h"
+#include "render/materials.h"
 
 #include <cmath>
 

@@ -2,8 +2,8 @@
 // pbrt-v2: a reflection is only evaluated when wo and wi lie on the same side of the geometric normal.
 #pragma once
 
-#include "scene.h"
-#include "textures.h"
+#include "render/scene.h"
+#include "render/textures.h"
 
 namespace hfe::render {
 

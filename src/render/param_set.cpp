@@ -1,4 +1,4 @@
-#include "param_set.h"
+#include "render/param_set.h"
 
 #include <cmath>
 

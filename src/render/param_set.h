@@ -3,10 +3,10 @@
 // Errors are hfe::Error "file:line: Directive "type": ...", at the parameter's own line.
 #pragma once
 
-#include "spectrum.h"
-#include "vecmath.h"
+#include "render/spectrum.h"
+#include "render/vecmath.h"
 
-#include "pbrt_lexer.h"
+#include "io/pbrt_lexer.h"
 
 #include <initializer_list>
 #include <string>

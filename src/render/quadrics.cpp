@@ -1,4 +1,4 @@
-#include "quadrics.h"
+#include "render/quadrics.h"
 
 #include <cmath>
 #include <limits>

@@ -3,7 +3,7 @@
 // normal in Ng.
 #pragma once
 
-#include "scene.h"
+#include "render/scene.h"
 
 #include <embree3/rtcore.h>
 

@@ -1,4 +1,4 @@
-#include "render_scene.h"
+#include "render/render_scene.h"
 
 #include "util/embree_error.h"
 #include "util/memory_monitor.h"

@@ -4,10 +4,10 @@
 // per-shape data shading needs (normals, texture coordinates).
 #pragma once
 
-#include "materials.h"
-#include "quadrics.h"
-#include "scene.h"
-#include "textures.h"
+#include "render/materials.h"
+#include "render/quadrics.h"
+#include "render/scene.h"
+#include "render/textures.h"
 
 #include <embree3/rtcore.h>
 

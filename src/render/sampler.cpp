@@ -1,4 +1,4 @@
-#include "sampler.h"
+#include "render/sampler.h"
 
 #include "util/rng.h"
 

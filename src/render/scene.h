@@ -2,8 +2,8 @@
 // (scene_parser.h) fills it; the renderer (render_scene.h) turns it into Embree geometry and shading objects.
 #pragma once
 
-#include "spectrum.h"
-#include "transform.h"
+#include "render/spectrum.h"
+#include "render/transform.h"
 
 #include <hfembree/hfembree.h>
 

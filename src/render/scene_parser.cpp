@@ -1,12 +1,12 @@
-#include "scene_parser.h"
+#include "render/scene_parser.h"
 
-#include "param_set.h"
-#include "sampler.h"
+#include "render/param_set.h"
+#include "render/sampler.h"
 
 #include <hfembree/io.h>
 
-#include "pbrt_heightfield.h"
-#include "pbrt_lexer.h"
+#include "io/pbrt_heightfield.h"
+#include "io/pbrt_lexer.h"
 
 #include <chrono>
 #include <cmath>

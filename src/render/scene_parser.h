@@ -2,7 +2,7 @@
 // into a SceneDesc. Anything unsupported or malformed throws hfe::Error "file:line: Directive: what".
 #pragma once
 
-#include "scene.h"
+#include "render/scene.h"
 
 #include <filesystem>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "textures.h"
+#include "render/textures.h"
 
 #include <OpenImageIO/imageio.h>
 

@@ -3,7 +3,7 @@
 // as pbrt-v2 stores it).
 #pragma once
 
-#include "scene.h"
+#include "render/scene.h"
 
 #include <memory>
 #include <vector>

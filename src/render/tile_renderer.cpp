@@ -1,8 +1,8 @@
-#include "tile_renderer.h"
+#include "render/tile_renderer.h"
 
-#include "camera.h"
-#include "integrator.h"
-#include "sampler.h"
+#include "render/camera.h"
+#include "render/integrator.h"
+#include "render/sampler.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

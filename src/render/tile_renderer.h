@@ -3,8 +3,8 @@
 // same for any thread count and tile order.
 #pragma once
 
-#include "film.h"
-#include "render_scene.h"
+#include "render/film.h"
+#include "render/render_scene.h"
 
 #include <cstdint>
 #include <functional>

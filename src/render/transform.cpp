@@ -1,4 +1,4 @@
-#include "transform.h"
+#include "render/transform.h"
 
 #include <cmath>
 #include <utility>

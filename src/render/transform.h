@@ -3,7 +3,7 @@
 // (camera +x = up x dir, +y = dir x (up x dir), +z = dir). The inverse is carried along, as in pbrt.
 #pragma once
 
-#include "vecmath.h"
+#include "render/vecmath.h"
 
 #include <array>
 

@@ -2,7 +2,7 @@
 // and the params, computed in double without library calls (no sin/pow from libm), so the result does not
 // depend on the thread count or the machine; the range normalisation and the sea quantile are exact
 // order-independent operations on those samples.
-#include "fbm.h"
+#include "terrain/fbm.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,4 +1,4 @@
-#include "presets.h"
+#include "terrain/presets.h"
 
 namespace hfe::terrain {
 

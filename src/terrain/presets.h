@@ -1,6 +1,6 @@
 // Named fBm terrains: the stand-in for a course scene's missing file and the demo scene's islands.
 #pragma once
-#include "fbm.h"
+#include "terrain/fbm.h"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "embree_error.h"
+#include "util/embree_error.h"
 
 namespace hfe::util {
 

@@ -1,4 +1,4 @@
-#include "memory_monitor.h"
+#include "util/memory_monitor.h"
 
 namespace hfe::util {
 

@@ -2,7 +2,7 @@
 // time) and the agreement tests' (tests/support/ray_sets.cpp, edge cases to check). Each set draws its
 // own random numbers and passes them in, so that a set's stream stays its own.
 #pragma once
-#include "vec3d.h"
+#include "util/vec3d.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "shared_data.h"
+#include "util/shared_data.h"
 
 #include <cstdlib>
 

@@ -1,6 +1,6 @@
-#include "agreement.h"
+#include "support/agreement.h"
 
-#include "brute_force.h"
+#include "support/brute_force.h"
 
 #include <gtest/gtest.h>
 

@@ -6,10 +6,10 @@
 //                each answer is one a correctly rounded float test could give.
 // Everything else is a mismatch.
 #pragma once
-#include "device.h"
-#include "ray_sets.h"
-#include "scene_pair.h"
-#include "tracing.h"
+#include "support/device.h"
+#include "support/ray_sets.h"
+#include "support/scene_pair.h"
+#include "support/tracing.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,6 +1,6 @@
-#include "ray_sets.h"
+#include "support/ray_sets.h"
 
-#include "brute_force.h"
+#include "support/brute_force.h"
 #include "util/ray_sampling.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // The agreement tests' ray sets, deterministic in (heightfield, count, seed). hf_bench has its own sets for
 // timing (src/bench/rays.h); both are built from util/ray_sampling.h.
 #pragma once
-#include "tracing.h"
+#include "support/tracing.h"
 
 #include <hfembree/hfembree.h>
 

@@ -1,7 +1,7 @@
-#include "scene_pair.h"
+#include "support/scene_pair.h"
 
-#include "device.h"
-#include "tracing.h"
+#include "support/device.h"
+#include "support/tracing.h"
 #include "util/embree_error.h"
 
 #include <stdexcept>

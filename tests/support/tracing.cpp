@@ -1,4 +1,4 @@
-#include "tracing.h"
+#include "support/tracing.h"
 
 #include <cstring>
 #include <limits>

@@ -10,21 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 
-#include "tolerances.h"
-
-// The walk's small helpers must inline into its loop; GCC's heuristics leave some of them out of line.
-#define HFE_INLINE inline __attribute__((always_inline))
+#include "core/base.h"
+#include "core/tolerances.h"
 
 namespace hfe::detail {
-
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// min and max as single instructions: std::fmin/fmax are library calls with NaN rules we do not need
-// (a NaN in a ray fails the box clip or every triangle test, so the walk still ends).
-HFE_INLINE float minf(float a, float b) { return a < b ? a : b; }
-HFE_INLINE float maxf(float a, float b) { return a > b ? a : b; }
 
 // One axis of the grid: `count` cells, grid line k at x0 + k*dx. A block of level l spans 2^l cells, so
 // its lines are cell lines k << l, computed by the same expression: bit-identical at every level. The

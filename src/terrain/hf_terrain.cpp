@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "fbm.h"
-#include "presets.h"
+#include "terrain/fbm.h"
+#include "terrain/presets.h"
 #include "util/file_names.h"
 
 namespace {

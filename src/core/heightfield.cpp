@@ -1,7 +1,7 @@
 // Heightfield: validation, bounds and texture coordinates of the sampled terrain.
 #include <hfembree/hfembree.h>
 
-#include "large_array.h"
+#include "core/large_array.h"
 
 #include <algorithm>
 #include <cmath>

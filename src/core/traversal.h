@@ -10,42 +10,14 @@
 // the child the walk at the finer level would be in, with no point computed and rounded.
 #pragma once
 
-#include "cell_triangles.h"
-#include "dda.h"
+#include "core/cell_triangles.h"
+#include "core/dda.h"
+#include "core/hierarchy.h"
 
 #include <algorithm>
 #include <cstdint>
 
 namespace hfe::detail {
-
-// Levels: 0 is the cells, level l >= 1 has blocks of 2^shift[l] cells a side (the finest 2, 4 or 8, then
-// doubling). More than enough levels for a side of 2^24 cells.
-constexpr int kMaxLevels = 25;
-
-// The samples as the walk reads them, float or 16-bit. The 16-bit decoding is Heightfield's own expression
-// (heightfield.cpp), and this file too is compiled with -ffp-contract=off: bit-identical heights.
-struct FloatSamples {
-  const float* p;
-  HFE_INLINE float at(size_t k) const { return p[k]; }
-  HFE_INLINE void prefetch(size_t k) const { __builtin_prefetch(p + k); }
-};
-struct Uint16Samples {
-  const uint16_t* p;
-  float offset, scale;
-  HFE_INLINE float at(size_t k) const { return offset + scale * float(p[k]); }
-  HFE_INLINE void prefetch(size_t k) const { __builtin_prefetch(p + k); }
-};
-
-// What the walk reads besides the samples: the cell axes, and per block level the blocks a side and the
-// [min, max] of every block.
-struct TraversalGrid {
-  Axis x, y;                                          // the cells
-  int shift[kMaxLevels];                              // a block of level l spans 2^shift[l] cells a side
-  uint32_t blocksX[kMaxLevels], blocksY[kMaxLevels];  // blocks (level 0: cells) a side
-  const float* ranges[kMaxLevels];                    // level l >= 1: 2 per block, row-major: min, max
-  int top;                                            // the coarsest level (0: no blocks)
-  float zmin, zmax;
-};
 
 struct TraversalCounters {
   uint64_t rays = 0, cellsVisited = 0, cellsPassed = 0, triangleTests = 0;

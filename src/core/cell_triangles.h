@@ -19,20 +19,9 @@
 #include <cmath>
 #include <cstdint>
 
-#include "dda.h"
+#include "core/base.h"
 
 namespace hfe::detail {
-
-struct V3 {
-  float x, y, z;
-};
-HFE_INLINE V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-HFE_INLINE float dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-HFE_INLINE V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-
-struct RayGeom {
-  V3 org, dir;
-};
 
 struct TriangleHit {
   float t, u, v;
