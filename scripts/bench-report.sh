@@ -9,7 +9,7 @@ export HFE_SHARED_DIR="${HFE_SHARED_DIR:-$(cd .. && pwd)/shared}"
 build="${HFE_BENCH_BUILD:-build}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)" --target hf_bench ${HFE_BENCH_RENDERER:+$HFE_BENCH_RENDERER}
-"$build/src/hf_bench" --report docs/bench --sweep-max 32769 "$@"
+"$build/hf_bench" --report docs/bench --sweep-max 32769 "$@"
 # The report's figures sit next to it; BENCHMARKS.md, one folder up, points into docs/bench/.
 sed -e 's/](\([a-z_]*\.png\))/](bench\/\1)/g' docs/bench/report.md > docs/BENCHMARKS.md
 echo "wrote docs/BENCHMARKS.md"

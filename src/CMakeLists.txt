@@ -1,9 +1,12 @@
 # The core library: Embree only.
 include(GNUInstallDirs)
 # Its parts are in core/ (the heightfield, the hierarchy, the walk, the cell test, the reference mesh,
-# shading normals); hf_usergeom.cpp is the Embree glue alone.
+# shading normals, the geometry's construction); hf_usergeom.cpp is the Embree glue alone: the bounds,
+# intersect and occluded callbacks.
 add_library(hfembree
+  core/floor.cpp
   core/heightfield.cpp
+  core/heightfield_geometry.cpp
   core/hierarchy.cpp
   core/shading_normals.cpp
   core/triangle_mesh.cpp

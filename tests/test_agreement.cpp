@@ -256,14 +256,14 @@ TEST_F(Agreement, FilterInTheIntersectContext) {
 TEST_F(Agreement, BlockLevelsOffAgrees) {
   const Heightfield hf = fbmField(600, 22, 80);
   SceneSetup setup;
-  setup.options.blockLevels = false;
+  setup.walk.blockLevels = false;
   checkTerrain("noblocks", device_.get(), hf, 8000, 950, setup);
 }
 
 TEST_F(Agreement, CellBoundsOffAgrees) {
   const Heightfield hf = fbmField(200, 19, 15);
   SceneSetup setup;
-  setup.options.cellBounds = false;
+  setup.walk.cellBounds = false;
   checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
 }
 
@@ -274,7 +274,7 @@ TEST_F(Agreement, OtherHierarchyShapesAgree) {
     const Heightfield hf = fbmField(n, 24, 30);
     for (uint32_t finest : {2u, 4u, 8u}) {
       SceneSetup setup;
-      setup.options.finestBlockCells = finest;
+      setup.walk.finestBlockCells = finest;
       checkTerrain("finest" + std::to_string(finest) + " at " + std::to_string(n), device_.get(), hf, 6000,
                    1100 + finest + n, setup);
     }

@@ -114,14 +114,14 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
   const RaySet set = randomRays(*hf, 4000, 9);
   std::vector<Hit> ref;
   {
-    const BuiltMethod bvh(d.device, monitor, *hf, Method::Bvh);
+    const BuiltMethod bvh(d.device, monitor, *hf, Method::bvh());
     EXPECT_GT(bvh.embreeBytes(), int64_t(hf->triangleCount()) * 12) << "the monitor must see the index buffer";
     traceRays(bvh.scene(), set, 2, &ref);
   }
   // dda16 traces the field's 16-bit heights (quantized on purpose: a step is 1/65535 of the relief).
   const Heightfield hf16 = quantizeHeightsLossy(*hf);
   for (Method m : allMethods()) {
-    const BuiltMethod built(d.device, monitor, m == Method::Dda16 ? hf16 : *hf, m);
+    const BuiltMethod built(d.device, monitor, m == Method::dda16() ? hf16 : *hf, m);
     std::vector<Hit> hits;
     traceRays(built.scene(), set, 2, &hits);
     built.toPbrtPrimIDs(&hits);
@@ -136,7 +136,7 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_LE(a.primIDUnexplained, 2u) << methodName(m);
     EXPECT_GT(a.bothHit, 1000u) << methodName(m);
     if (isDda(m))
-      EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (m == Method::Dda16 ? 2 : 4))) << methodName(m);
+      EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (m == Method::dda16() ? 2 : 4))) << methodName(m);
   }
 }
 
@@ -144,14 +144,14 @@ TEST(BenchMethods, Dda16NeedsSixteenBitHeights) {
   const std::unique_ptr<Heightfield> hf = field(17, 17);
   Device d;
   util::MemoryMonitor monitor(d.device);
-  EXPECT_THROW(BuiltMethod(d.device, monitor, *hf, Method::Dda16), Error);
+  EXPECT_THROW(BuiltMethod(d.device, monitor, *hf, Method::dda16()), Error);
 }
 
 TEST(BenchMethods, MemoryEstimatesScaleWithTheSamples) {
   // bvh's ~164 B/sample held (more at its build peak), grid's ~30, the DDA's hierarchy alone (its heights
   // are the terrain's own).
-  const MemoryEstimate bvh = estimateMemory(Method::Bvh, 1000000), grid = estimateMemory(Method::Grid, 1000000),
-                       dda = estimateMemory(Method::Dda, 1000000);
+  const MemoryEstimate bvh = estimateMemory(Method::bvh(), 1000000), grid = estimateMemory(Method::grid(), 1000000),
+                       dda = estimateMemory(Method::dda(), 1000000);
   EXPECT_NEAR(bvh.heldPerSample, 164, 5);
   EXPECT_GE(bvh.peakPerSample, bvh.heldPerSample);
   EXPECT_EQ(bvh.peakBytes, bvh.peakPerSample * 1e6);

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/walk_config.h"
 #include "support/agreement.h"
 #include "terrain/fbm.h"
 
@@ -37,8 +38,8 @@ GeometryOptions statsOn() {
 }
 
 struct DdaScene {
-  DdaScene(RTCDevice device, const Heightfield& hf, const GeometryOptions& options)
-      : scene(rtcNewScene(device)), geometry(newHeightfieldGeometry(device, hf, options)) {
+  DdaScene(RTCDevice device, const Heightfield& hf, const GeometryOptions& options, const detail::WalkConfig& walk = {})
+      : scene(rtcNewScene(device)), geometry(detail::newHeightfieldGeometry(device, hf, options, walk)) {
     rtcAttachGeometry(scene, geometry);
     rtcCommitScene(scene);
   }
@@ -155,17 +156,16 @@ TEST_F(EmbreeApi, TraversalStatsAreExactUnderConcurrency) {
   EXPECT_EQ(differ, 0u);
 }
 
-// cellBounds and blockLevels only skip work that cannot hit: every hit is bit for bit the same, and the
-// counters show the work they skip.
-TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
+// The walk's levers only skip work that cannot hit: every hit is bit for bit the same with any one of them
+// off, and the counters show the work each skips.
+TEST_F(EmbreeApi, WalkLeversGiveIdenticalHits) {
   const uint32_t n = 400;
   const auto h = terrainHeights(n, 34);
   const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
   const auto rays = mixedRays(hf, 12000);
-  GeometryOptions full;
-  full.collectStats = true;
-  GeometryOptions noCellBounds = full, noBlocks = full, neither = full, finest2 = full, finest4 = full, topStart = full,
-                  noTopLoop = full, noRisingExit = full;
+  using detail::WalkConfig;
+  const WalkConfig shipped;
+  WalkConfig noCellBounds, noBlocks, neither, finest2, finest4, topStart, noTopLoop, noRisingExit;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
@@ -174,13 +174,13 @@ TEST_F(EmbreeApi, CullingOptionsGiveIdenticalHits) {
   topStart.lowStart = false;
   noTopLoop.topLevelLoop = false;
   noRisingExit.risingExit = false;
-  DdaScene ref(device_.get(), hf, full);
+  DdaScene ref(device_.get(), hf, statsOn(), shipped);
   std::vector<std::vector<TraceResult>> refHits;
   for (Path p : kAllPaths) refHits.push_back(trace(ref.scene, rays, p));
   const TraversalStats refStats = traversalStats(ref.geometry);
-  for (const GeometryOptions* o :
+  for (const WalkConfig* o :
        {&noCellBounds, &noBlocks, &neither, &finest2, &finest4, &topStart, &noTopLoop, &noRisingExit}) {
-    DdaScene other(device_.get(), hf, *o);
+    DdaScene other(device_.get(), hf, statsOn(), *o);
     size_t differ = 0;
     for (size_t k = 0; k < std::size(kAllPaths); ++k) {
       const auto hits = trace(other.scene, rays, kAllPaths[k]);
@@ -225,9 +225,9 @@ TEST_F(EmbreeApi, PrefetchingRowsChangesNoHit) {
   const Heightfield quantized = quantizeHeightsLossy(floatField, &maxError);
   for (const Heightfield* hf : {&floatField, &quantized}) {
     ASSERT_GT(hf->sampleBytes(), size_t(8) << 20);
-    GeometryOptions without = statsOn();
+    detail::WalkConfig without;
     without.prefetchSamples = false;
-    DdaScene with(device_.get(), *hf, statsOn()), other(device_.get(), *hf, without);
+    DdaScene with(device_.get(), *hf, statsOn()), other(device_.get(), *hf, statsOn(), without);
     const auto rays = mixedRays(*hf, 6000);
     size_t differ = 0;
     for (Path p : kAllPaths) {
@@ -250,9 +250,9 @@ TEST_F(EmbreeApi, DefaultFinestBlocksFollowTheGridSize) {
     const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
     const auto rays = mixedRays(hf, 3000);
     auto work = [&](uint32_t finest) {
-      GeometryOptions o = statsOn();
-      o.finestBlockCells = finest;
-      DdaScene s(device_.get(), hf, o);
+      detail::WalkConfig walk;
+      walk.finestBlockCells = finest;
+      DdaScene s(device_.get(), hf, statsOn(), walk);
       trace(s.scene, rays, Path::Intersect1);
       const TraversalStats st = traversalStats(s.geometry);
       return std::pair{st.cellsVisited, st.blocksVisited[0]};
@@ -262,14 +262,18 @@ TEST_F(EmbreeApi, DefaultFinestBlocksFollowTheGridSize) {
   }
 }
 
-TEST_F(EmbreeApi, FinestBlockCellsOtherThan0248IsAnError) {
+// A walk configuration the walk is not built for is refused, never silently replaced by another.
+TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
   const auto h = terrainHeights(16, 35);
   const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});
   for (uint32_t bad : {1u, 3u, 16u}) {
-    GeometryOptions o;
-    o.finestBlockCells = bad;
-    EXPECT_THROW(newHeightfieldGeometry(device_.get(), hf, o), Error) << bad;
+    detail::WalkConfig walk;
+    walk.finestBlockCells = bad;
+    EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, walk), Error) << bad;
   }
+  detail::WalkConfig twoOff;
+  twoOff.cellBounds = twoOff.lowStart = false;
+  EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, twoOff), Error);
 }
 
 // Geometry masks, disabling and detaching behave as for any Embree geometry.

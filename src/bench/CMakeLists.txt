@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev
 add_library(hfe_bench STATIC
   accuracy.cpp
   benchmark_run.cpp
+  fbm_terrain.cpp
   grid_geometry.cpp
   machine.cpp
   methods.cpp
@@ -36,3 +37,13 @@ target_compile_definitions(hf_bench PRIVATE HFE_SHARED_DIR_DEFAULT="${HFE_SHARED
 # The tracer target (--targets, --report) runs the build's viewer_offline unless --viewer says otherwise.
 target_compile_definitions(hf_bench PRIVATE HFE_VIEWER_OFFLINE_DEFAULT="$<TARGET_FILE:viewer_offline>")
 add_dependencies(hf_bench viewer_offline)
+set_target_properties(hf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})  # build/hf_bench
+
+# hf_profile: one ray set through one method, for callgrind (scripts/count-instructions.sh). Linked as
+# needed, so that what it does not call (the loaders, the tracer, OpenImageIO) is not loaded either:
+# valgrind cannot start a program that loads Debian's OpenImageIO.
+add_executable(hf_profile hf_profile.cpp)
+target_link_libraries(hf_profile PRIVATE hfe_bench hfe_util)
+target_link_options(hf_profile PRIVATE -Wl,--as-needed)
+target_compile_options(hf_profile PRIVATE -Wall -Wextra)
+set_target_properties(hf_profile PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -67,8 +67,8 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
       if (built[m]->method() == method) return int(m);
     return -1;
   };
-  const int bvh = indexOf(Method::Bvh), grid = indexOf(Method::Grid), floor = indexOf(Method::Floor),
-            dda = indexOf(Method::Dda);
+  const int bvh = indexOf(Method::bvh()), grid = indexOf(Method::grid()), floor = indexOf(Method::floor()),
+            dda = indexOf(Method::dda());
   for (size_t s = 0; s < sets.size(); ++s) {
     // The untimed first pass warms the caches and gives the hits the accuracy is judged on.
     std::vector<Accuracy> accuracy;
@@ -262,10 +262,11 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     std::vector<std::unique_ptr<BuiltMethod>> owned;
     std::string referenceNote;
     std::map<Method, std::string> buildErrors;  // candidates that failed, not built twice
-    const bool gridRun = std::find(config.methods.begin(), config.methods.end(), Method::Grid) != config.methods.end();
-    for (Method candidate : {config.reference, Method::Grid, Method::Dda}) {
+    const bool gridRun =
+        std::find(config.methods.begin(), config.methods.end(), Method::grid()) != config.methods.end();
+    for (Method candidate : {config.reference, Method::grid(), Method::dda()}) {
       // grid only where it is measured anyway: built for the reference alone, it would cost 30 B/sample.
-      if (!owned.empty() || (candidate == Method::Grid && candidate != config.reference && !gridRun)) continue;
+      if (!owned.empty() || (candidate == Method::grid() && candidate != config.reference && !gridRun)) continue;
       MemoryEstimate estimate;
       if (std::string why = skipReason(config, candidate, hf.sampleCount(), &estimate); !why.empty()) {
         referenceNote += "  reference " + methodName(candidate) + ": " + why + "\n";
@@ -296,7 +297,7 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     // dda16's heightfield, kept for its statistics build (the geometry shares its samples anyway).
     SixteenBitTerrain sixteen;
     std::string sixteenError;
-    if (std::find(config.methods.begin(), config.methods.end(), Method::Dda16) != config.methods.end()) try {
+    if (std::find(config.methods.begin(), config.methods.end(), Method::dda16()) != config.methods.end()) try {
         sixteen = sixteenBitTerrain(terrain);
         char line[160];
         std::snprintf(line, sizeof line, "  16-bit heights: %s, largest error %.3g, step %.3g (%.2f s)",
@@ -306,14 +307,14 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
       } catch (const Error& e) {
         sixteenError = e.what();
       }
-    const auto fieldFor = [&](Method m) -> const Heightfield& { return m == Method::Dda16 ? *sixteen.hf : hf; };
+    const auto fieldFor = [&](Method m) -> const Heightfield& { return m == Method::dda16() ? *sixteen.hf : hf; };
     std::vector<const BuiltMethod*> built;
     for (Method method : config.methods) {
       if (method == reference) {
         built.push_back(owned[0].get());
         continue;
       }
-      if (method == Method::Dda16 && !sixteen.hf) {
+      if (method == Method::dda16() && !sixteen.hf) {
         config.log("  dda16: 16-bit heights: " + sixteenError);
         failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, "16-bit heights: " + sixteenError,
                       &records);
@@ -347,7 +348,7 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     owned.clear();  // before the statistics builds, which need memory of their own
     if (config.ddaStats)
       for (Method method : config.methods)
-        if (isDda(method) && (method != Method::Dda16 || sixteen.hf)) try {
+        if (isDda(method) && (method != Method::dda16() || sixteen.hf)) try {
             addStats(device, monitor, fieldFor(method), method, sets, &records, measured);
           } catch (const Error& e) {
             config.log("  " + methodName(method) + " statistics: " + e.what());
@@ -358,7 +359,7 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
       r.reference = methodName(reference);
       r.terrainSeconds = terrainSeconds;
       r.peakProcessBytes = peak;
-      if (r.method == methodName(Method::Dda16) && sixteen.hf) {
+      if (r.method == methodName(Method::dda16()) && sixteen.hf) {
         r.exactHeights = sixteen.exact;
         r.maxHeightError = sixteen.maxError;
         r.heightStep = sixteen.hf->quantization().scale;

@@ -31,7 +31,7 @@ struct RunConfig {
   int64_t memoryLimit = 0;
   // The method every other is compared with, over the float terrain; where it does not fit, grid (if
   // among the methods), else dda (all three trace the same triangles). Records name the one used.
-  Method reference = Method::Bvh;
+  Method reference = Method::bvh();
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };
 

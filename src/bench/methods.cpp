@@ -5,39 +5,66 @@
 #include <chrono>
 
 namespace hfe::bench {
+namespace {
+
+// The walk configuration with one lever changed.
+template <class Change>
+detail::WalkConfig walkWith(Change change) {
+  detail::WalkConfig c;
+  change(c);
+  return c;
+}
+
+// Every method, one row each. The DDA rows after dda16 and dda-normals each turn off (or fix) one lever of
+// the shipped walk: their ratio to dda is what that lever earns. Memory estimates: bytes a sample measured
+// on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
+const std::vector<MethodSpec>& methodTable() {
+  using K = MethodKind;
+  static const std::vector<MethodSpec> table{
+      {"dda", K::Dda, {0.17, 0.17}},
+      {"dda16", K::Dda, {0.17, 0.17}, {}, false, true},
+      {"dda-normals", K::Dda, {8.17, 8.17}, {}, true},
+      {"dda-nocellbounds", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.cellBounds = false; })},
+      {"dda-flat", K::Dda, {0, 0}, walkWith([](auto& c) { c.blockLevels = false; })},
+      {"dda-finest2", K::Dda, {2.7, 2.7}, walkWith([](auto& c) { c.finestBlockCells = 2; })},
+      {"dda-finest4", K::Dda, {0.7, 0.7}, walkWith([](auto& c) { c.finestBlockCells = 4; })},
+      {"dda-finest8", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.finestBlockCells = 8; })},
+      {"dda-noprefetch", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.prefetchSamples = false; })},
+      {"dda-topstart", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.lowStart = false; })},
+      {"dda-notoploop", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.topLevelLoop = false; })},
+      {"dda-norisingexit", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.risingExit = false; })},
+      {"bvh", K::Bvh, {163, 227}},
+      {"bvh-compact", K::Bvh, {101, 101}, {}, false, false, RTC_SCENE_FLAG_COMPACT},
+      {"bvh-robust", K::Bvh, {163, 227}, {}, false, false, RTC_SCENE_FLAG_ROBUST},
+      {"bvh-high", K::Bvh, {163, 291}, {}, false, false, RTC_SCENE_FLAG_NONE, RTC_BUILD_QUALITY_HIGH},
+      {"grid", K::Grid, {30.4, 32.4}},
+      {"floor", K::Floor, {0.17, 0.17}, walkWith([](auto& c) { c.clipOnly = true; })},
+  };
+  return table;
+}
+
+Method named(const char* name) { return parseMethod(name); }
+
+}  // namespace
+
+Method Method::dda() { return named("dda"); }
+Method Method::dda16() { return named("dda16"); }
+Method Method::bvh() { return named("bvh"); }
+Method Method::bvhCompact() { return named("bvh-compact"); }
+Method Method::grid() { return named("grid"); }
+Method Method::floor() { return named("floor"); }
+const MethodSpec& Method::spec() const { return methodTable()[row_]; }
+
 const std::vector<Method>& allMethods() {
-  static const std::vector<Method> methods{
-      Method::Dda,           Method::Dda16,       Method::DdaNormals,   Method::DdaNoCellBounds,
-      Method::DdaFlat,       Method::DdaFinest2,  Method::DdaFinest4,   Method::DdaFinest8,
-      Method::DdaNoPrefetch, Method::DdaTopStart, Method::DdaNoTopLoop, Method::DdaNoRisingExit,
-      Method::Bvh,           Method::BvhCompact,  Method::BvhRobust,    Method::BvhHigh,
-      Method::Grid,          Method::Floor};
+  static const std::vector<Method> methods = [] {
+    std::vector<Method> all;
+    for (size_t row = 0; row < methodTable().size(); ++row) all.push_back(Method(uint16_t(row)));
+    return all;
+  }();
   return methods;
 }
 
-std::string methodName(Method m) {
-  switch (m) {
-    case Method::Dda: return "dda";
-    case Method::Dda16: return "dda16";
-    case Method::DdaNormals: return "dda-normals";
-    case Method::DdaNoCellBounds: return "dda-nocellbounds";
-    case Method::DdaFlat: return "dda-flat";
-    case Method::DdaFinest2: return "dda-finest2";
-    case Method::DdaFinest4: return "dda-finest4";
-    case Method::DdaFinest8: return "dda-finest8";
-    case Method::DdaNoPrefetch: return "dda-noprefetch";
-    case Method::DdaTopStart: return "dda-topstart";
-    case Method::DdaNoTopLoop: return "dda-notoploop";
-    case Method::DdaNoRisingExit: return "dda-norisingexit";
-    case Method::Bvh: return "bvh";
-    case Method::BvhCompact: return "bvh-compact";
-    case Method::BvhRobust: return "bvh-robust";
-    case Method::BvhHigh: return "bvh-high";
-    case Method::Grid: return "grid";
-    case Method::Floor: return "floor";
-  }
-  return "?";
-}
+std::string methodName(Method m) { return m.spec().name; }
 
 std::vector<std::string> methodNames(const std::vector<Method>& ms) {
   std::vector<std::string> out;
@@ -54,37 +81,12 @@ Method parseMethod(const std::string& name) {
   throw Error("unknown method '" + name + "' (methods: " + valid + ")");
 }
 
-bool isDda(Method m) {
-  return m == Method::Dda || m == Method::Dda16 || m == Method::DdaNormals || m == Method::DdaNoCellBounds ||
-         m == Method::DdaFlat || m == Method::DdaFinest2 || m == Method::DdaFinest4 || m == Method::DdaFinest8 ||
-         m == Method::DdaNoPrefetch || m == Method::DdaTopStart || m == Method::DdaNoTopLoop ||
-         m == Method::DdaNoRisingExit;
-}
+bool isDda(Method m) { return m.spec().kind == MethodKind::Dda; }
 
-bool tracesSurface(Method m) { return m != Method::Floor; }
+bool tracesSurface(Method m) { return m.spec().kind != MethodKind::Floor; }
 
 MemoryEstimate estimateMemory(Method m, uint64_t samples) {
-  MemoryEstimate e;
-  switch (m) {
-    case Method::Bvh:
-    case Method::BvhRobust: e = {163, 227}; break;
-    case Method::BvhHigh: e = {163, 291}; break;
-    case Method::BvhCompact: e = {101, 101}; break;
-    case Method::Grid: e = {30.4, 32.4}; break;
-    case Method::DdaNormals: e = {8.17, 8.17}; break;
-    case Method::DdaFinest2: e = {2.7, 2.7}; break;
-    case Method::DdaFinest4: e = {0.7, 0.7}; break;
-    case Method::DdaFlat: e = {0, 0}; break;
-    case Method::Floor:
-    case Method::Dda:
-    case Method::Dda16:
-    case Method::DdaNoCellBounds:
-    case Method::DdaFinest8:
-    case Method::DdaNoPrefetch:
-    case Method::DdaTopStart:
-    case Method::DdaNoTopLoop:
-    case Method::DdaNoRisingExit: e = {0.17, 0.17}; break;
-  }
+  MemoryEstimate e = m.spec().perSample;
   e.heldBytes = e.heldPerSample * double(samples);
   e.peakBytes = e.peakPerSample * double(samples);
   return e;
@@ -96,56 +98,30 @@ BuiltMethod::BuiltMethod(RTCDevice device, util::MemoryMonitor& monitor, const H
   rtcGetDeviceError(device);  // clear any earlier error so the one checked below is ours
   const int64_t before = monitor.current();
   monitor.resetPeak();
-  if (method == Method::Dda16 && !hf.isQuantized())
-    throw Error("dda16 traces a 16-bit heightfield, got float heights (make it with sixteenBitTerrain)");
+  const MethodSpec& spec = method.spec();
+  if (spec.sixteenBit && !hf.isQuantized())
+    throw Error(std::string(spec.name) +
+                " traces a 16-bit heightfield, got float heights (make it with sixteenBitTerrain)");
   const auto start = std::chrono::steady_clock::now();
   scene_ = rtcNewScene(device);
   RTCGeometry geometry = nullptr;
   try {
-    switch (method) {
-      case Method::Dda:
-      case Method::Dda16:
-      case Method::DdaNormals:
-      case Method::DdaNoCellBounds:
-      case Method::DdaFlat:
-      case Method::DdaFinest2:
-      case Method::DdaFinest4:
-      case Method::DdaFinest8:
-      case Method::DdaNoPrefetch:
-      case Method::DdaTopStart:
-      case Method::DdaNoTopLoop:
-      case Method::DdaNoRisingExit:
-      case Method::Floor: {
-        // Each ablation turns off one trick of the default configuration (dda-normals adds the normals);
-        // floor keeps only the box clip.
+    switch (spec.kind) {
+      case MethodKind::Dda:
+      case MethodKind::Floor: {
         GeometryOptions options;
-        options.shadingNormals = method == Method::DdaNormals;
-        options.cellBounds = method != Method::DdaNoCellBounds;
-        options.blockLevels = method != Method::DdaFlat;
-        options.finestBlockCells = method == Method::DdaFinest2   ? 2
-                                   : method == Method::DdaFinest4 ? 4
-                                   : method == Method::DdaFinest8 ? 8
-                                                                  : 0;
-        options.prefetchSamples = method != Method::DdaNoPrefetch;
-        options.lowStart = method != Method::DdaTopStart;
-        options.topLevelLoop = method != Method::DdaNoTopLoop;
-        options.risingExit = method != Method::DdaNoRisingExit;
-        options.clipOnly = method == Method::Floor;
+        options.shadingNormals = spec.shadingNormals;
         options.collectStats = collectStats;
-        heightfield_ = newHeightfieldGeometry(device, hf, options);
+        heightfield_ = detail::newHeightfieldGeometry(device, hf, options, spec.walk);
         rtcAttachGeometry(scene_, heightfield_);
         break;
       }
-      case Method::Bvh:
-      case Method::BvhCompact:
-      case Method::BvhRobust:
-      case Method::BvhHigh:
-        if (method == Method::BvhCompact) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_COMPACT);
-        if (method == Method::BvhRobust) rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
-        if (method == Method::BvhHigh) rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+      case MethodKind::Bvh:
+        rtcSetSceneFlags(scene_, spec.sceneFlags);
+        rtcSetSceneBuildQuality(scene_, spec.buildQuality);
         geometry = newTriangleGeometry(device, hf);
         break;
-      case Method::Grid:
+      case MethodKind::Grid:
         grid_ = std::make_unique<GridGeometry>(device, hf);
         geometry = grid_->geometry();
         break;

@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 const std::vector<SweepSize> kSweepSizes{{64, 64},     {128, 128},   {256, 256},   {512, 512},     {1000, 1000},
                                          {2048, 2048}, {4096, 4096}, {8192, 8192}, {16385, 16385}, {16385, 32769}};
 const std::vector<std::string> kSweepSets{"camera", "random"};
-const std::vector<Method> kSweepMethods{Method::Dda, Method::Dda16, Method::Bvh, Method::BvhCompact, Method::Grid};
+const std::vector<Method> kSweepMethods{Method::dda(), Method::dda16(), Method::bvh(), Method::bvhCompact(),
+                                        Method::grid()};
 
 std::string SweepSize::label() const {
   return nx == ny ? std::to_string(nx) + "²" : std::to_string(nx) + "×" + std::to_string(ny);
@@ -89,7 +90,7 @@ void runSweepSize(const ReportConfig& config, RTCDevice device, util::MemoryMoni
   rc.ddaStats = false;
   rc.methods.clear();
   for (Method m : kSweepMethods) {
-    if (size.nx > 4096 && m == Method::BvhCompact) {
+    if (size.nx > 4096 && m == Method::bvhCompact()) {
       data->notFit.push_back("bvh-compact at " + size.label() + ": not run, to keep the report's run time down");
       continue;
     }

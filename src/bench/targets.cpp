@@ -8,7 +8,7 @@ namespace {
 
 const std::vector<std::string> kTerrains{"fbm1000", "fbm4096", "puget1k", "land64", "kauai-srtm"};
 const std::vector<std::string> kSets{"camera", "topdown", "grazing", "random", "shadow"};
-const std::vector<Method> kMethods{Method::Dda, Method::Bvh, Method::Grid, Method::Floor};
+const std::vector<Method> kMethods{Method::dda(), Method::bvh(), Method::grid(), Method::floor()};
 
 std::string fmt(const char* f, double v) {
   char s[64];

@@ -66,5 +66,7 @@ std::vector<TerrainSpec> quickTerrains(const std::filesystem::path& shared);
 // A scene is the exception: its heightfield stays in its object space, where its camera rays are carried
 // (about `rays` of them, seeded). Throws hfe::Error with the file and the reason when a file cannot be read.
 Terrain loadTerrain(const TerrainSpec& spec, size_t rays = 0, uint64_t seed = 1);
+// The fBm part of loadTerrain (spec.path and spec.scene empty).
+Terrain loadFbmTerrain(const TerrainSpec& spec);
 
 }  // namespace hfe::bench

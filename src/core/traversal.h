@@ -26,14 +26,25 @@ struct TraversalCounters {
 // What a walk without statistics counts: nothing, and nothing to clear per call.
 struct NoCounters {};
 
-// How a traversal is configured, fixed per geometry so the loop has no branch on it.
-struct TraversalConfig {
-  bool cellBounds;    // test a cell's corner range before its triangles
-  bool prefetch;      // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
-  bool lowStart;      // a ray that starts at or below its finest block's maximum starts its walk there
-  bool topLevelLoop;  // steps at the top level by a loop of their own
-  bool risingExit;    // a rising ray that is above its finest block's maximum leaves the block
+// The walk's levers, a bit each in the walk's template argument: fixed per geometry, so the loop has no
+// branch on them. Each is on in the shipped walk except where the grid turns prefetch off; off only to
+// measure what it earns (core/walk_config.h).
+enum Lever : unsigned {
+  kCellBounds = 1u << 0,    // test a cell's corner range before its triangles
+  kPrefetch = 1u << 1,      // on a descent, prefetch the children's ranges, or the rows of samples the ray crosses
+  kLowStart = 1u << 2,      // a ray that starts at or below its finest block's maximum starts its walk there
+  kTopLevelLoop = 1u << 3,  // steps at the top level by a loop of their own
+  kRisingExit = 1u << 4,    // a rising ray that is above its finest block's maximum leaves the block
 };
+constexpr unsigned kAllLevers = kCellBounds | kPrefetch | kLowStart | kTopLevelLoop | kRisingExit;
+constexpr bool has(unsigned levers, Lever lever) { return (levers & lever) != 0; }
+
+// Where a candidate hit goes (Embree's epilog: the candidate, the filters, the commit), and whether the
+// first accepted one ends the walk:
+//   HitPolicy::kAnyHit: true for occlusion, where any accepted hit answers the query;
+//   bool HitPolicy::accept(const TriangleHit&, unsigned primID): offers a candidate nearer than the walk's
+//   current end; true if the filters accepted it and it was recorded.
+// Without kAnyHit the walk goes on, below the accepted hit's t.
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
 inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, float& t0, float& t1) {
@@ -77,10 +88,8 @@ struct Walker {
   AxisWalk wx, wy;
   RayHeights rz;
   float tnear;
-  uint32_t nx;        // samples per row
-  bool prefetch;      // TraversalConfig::prefetch
-  bool topLevelLoop;  // TraversalConfig::topLevelLoop
-  bool risingExit;    // TraversalConfig::risingExit, for a ray with dz > 0
+  uint32_t nx;  // samples per row
+  bool rising;  // dz > 0: with kRisingExit, the ray may leave a finest block by rising above it
 };
 
 // Why a walk ended: out of segment or grid, or stopped by an occlusion hit.
@@ -124,12 +133,13 @@ HFE_INLINE uint32_t cellAt(const Axis& a, const AxisWalk& w, float d, uint32_t p
 }
 
 // Walks from block (i, j) of `level` at t, climbing no higher than `topLevel`, until tMax (which hits
-// lower). visitCell(i, j, t0, t1, tMax) tests a cell and returns the new tMax (-inf to stop).
+// lower). visitCell(i, j, t0, t1, tMax) tests a cell, lowering tMax to an accepted hit, and returns true
+// where that hit ends the walk (any-hit).
 // The exit crossings of the block the walk is in are kept, and those of its ancestors saved on the way
 // down: a descent takes one crossing per axis, a step or a climb one, and none is computed twice.
-// prefetchRows(bi, bj, bits, i, j, t1), called where w.prefetch: the walk entered finest block (bi, bj) in
+// prefetchRows(bi, bj, bits, i, j, t1), called with kPrefetch: the walk entered finest block (bi, bj) in
 // cell (i, j) and leaves it at or before t1.
-template <bool kStats, class Counters, class VisitCell, class PrefetchRows>
+template <unsigned kLevers, bool kStats, class Counters, class VisitCell, class PrefetchRows>
 WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, float t, float& tMax, Counters& counters,
              VisitCell& visitCell, PrefetchRows& prefetchRows) {
   const Axis &ax = w.g.x, &ay = w.g.y;
@@ -138,7 +148,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   float savedX[kMaxLevels], savedY[kMaxLevels];  // the ancestors' exit crossings, up to `known`
   int known = level;
   const int finestShift = topLevel > 0 ? shift[1] : 31;  // cells a side of a finest block, as a shift
-  // The maximum of the finest block the walk is in, where w.risingExit: a rising ray above it at a cell's
+  // The maximum of the finest block the walk is in, with kRisingExit: a rising ray above it at a cell's
   // entry stays above it for the rest of the block. Set on each descent into cells.
   float finestMax = kInf;
   for (;;) {
@@ -149,8 +159,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       // loop of their own, left for the general step below at a block's edge, the grid's or a corner.
       bool leftBlock = false;
       for (;;) {
-        tMax = visitCell(i, j, t, minf(tOut, tMax), tMax);
-        if (tMax == -kInf) return WalkEnd::Stopped;
+        if (visitCell(i, j, t, minf(tOut, tMax), tMax)) return WalkEnd::Stopped;
         if (!(tOut < tMax)) return WalkEnd::Done;
         const bool stepX = tx <= ty;
         const uint32_t ni = i + (stepX ? uint32_t(w.wx.step) : 0u), nj = j + (stepX ? 0u : uint32_t(w.wy.step));
@@ -158,7 +167,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
             std::fabs(tx - ty) <= kCornerTie * tOut)
           break;
         t = tOut, i = ni, j = nj;
-        if (w.risingExit && w.rz.oz + t * w.rz.dz - w.rz.pad > finestMax) {
+        if (has(kLevers, kRisingExit) && w.rising && w.rz.oz + t * w.rz.dz - w.rz.pad > finestMax) {
           // Shadow rays leave the surface this way: without it they visit every cell to the block's edge
           // (kauai-srtm: 5 of 6.5 cells a ray). Back to the block, whose test now fails, and on.
           leftBlock = true;
@@ -183,7 +192,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
         return !(z.lo > range[1] || z.hi < range[0]);
       };
       bool overlap = overlaps(i, j, t, t1);
-      if (w.topLevelLoop && level == topLevel) {
+      if (has(kLevers, kTopLevelLoop) && level == topLevel) {
         // The top level is a plain 2D DDA: a step there needs no climb and no saved crossing. Most rays
         // pass several top blocks before one overlaps (land64 camera rays 8.7). Left for the general step
         // below at the segment's end or a corner.
@@ -208,10 +217,12 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       if (overlap) {  // into the child the ray is in at t
         savedX[level] = tx, savedY[level] = ty;
         --level;
-        if (level == 0 && w.risingExit) finestMax = w.g.ranges[1][2 * (size_t(j) * w.g.blocksX[1] + i) + 1];
+        if (has(kLevers, kRisingExit) && level == 0 && w.rising)
+          finestMax = w.g.ranges[1][2 * (size_t(j) * w.g.blocksX[1] + i) + 1];
         const int bits = shift[level + 1] - shift[level];
         if (bits == 1) {
-          if (w.prefetch) {  // both rows of the 2x2 children: the walk may step from one to the other
+          if constexpr (has(kLevers,
+                            kPrefetch)) {  // both rows of the 2x2 children: the walk may step from one to the other
             const float* children = w.g.ranges[level] + 4 * (size_t(j) * w.g.blocksX[level] + i);
             __builtin_prefetch(children);
             __builtin_prefetch(children + 2 * size_t(w.g.blocksX[level]));
@@ -222,7 +233,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
           const uint32_t bi = i, bj = j;
           i = cellAt(ax, w.wx, w.r.dir.x, bi, bits, t, tx);
           j = cellAt(ay, w.wy, w.r.dir.y, bj, bits, t, ty);
-          if (w.prefetch) prefetchRows(bi, bj, bits, i, j, t1);
+          if constexpr (has(kLevers, kPrefetch)) prefetchRows(bi, bj, bits, i, j, t1);
         }
         continue;
       }
@@ -240,8 +251,7 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
       const uint32_t cj =
           stepX ? (w.wy.step > 0 ? (j + 1) << s : (j << s) - 1) : (w.wy.step > 0 ? ((j + 1) << s) - 1 : j << s);
       if (ci < ax.count && cj < ay.count) {  // unsigned: also catches -1
-        tMax = visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax);
-        if (tMax == -kInf) return WalkEnd::Stopped;
+        if (visitCell(ci, cj, t, minf(maxf(tx, ty), tMax), tMax)) return WalkEnd::Stopped;
         if (!(tOut < tMax)) return WalkEnd::Done;
       }
     }
@@ -249,28 +259,27 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
     // crossing goes.
     t = tOut;
     const int from = level;
-    if (stepX) {
-      i += uint32_t(w.wx.step);
-      if (i >= w.g.blocksX[level]) return WalkEnd::Done;  // unsigned: also below 0
+    // The step itself along one axis (k is i or j, wk its walk), then the climb while it crossed into the
+    // next parent block; false where it left the grid.
+    auto stepAndClimb = [&](uint32_t& k, const AxisWalk& wk, uint32_t count) {
+      k += uint32_t(wk.step);
+      if (k >= count) return false;  // unsigned: also below 0
       while (level < topLevel) {
         const int bits = shift[level + 1] - shift[level];
         const uint32_t mask = (1u << bits) - 1;
-        if ((i & mask) != (w.wx.step > 0 ? 0u : mask)) break;
+        if ((k & mask) != (wk.step > 0 ? 0u : mask)) break;
         i >>= bits, j >>= bits, ++level;
       }
+      return true;
+    };
+    // After a climb the block is in the same row (column) as the ancestor the walk came down from; above
+    // where the walk started there is none.
+    if (stepX) {
+      if (!stepAndClimb(i, w.wx, w.g.blocksX[level])) return WalkEnd::Done;
       tx = w.wx.exitT(ax, i, shift[level]);
-      // After a climb the block is in the same row as the ancestor the walk came down from; above
-      // where the walk started there is none.
       if (level != from) ty = level > known ? w.wy.exitT(ay, j, shift[level]) : savedY[level];
     } else {
-      j += uint32_t(w.wy.step);
-      if (j >= w.g.blocksY[level]) return WalkEnd::Done;
-      while (level < topLevel) {
-        const int bits = shift[level + 1] - shift[level];
-        const uint32_t mask = (1u << bits) - 1;
-        if ((j & mask) != (w.wy.step > 0 ? 0u : mask)) break;
-        i >>= bits, j >>= bits, ++level;
-      }
+      if (!stepAndClimb(j, w.wy, w.g.blocksY[level])) return WalkEnd::Done;
       ty = w.wy.exitT(ay, j, shift[level]);
       if (level != from) tx = level > known ? w.wx.exitT(ax, i, shift[level]) : savedX[level];
     }
@@ -278,14 +287,12 @@ WalkEnd walk(const Walker& w, int level, int topLevel, uint32_t i, uint32_t j, f
   }
 }
 
-// Traces one ray over samples (FloatSamples or Uint16Samples, nx*ny row-major); counters is a
-// TraversalCounters with kStats, else NoCounters. onHit(hit, primID, tMax)
-// is called for each candidate hit closer than the current tMax, nearest first within a cell, and
-// returns the new tMax: the hit's t if accepted, -inf to end the walk (occlusion), or tMax unchanged if a
-// filter rejected it.
-template <bool kStats, class Samples, class Counters, class OnHit>
-void traverse(const TraversalGrid& g, const Samples& samples, const TraversalConfig& cfg, const RayGeom& r, float tnear,
-              float tfar, Counters& counters, OnHit&& onHit) {
+// Traces one ray over samples (FloatSamples or Uint16Samples, nx*ny row-major) with the levers kLevers;
+// counters is a TraversalCounters with kStats, else NoCounters. Each candidate hit nearer than the walk's
+// current end goes to policy.accept (HitPolicy above), nearest first within a cell.
+template <unsigned kLevers, bool kStats, class Samples, class Counters, class HitPolicy>
+void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, float tnear, float tfar,
+              Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -298,35 +305,40 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
                   kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * maxf(std::fabs(tEnter), std::fabs(tExit)))},
                  tnear,
                  ax.count + 1,
-                 cfg.prefetch,
-                 cfg.topLevelLoop,
-                 cfg.risingExit && r.dir.z > 0.0f};
+                 r.dir.z > 0.0f};
 
-  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float tCur) -> float {
+  // Offers a candidate to the policy; true where its acceptance ends the walk. Otherwise an accepted hit
+  // becomes the walk's new end.
+  auto offer = [&](const TriangleHit& hit, unsigned primID, float& tMax) -> bool {
+    if (!policy.accept(hit, primID)) return false;
+    if constexpr (HitPolicy::kAnyHit) return true;
+    tMax = hit.t;
+    return false;
+  };
+  auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float& tMax) -> bool {
     if constexpr (kStats) ++counters.cellsVisited;
     const size_t k00 = size_t(j) * w.nx + i;
     const float h00 = samples.at(k00), h10 = samples.at(k00 + 1), h01 = samples.at(k00 + w.nx),
                 h11 = samples.at(k00 + w.nx + 1);
-    if (cfg.cellBounds) {
+    if constexpr (has(kLevers, kCellBounds)) {
       const float lo = minf(minf(h00, h10), minf(h01, h11)), hi = maxf(maxf(h00, h10), maxf(h01, h11));
       const RayHeights::Span z = w.rz.over(t0, t1);
-      if (z.lo > hi || z.hi < lo) return tCur;
+      if (z.lo > hi || z.hi < lo) return false;
     }
     if constexpr (kStats) ++counters.cellsPassed, counters.triangleTests += 2;
     const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
     const CellCorners c{{x0, y0, h00}, {x1, y0, h10}, {x0, y1, h01}, {x1, y1, h11}};
     TriangleHit hits[2];
-    const unsigned mask = intersectCell(r, c, tnear, tCur, hits);
-    if (!mask) return tCur;
+    const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
+    if (!mask) return false;
     const unsigned prim0 = 2u * (j * ax.count + i);
     if (mask == 3u) {  // a ray through both triangles of one cell: the nearer one first
       const unsigned first = hits[1].t < hits[0].t ? 1u : 0u;
-      tCur = onHit(hits[first], prim0 + first, tCur);
-      if (tCur != -kInf && hits[1 - first].t <= tCur) tCur = onHit(hits[1 - first], prim0 + 1 - first, tCur);
-      return tCur;
+      if (offer(hits[first], prim0 + first, tMax)) return true;
+      return hits[1 - first].t <= tMax && offer(hits[1 - first], prim0 + 1 - first, tMax);
     }
     const unsigned k = mask == 2u ? 1u : 0u;
-    return onHit(hits[k], prim0 + k, tCur);
+    return offer(hits[k], prim0 + k, tMax);
   };
 
   // The rows of samples of the cells from (i, j) to where the ray is at t1, clamped to finest block (bi,
@@ -356,12 +368,12 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   // level above would pass its test there and descend. (Starting at the smallest block that holds the
   // whole segment measured no faster on any set, shadow rays included: docs/PERFORMANCE.md.)
   int level = g.top;
-  if (cfg.lowStart && level > 1) {
+  if (has(kLevers, kLowStart) && level > 1) {
     const float* finest = g.ranges[1] + 2 * (size_t(j >> g.shift[1]) * g.blocksX[1] + (i >> g.shift[1]));
     if (r.org.z + tEnter * r.dir.z <= finest[1] + w.rz.pad) level = 1;
   }
-  if (walk<kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters, visitCell,
-                   prefetchRows) == WalkEnd::Stopped)
+  if (walk<kLevers, kStats>(w, level, g.top, i >> g.shift[level], j >> g.shift[level], tEnter, tMax, counters,
+                            visitCell, prefetchRows) == WalkEnd::Stopped)
     return;
 
   // A ray with no x (or y) motion that lies on an interior grid line touches the cells on both sides of
@@ -376,7 +388,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const TraversalCon
   };
   const uint32_t i2 = neighbour(ax, w.wx, i, px), j2 = neighbour(ay, w.wy, j, py);
   auto walkCells = [&](uint32_t ci, uint32_t cj) {
-    return walk<kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell, prefetchRows) == WalkEnd::Stopped;
+    return walk<kLevers, kStats>(w, 0, 0, ci, cj, tEnter, tMax, counters, visitCell, prefetchRows) == WalkEnd::Stopped;
   };
   if (i2 != i && walkCells(i2, j)) return;
   if (j2 != j && walkCells(i, j2)) return;

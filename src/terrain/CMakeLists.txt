@@ -13,6 +13,7 @@ if(HFE_BUILD_TOOLS)
   add_executable(hf_terrain hf_terrain.cpp)
   target_link_libraries(hf_terrain PRIVATE hfe_terrain hfe_util hfembree_io CLI11::CLI11)
   target_compile_options(hf_terrain PRIVATE -Wall -Wextra)
+  set_target_properties(hf_terrain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})  # build/hf_terrain
   set(hfe_demo_dir ${PROJECT_BINARY_DIR}/data)
   add_custom_command(
     OUTPUT ${hfe_demo_dir}/demo-land.pbrt ${hfe_demo_dir}/demo-sea.pbrt

@@ -45,7 +45,7 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   rtcSetSceneFlags(bvhScene_, flags);
   for (size_t k = 0; k < setup_.heightfields.size(); ++k) {
     const Heightfield& hf = *setup_.heightfields[k];
-    RTCGeometry g = newHeightfieldGeometry(device, hf, setup_.options);
+    RTCGeometry g = detail::newHeightfieldGeometry(device, hf, setup_.options, setup_.walk);
     ddaGeoms_.push_back(g);
     RTCGeometry t = newTriangleGeometry(device, hf);
     bvhGeoms_.push_back(t);

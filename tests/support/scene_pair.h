@@ -1,6 +1,8 @@
 // The scenes the agreement tests compare: the same heightfields as DDA geometries and as native Embree
 // triangle meshes (the oracle), optionally with filters and inside an instance.
 #pragma once
+#include "core/walk_config.h"
+
 #include <hfembree/hfembree.h>
 
 #include <array>
@@ -15,6 +17,7 @@ struct SceneSetup {
   std::vector<const Heightfield*> heightfields;
   std::vector<unsigned> geomIDs;  // empty: 0, 1, 2, ...
   GeometryOptions options;
+  detail::WalkConfig walk;  // the shipped walk unless a test turns a lever off
   bool rejectOddPrimIDs = false;
   // Pass the reject-odd filter in the intersect context (RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) instead
   // of on the geometries.

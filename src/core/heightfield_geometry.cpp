@@ -1,0 +1,112 @@
+// A heightfield geometry: its data built from a Heightfield and a walk configuration, its callbacks chosen
+// once (core/geometry_data.h), and the public calls that read it back.
+#include "core/geometry_data.h"
+#include "core/traversal.h"
+#include "core/walk_config.h"
+
+#include <string>
+
+namespace hfe {
+
+// Grants the geometry a share of the Heightfield's samples instead of a copy.
+struct HeightfieldAccess {
+  static std::shared_ptr<const float[]> heights(const Heightfield& hf) { return hf.heights_; }
+  static std::shared_ptr<const uint16_t[]> samples16(const Heightfield& hf) { return hf.samples16_; }
+};
+
+namespace {
+
+using detail::GeometryData;
+
+// Samples beyond this many bytes get prefetched (WalkConfig::prefetchSamples). Measured for the rows of
+// samples alone, camera and random rays, 1 thread, ratio of ns a ray without / with: fBm 1000^2 (4 MB)
+// 0.97 and 1.00, 2048^2 0.99 and 1.22, 4096^2 1.04 and 1.17, 16385^2 1.10 and 1.09; the children's
+// ranges on top of that: 4096^2 1.01 and 1.08, 16385^2 1.06 and 1.07.
+constexpr size_t kPrefetchSampleBytes = size_t(8) << 20;
+
+// The walk's levers (core/traversal.h) for a configuration on this heightfield.
+unsigned leversOf(const detail::WalkConfig& c, const Heightfield& hf) {
+  using namespace detail;
+  return (c.cellBounds ? kCellBounds : 0u) |
+         (c.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes ? kPrefetch : 0u) |
+         (c.lowStart ? kLowStart : 0u) | (c.topLevelLoop ? kTopLevelLoop : 0u) | (c.risingExit ? kRisingExit : 0u);
+}
+
+GeometryData* dataOf(RTCGeometry geometry) {
+  auto* d = static_cast<GeometryData*>(rtcGetGeometryUserData(geometry));
+  if (!d) throw Error("not a heightfield geometry (no hfembree data)");
+  return d;
+}
+
+}  // namespace
+
+RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options,
+                                           const WalkConfig& config) {
+  if (!device) throw Error("newHeightfieldGeometry: device is null");
+  auto d = std::make_unique<GeometryData>();
+  d->heights = HeightfieldAccess::heights(hf);
+  d->samples16 = HeightfieldAccess::samples16(hf);
+  d->floatSamples = {d->heights.get()};
+  d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
+  d->hierarchy = buildHierarchy(hf, config.blockLevels, config.finestBlockCells);
+  d->bounds = hf.bounds();
+  if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
+  d->bytes =
+      sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + (d->normals ? d->normals->memoryBytes() : 0);
+
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  if (!g) throw Error("rtcNewGeometry(USER) failed with Embree error " + std::to_string(rtcGetDeviceError(device)));
+  rtcSetGeometryUserPrimitiveCount(g, 1);
+  rtcSetGeometryUserData(g, d.get());
+  setBoundsCallback(g);
+  if (config.clipOnly) {
+    setFloorCallbacks(g);
+  } else if (!setWalkCallbacks(g, hf.isQuantized(), options.collectStats, leversOf(config, hf))) {
+    rtcReleaseGeometry(g);
+    throw Error(
+        "WalkConfig: the walk is compiled for the shipped levers with at most one of cellBounds, lowStart, "
+        "topLevelLoop and risingExit off");
+  }
+  rtcCommitGeometry(g);
+  d.release();
+  return g;
+}
+
+RTCGeometry newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options) {
+  return detail::newHeightfieldGeometry(device, hf, options, detail::WalkConfig{});
+}
+
+void releaseHeightfieldGeometry(RTCGeometry geometry) {
+  if (!geometry) return;
+  auto* d = static_cast<GeometryData*>(rtcGetGeometryUserData(geometry));
+  rtcReleaseGeometry(geometry);
+  delete d;
+}
+
+Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v) {
+  const GeometryData* d = dataOf(geometry);
+  if (!d->normals)
+    throw Error("heightfield geometry was built without shading normals (GeometryOptions::shadingNormals)");
+  return d->normals->interpolate(primID, u, v);
+}
+
+size_t heightfieldGeometryBytes(RTCGeometry geometry) { return dataOf(geometry)->bytes; }
+
+TraversalStats traversalStats(RTCGeometry geometry) {
+  const GeometryData* d = dataOf(geometry);
+  TraversalStats s;
+  s.rays = d->rays.load(), s.cellsVisited = d->cellsVisited.load(), s.cellsPassed = d->cellsPassed.load();
+  s.triangleTests = d->triangleTests.load();
+  s.blockLevels = d->grid().top;
+  for (int l = 1; l <= d->grid().top && l <= TraversalStats::kMaxBlockLevels; ++l)
+    s.blocksVisited[l - 1] = d->blocksVisited[l].load();
+  return s;
+}
+
+void resetTraversalStats(RTCGeometry geometry) {
+  GeometryData* d = dataOf(geometry);
+  d->rays = 0, d->cellsVisited = 0, d->cellsPassed = 0, d->triangleTests = 0;
+  for (auto& b : d->blocksVisited) b = 0;
+}
+
+}  // namespace hfe
