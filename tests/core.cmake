@@ -20,3 +20,6 @@ hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_li
 hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_watertight SOURCES test_watertight.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_quantized SOURCES test_quantized.cpp LIBS ${hfe_core_test_libs})
+
+# hfe_util's child-process helper, which hf_bench and the tools' tests run programs with.
+hfe_add_test(test_child_process SOURCES test_child_process.cpp LIBS hfe_util)

@@ -2,9 +2,10 @@
 
 #include <hfembree/hfembree.h>
 
+#include "util/child_process.h"
+
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 
 namespace hfe::bench {
@@ -68,9 +69,12 @@ void renderPlots(const std::filesystem::path& dir, const std::string& name, cons
   }
   script << "unset multiplot\n";
   script.close();
-  const std::string cmd = "gnuplot " + quoted(gp.string()) + " 2>" + quoted((dir / "data" / (name + ".log")).string());
-  if (std::system(cmd.c_str()) != 0)
-    throw Error("gnuplot failed on " + gp.string() + " (see " + (dir / "data" / (name + ".log")).string() + ")");
+  util::ChildOptions options;
+  options.stderrFile = dir / "data" / (name + ".log");
+  const util::ChildResult gnuplot = util::runChild({"gnuplot", gp.string()}, options);
+  if (!gnuplot.succeeded())
+    throw Error("gnuplot failed on " + gp.string() + " (" + gnuplot.describe() + ", see " +
+                options.stderrFile.string() + ")");
 }
 
 }  // namespace hfe::bench

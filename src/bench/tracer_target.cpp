@@ -3,31 +3,20 @@
 #include <hfembree/hfembree.h>
 
 #include "bench/render_error.h"
+#include "util/child_process.h"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <regex>
 #include <sstream>
-#include <thread>
-
-extern char** environ;
 
 namespace hfe::bench {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 std::string fmt(const char* f, double v) {
   char s[64];
@@ -41,19 +30,6 @@ double median(std::vector<double> v) {
   return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
-// Closes its descriptor when it goes, so that no early return or throw leaks a pipe end.
-struct Descriptor {
-  int fd = -1;
-  Descriptor() = default;
-  Descriptor(const Descriptor&) = delete;
-  Descriptor& operator=(const Descriptor&) = delete;
-  ~Descriptor() { reset(); }
-  void reset() {
-    if (fd >= 0) ::close(fd);
-    fd = -1;
-  }
-};
-
 // Removes a folder it was given when it goes (empty: nothing).
 struct RemovedAfterwards {
   fs::path dir;
@@ -63,25 +39,6 @@ struct RemovedAfterwards {
   }
 };
 
-struct ChildOutput {
-  int status = 0;  // as waitpid gives it
-  double wall = 0;
-  std::string out, err;
-};
-
-std::string joined(const std::vector<std::string>& args) {
-  std::string s;
-  for (const std::string& a : args) s += (s.empty() ? "" : " ") + a;
-  return s;
-}
-
-std::string describeStatus(int status) {
-  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status))
-    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
-  return "wait status " + std::to_string(status);
-}
-
 // The last few lines of a child's output, enough to see its error.
 std::string tail(const std::string& text, const char* name) {
   constexpr size_t kChars = 1500;
@@ -90,92 +47,31 @@ std::string tail(const std::string& text, const char* name) {
   return std::string("\n  ") + name + ":\n" + t;
 }
 
-std::string outputTails(const ChildOutput& c) { return tail(c.err, "stderr") + tail(c.out, "stdout"); }
+std::string outputTails(const util::ChildResult& c) { return tail(c.err, "stderr") + tail(c.out, "stdout"); }
 
-// Runs args[0] with the rest as its arguments, stdin from /dev/null, stdout and stderr captured; the wall
-// clock is from just before the spawn to the child's exit. A child still running after timeoutSeconds is
-// killed, and that throws.
-ChildOutput runChild(const std::vector<std::string>& args, double timeoutSeconds) {
-  Descriptor outRead, outWrite, errRead, errWrite;
-  {
-    int out[2], err[2];
-    if (::pipe2(out, O_CLOEXEC) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
-    outRead.fd = out[0], outWrite.fd = out[1];
-    if (::pipe2(err, O_CLOEXEC) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
-    errRead.fd = err[0], errWrite.fd = err[1];
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, outWrite.fd, STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, errWrite.fd, STDERR_FILENO);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-
-  ChildOutput child;
-  const auto start = Clock::now();
-  pid_t pid = 0;
-  const int spawned = ::posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  // The child has its own copies; with ours closed, the pipes end when the child exits.
-  outWrite.reset();
-  errWrite.reset();
-  if (spawned != 0) throw Error(joined(args) + ": could not be started: " + std::strerror(spawned));
-
-  const auto deadline = start + std::chrono::duration<double>(timeoutSeconds);
-  bool timedOut = false;
-  while (outRead.fd >= 0 || errRead.fd >= 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      timedOut = true;
-      break;
-    }
-    pollfd fds[2] = {{outRead.fd, POLLIN, 0}, {errRead.fd, POLLIN, 0}};  // poll skips negative descriptors
-    const int ready = ::poll(fds, 2, int(std::min<long long>(left, 1000)));
-    if (ready < 0 && errno != EINTR) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-      throw Error(std::string("poll: ") + std::strerror(errno));
-    }
-    for (int k = 0; k < 2 && ready > 0; ++k) {
-      if (!fds[k].revents) continue;
-      Descriptor& d = k == 0 ? outRead : errRead;
-      char buf[4096];
-      const ssize_t n = ::read(d.fd, buf, sizeof buf);
-      if (n > 0)
-        (k == 0 ? child.out : child.err).append(buf, size_t(n));
-      else if (n == 0 || errno != EINTR)
-        d.reset();
-    }
-  }
-  // A child may close its output and run on, so its exit is awaited within the same deadline; the short
-  // sleep keeps the wall clock's error far below a millisecond.
-  for (;;) {
-    if (timedOut) ::kill(pid, SIGKILL);
-    const pid_t exited = ::waitpid(pid, &child.status, timedOut ? 0 : WNOHANG);
-    if (exited == pid) break;
-    if (exited < 0 && errno != EINTR) throw Error(joined(args) + ": waitpid: " + std::strerror(errno));
-    timedOut = Clock::now() >= deadline;
-    if (!timedOut) std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  child.wall = std::chrono::duration<double>(Clock::now() - start).count();
-  if (timedOut)
-    throw Error(joined(args) + ": still running after " + fmt("%g", timeoutSeconds) + " s, killed" +
+// Runs args[0] with the rest as its arguments (util::runChild: stdin from /dev/null, stdout and stderr
+// captured, the wall clock from just before the spawn to the child's exit). A child that fails, or is
+// still running after timeoutSeconds and killed, throws.
+util::ChildResult runChild(const std::vector<std::string>& args, double timeoutSeconds) {
+  util::ChildOptions options;
+  options.timeoutSeconds = timeoutSeconds;
+  util::ChildResult child = util::runChild(args, options);
+  if (child.timedOut)
+    throw Error(util::commandLine(args) + ": still running after " + fmt("%g", timeoutSeconds) + " s, killed" +
                 outputTails(child));
-  if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0)
-    throw Error(joined(args) + " failed: " + describeStatus(child.status) + outputTails(child));
+  if (!child.succeeded()) throw Error(util::commandLine(args) + " failed: " + child.describe() + outputTails(child));
   return child;
 }
 
 // The one "time" line of a run's stdout.
-TracerPhases phasesOf(const ChildOutput& child, const std::vector<std::string>& args) {
+TracerPhases phasesOf(const util::ChildResult& child, const std::vector<std::string>& args) {
   std::vector<std::string> lines;
   std::istringstream in(child.out);
   for (std::string line; std::getline(in, line);)
     if (line.rfind("time", 0) == 0) lines.push_back(line);
-  if (lines.empty()) throw Error(joined(args) + " printed no time line" + outputTails(child));
-  if (lines.size() > 1) throw Error(joined(args) + " printed " + std::to_string(lines.size()) + " time lines");
+  if (lines.empty()) throw Error(util::commandLine(args) + " printed no time line" + outputTails(child));
+  if (lines.size() > 1)
+    throw Error(util::commandLine(args) + " printed " + std::to_string(lines.size()) + " time lines");
   return parseTracerTimeLine(lines.front());
 }
 
@@ -246,7 +142,7 @@ std::vector<std::string> tracerArgs(const TracerTargetConfig& config, const std:
 TracerTargetResult tracerTargetNotMeasured(const TracerTargetConfig& config, const std::string& why) {
   TracerTargetResult result;
   result.rounds = config.rounds, result.threads = config.threads;
-  result.command = joined(tracerArgs(config, "<accel>"));
+  result.command = util::commandLine(tracerArgs(config, "<accel>"));
   result.notMeasured = why;
   return result;
 }
@@ -269,7 +165,7 @@ TracerTargetResult measureTracerTarget(const TracerTargetConfig& config) {
     helpWalls.push_back(runChild({config.viewer.string(), "--help"}, config.timeoutSeconds).wall);
     for (const std::string accel : {"dda", "bvh"}) {
       const std::vector<std::string> args = tracerArgs(config, accel);
-      const ChildOutput child = runChild(args, config.timeoutSeconds);
+      const util::ChildResult child = runChild(args, config.timeoutSeconds);
       result.runs.push_back({accel, round, child.wall, phasesOf(child, args)});
     }
     const double ddaRender = result.runs.end()[-2].phases.render, bvhRender = result.runs.back().phases.render;

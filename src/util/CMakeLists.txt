@@ -1,11 +1,13 @@
 # hfe_util: what the tracer, the benchmark, the terrain generator and the tests share (the seeded
-# generator, Embree's memory monitor and error names, the shared data folder, file names). Internal, not
-# installed; included as "util/<header>.h". Not part of the core, which stays Embree alone.
+# generator, Embree's memory monitor and error names, the shared data folder, file names, running a child
+# process). Internal, not installed; included as "util/<header>.h". Not part of the core, which stays
+# Embree alone; it uses the core's public header for hfe::Error.
 add_library(hfe_util STATIC
+  child_process.cpp
   embree_error.cpp
   memory_monitor.cpp
   shared_data.cpp)
 hfe_internal_headers(hfe_util util)
-target_link_libraries(hfe_util PUBLIC embree)
+target_link_libraries(hfe_util PUBLIC hfembree embree)
 target_compile_features(hfe_util PUBLIC cxx_std_17)
 target_compile_options(hfe_util PRIVATE -Wall -Wextra)
