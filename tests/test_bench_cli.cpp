@@ -7,12 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
+#include "support/temp_dir.h"
+#include "util/child_process.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -21,33 +22,29 @@ using nlohmann::json;
 
 class BenchCommandLine : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hf_bench_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = hfe::test::testTempDir("bench_cli", true); }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs hf_bench with args; its output goes to log().
-  int run(const std::string& args) {
-    const std::string cmd = std::string("'") + HF_BENCH_EXE + "' " + args + " >'" + log().string() + "' 2>&1";
-    return std::system(cmd.c_str());
+  // Runs hf_bench with args; what it printed is in output().
+  hfe::util::ChildResult run(std::vector<std::string> args) {
+    args.insert(args.begin(), HF_BENCH_EXE);
+    last_ = hfe::util::runChild(args);
+    return last_;
   }
-  // A small run of the given terrain option writing JSON; the parsed records.
-  json records(const std::string& args) {
+  // A small run of the given terrain options writing JSON; the parsed records.
+  json records(std::vector<std::string> args) {
     const fs::path out = dir_ / "r.json";
-    const int status =
-        run(args + " --rays 1024 --repeats 1 --threads 1 --ray-sets camera,random --json '" + out.string() + "'");
-    EXPECT_EQ(status, 0) << output();
-    if (status != 0) return json::array();
+    args.insert(args.end(), {"--rays", "1024", "--repeats", "1", "--threads", "1", "--ray-sets", "camera,random",
+                             "--json", out.string()});
+    const bool ok = run(args).succeeded();
+    EXPECT_TRUE(ok) << last_.describe() << "\n" << output();
+    if (!ok) return json::array();
     return json::parse(std::ifstream(out)).at("records");
   }
-  fs::path log() const { return dir_ / "log.txt"; }
-  std::string output() const {
-    std::ifstream in(log());
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
+  // What the last run printed: stderr, then stdout.
+  std::string output() const { return last_.err + last_.out; }
   fs::path dir_;
+  hfe::util::ChildResult last_;
 };
 
 TEST_F(BenchCommandLine, Dda16IsExactOnIntegerSamples) {
@@ -64,7 +61,7 @@ TEST_F(BenchCommandLine, Dda16IsExactOnIntegerSamples) {
   for (uint16_t q : g.samples16) g.heights.push_back(-120.0f + float(q));
   const fs::path file = dir_ / "steps.hfe";
   hfe::io::writeHfe(file.string(), g);
-  const json rs = records("--terrain '" + file.string() + "' --methods dda,dda16,bvh");
+  const json rs = records({"--terrain", file.string(), "--methods", "dda,dda16,bvh"});
   int dda16 = 0;
   json dda;
   for (const json& r : rs)
@@ -93,7 +90,7 @@ TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
   // bvh over 1537^2 samples needs about 540 MiB at its build peak, over a 0.4 GiB limit by itself; grid
   // (75 MiB) and dda fit beside the process, also under AddressSanitizer, whose shadow memory makes the
   // process itself hold about 0.2 GiB. bvh is not attempted, grid becomes the reference.
-  const json rs = records("--fbm 1537 --methods dda,dda16,bvh,grid --memory-limit 0.4");
+  const json rs = records({"--fbm", "1537", "--methods", "dda,dda16,bvh,grid", "--memory-limit", "0.4"});
   int skipped = 0, measured = 0;
   for (const json& r : rs) {
     const std::string m = r.at("method");
@@ -124,7 +121,7 @@ TEST_F(BenchCommandLine, AMethodPastTheMemoryLimitIsSkippedWithItsEstimate) {
 }
 
 TEST_F(BenchCommandLine, NonSquareFbm) {
-  const json rs = records("--fbm 65x129 --methods dda,dda16");
+  const json rs = records({"--fbm", "65x129", "--methods", "dda,dda16"});
   ASSERT_EQ(rs.size(), 4u);
   for (const json& r : rs) {
     EXPECT_EQ(r.at("terrain"), "fbm65x129");
@@ -142,7 +139,8 @@ TEST_F(BenchCommandLine, NonSquareFbm) {
 
 TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
   for (const char* bad : {"65x", "x65", "1", "abc", "65x65x65", "40000x40000", "16777216"}) {
-    EXPECT_NE(run(std::string("--fbm ") + bad + " --rays 16"), 0) << bad;
+    const hfe::util::ChildResult r = run({"--fbm", bad, "--rays", "16"});
+    EXPECT_TRUE(r.exited() && r.exitCode() != 0) << bad << ": " << r.describe();
     const std::string out = output();
     EXPECT_NE(out.find("--fbm"), std::string::npos) << bad << ": " << out;
     EXPECT_NE(out.find(bad), std::string::npos) << bad << ": " << out;

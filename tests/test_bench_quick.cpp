@@ -5,49 +5,46 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
+#include "support/temp_dir.h"
+#include "util/child_process.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
+using hfe::util::ChildResult;
 using nlohmann::json;
 
-int run(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string("'") + HF_BENCH_EXE + "' " + args + " >'" + log.string() + "' 2>&1";
-  return std::system(cmd.c_str());
+ChildResult run(std::vector<std::string> args) {
+  args.insert(args.begin(), HF_BENCH_EXE);
+  return hfe::util::runChild(args);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+// How a run ended and what it printed, for a failure's message.
+std::string output(const ChildResult& r) { return r.describe() + "\n" + r.err + r.out; }
 
 class BenchQuick : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("hf_bench_quick_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-    status_ = run("--quick --json '" + (dir_ / "q.json").string() + "' --csv '" + (dir_ / "q.csv").string() + "'",
-                  dir_ / "q.log");
-    if (status_ == 0) doc_ = json::parse(std::ifstream(dir_ / "q.json"));
+    dir_ = hfe::test::testTempDir("bench_quick", true);
+    run_ = run({"--quick", "--json", (dir_ / "q.json").string(), "--csv", (dir_ / "q.csv").string()});
+    if (run_.succeeded()) doc_ = json::parse(std::ifstream(dir_ / "q.json"));
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static inline fs::path dir_;
-  static inline int status_ = -1;
+  static inline ChildResult run_;
   static inline json doc_;
 };
 
 TEST_F(BenchQuick, RunsAndWritesJsonWithTheMachine) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   const json& m = doc_.at("machine");
   for (const char* key : {"cpu_model", "compiler", "embree_version", "date"})
     EXPECT_FALSE(m.at(key).get<std::string>().empty()) << key;
@@ -56,7 +53,7 @@ TEST_F(BenchQuick, RunsAndWritesJsonWithTheMachine) {
 }
 
 TEST_F(BenchQuick, CoversEveryCombinationOnce) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   std::set<std::string> terrains, sets, methods;
   std::set<int> threads;
   std::map<std::string, int> seen;
@@ -76,7 +73,7 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
 }
 
 TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   for (const json& r : doc_.at("records")) {
     const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" +
                            r.at("method").get<std::string>() + "/" + std::to_string(r.at("threads").get<int>());
@@ -113,7 +110,7 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
 }
 
 TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   for (const json& r : doc_.at("records")) {
     const std::string method = r.at("method");
     const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" + method;
@@ -155,7 +152,7 @@ TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
 }
 
 TEST_F(BenchQuick, Dda16HeightsAreWithinHalfAStepOfTheFloatTerrain) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   int fbm = 0;
   for (const json& r : doc_.at("records")) {
     const json& h = r.at("heights");
@@ -176,7 +173,7 @@ TEST_F(BenchQuick, Dda16HeightsAreWithinHalfAStepOfTheFloatTerrain) {
 }
 
 TEST_F(BenchQuick, DdaStatisticsArePlausible) {
-  ASSERT_EQ(status_, 0) << slurp(dir_ / "q.log");
+  ASSERT_TRUE(run_.succeeded()) << output(run_);
   int withStats = 0;
   for (const json& r : doc_.at("records")) {
     const std::string method = r.at("method");
@@ -201,17 +198,19 @@ TEST_F(BenchQuick, DdaStatisticsArePlausible) {
 }
 
 TEST(BenchCli, BadInputGivesAClearErrorAndNonZeroExit) {
-  const fs::path log = fs::temp_directory_path() / ("hf_bench_bad_" + std::to_string(::getpid()) + ".log");
-  EXPECT_NE(run("--terrain /nonexistent/terrain.hgt --rays 16", log), 0);
-  EXPECT_NE(slurp(log).find("/nonexistent/terrain.hgt"), std::string::npos) << slurp(log);
-  EXPECT_NE(run("--rays many", log), 0);
-  EXPECT_NE(slurp(log).find("--rays"), std::string::npos) << slurp(log);
-  EXPECT_NE(run("--methods dda,kdtree", log), 0);
-  EXPECT_NE(slurp(log).find("kdtree"), std::string::npos) << slurp(log);
-  EXPECT_NE(run("--targets --methods dda", log), 0);
-  EXPECT_NE(slurp(log).find("--methods"), std::string::npos) << slurp(log);
-  EXPECT_NE(run("--frobnicate", log), 0);
-  fs::remove(log);
+  // Each bad command line, and the word its message must name.
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"--terrain", "/nonexistent/terrain.hgt", "--rays", "16"}, "/nonexistent/terrain.hgt"},
+      {{"--rays", "many"}, "--rays"},
+      {{"--methods", "dda,kdtree"}, "kdtree"},
+      {{"--targets", "--methods", "dda"}, "--methods"},
+      {{"--frobnicate"}, "--frobnicate"},
+  };
+  for (const auto& [args, word] : cases) {
+    const ChildResult r = run(args);
+    EXPECT_TRUE(r.exited() && r.exitCode() != 0) << word << ": " << output(r);
+    EXPECT_NE((r.err + r.out).find(word), std::string::npos) << output(r);
+  }
 }
 
 }  // namespace

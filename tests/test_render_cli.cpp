@@ -4,16 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <sys/wait.h>
-#include <unistd.h>
+#include <string>
+#include <vector>
 
 #include "support/shared_data.h"
 #include "support/temp_dir.h"
+#include "util/child_process.h"
 
 namespace fs = std::filesystem;
 
@@ -26,23 +24,12 @@ fs::path writeText(const fs::path& p, const std::string& text) {
   return p;
 }
 
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct ToolRun {
-  int status;
-  std::string out, err;
-};
-
-ToolRun viewer(const fs::path& dir, const std::string& args) {
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + HFE_VIEWER_OFFLINE + "' " + args + " > '" +
-                          (dir / "stdout.txt").string() + "' 2> '" + (dir / "stderr.txt").string() + "'";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, readText(dir / "stdout.txt"), readText(dir / "stderr.txt")};
+// viewer_offline run in dir with args.
+hfe::util::ChildResult viewer(const fs::path& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), HFE_VIEWER_OFFLINE);
+  hfe::util::ChildOptions options;
+  options.workDir = dir;
+  return hfe::util::runChild(args, options);
 }
 
 const char* kSphereScene =
@@ -58,8 +45,8 @@ TEST(ViewerOffline, MalformedSceneExitsNonZeroWithFileLineAndWritesNothing) {
   writeText(
       dir / "bad.pbrt",
       "Film \"image\"\nCamera \"perspective\"\nWorldBegin\nShape \"sphere\" \"float radius\" \"big\"\nWorldEnd\n");
-  const ToolRun r = viewer(dir, "bad.pbrt -o out.png --quiet");
-  EXPECT_NE(r.status, 0);
+  const hfe::util::ChildResult r = viewer(dir, {"bad.pbrt", "-o", "out.png", "--quiet"});
+  EXPECT_NE(r.exitCode(), 0);
   EXPECT_NE(r.err.find("bad.pbrt:4: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("Shape \"sphere\""), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.png"));
@@ -69,8 +56,8 @@ TEST(ViewerOffline, MalformedSceneExitsNonZeroWithFileLineAndWritesNothing) {
 TEST(ViewerOffline, UnsupportedOutputFormatWritesNothing) {
   const fs::path dir = tempDir();
   writeText(dir / "s.pbrt", kSphereScene);
-  const ToolRun r = viewer(dir, "s.pbrt -o out.jpg --quiet");
-  EXPECT_NE(r.status, 0);
+  const hfe::util::ChildResult r = viewer(dir, {"s.pbrt", "-o", "out.jpg", "--quiet"});
+  EXPECT_NE(r.exitCode(), 0);
   EXPECT_NE(r.err.find("out.jpg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.jpg"));
 }
@@ -78,10 +65,10 @@ TEST(ViewerOffline, UnsupportedOutputFormatWritesNothing) {
 TEST(ViewerOffline, BadOptionsAreRejected) {
   const fs::path dir = tempDir();
   writeText(dir / "s.pbrt", kSphereScene);
-  EXPECT_NE(viewer(dir, "s.pbrt --accel kdtree").status, 0);
-  EXPECT_NE(viewer(dir, "s.pbrt --spp 0").status, 0);
-  EXPECT_NE(viewer(dir, "s.pbrt --shading phong").status, 0);
-  EXPECT_NE(viewer(dir, "nosuchscene.pbrt").status, 0);
+  EXPECT_NE(viewer(dir, {"s.pbrt", "--accel", "kdtree"}).exitCode(), 0);
+  EXPECT_NE(viewer(dir, {"s.pbrt", "--spp", "0"}).exitCode(), 0);
+  EXPECT_NE(viewer(dir, {"s.pbrt", "--shading", "phong"}).exitCode(), 0);
+  EXPECT_NE(viewer(dir, {"nosuchscene.pbrt"}).exitCode(), 0);
   EXPECT_FALSE(fs::exists(dir / "film.png"));
 }
 
@@ -89,8 +76,8 @@ TEST(ViewerOffline, WritesTheFilmFileIntoAnOutputFolderAndPrintsTheSummary) {
   const fs::path dir = tempDir();
   writeText(dir / "s.pbrt", kSphereScene);
   fs::create_directories(dir / "out");
-  const ToolRun r = viewer(dir, "s.pbrt -o out --quiet --threads 1");
-  ASSERT_EQ(r.status, 0) << r.err;
+  const hfe::util::ChildResult r = viewer(dir, {"s.pbrt", "-o", "out", "--quiet", "--threads", "1"});
+  ASSERT_EQ(r.exitCode(), 0) << r.err;
   const hfe::render::Image img = hfe::render::readImage((dir / "out" / "film.png").string());
   EXPECT_EQ(img.width, 32);
   EXPECT_EQ(img.height, 24);
@@ -105,8 +92,8 @@ TEST(ViewerOffline, WritesTheFilmFileIntoAnOutputFolderAndPrintsTheSummary) {
 TEST(ViewerOffline, CompareAccelOnTheCourseTestScene) {
   HFE_REQUIRE_SHARED(scene, "scenes/cs348b/hftest.pbrt");
   const fs::path dir = tempDir();
-  const ToolRun r = viewer(dir, "'" + scene.string() + "' -o hf.exr --compare-accel --quiet");
-  ASSERT_EQ(r.status, 0) << r.err;
+  const hfe::util::ChildResult r = viewer(dir, {scene.string(), "-o", "hf.exr", "--compare-accel", "--quiet"});
+  ASSERT_EQ(r.exitCode(), 0) << r.err;
   EXPECT_NE(r.out.find("dda vs bvh: 0 of 65536 pixels differ"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "hf.exr"));
 }
@@ -117,8 +104,9 @@ TEST(ViewerOffline, RendersTheDemoScene) {
   if (!fs::exists(data / "demo-land.pbrt")) GTEST_SKIP() << "no generated demo terrain in " << data;
   const fs::path dir = tempDir();
   const fs::path scene = fs::path(HFE_SOURCE_DIR) / "data" / "demo.pbrt";
-  const ToolRun r = viewer(dir, "'" + scene.string() + "' -I '" + data.string() + "' -o demo.png --spp 1 --quiet");
-  ASSERT_EQ(r.status, 0) << r.err;
+  const hfe::util::ChildResult r =
+      viewer(dir, {scene.string(), "-I", data.string(), "-o", "demo.png", "--spp", "1", "--quiet"});
+  ASSERT_EQ(r.exitCode(), 0) << r.err;
   const hfe::render::Image img = hfe::render::readImage((dir / "demo.png").string());
   ASSERT_EQ(img.width, 640);
   ASSERT_EQ(img.height, 400);

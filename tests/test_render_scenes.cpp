@@ -16,7 +16,6 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +27,8 @@
 #include <sstream>
 
 #include "support/shared_data.h"
+#include "support/temp_dir.h"
+#include "util/child_process.h"
 
 namespace fs = std::filesystem;
 using namespace hfe::render;
@@ -136,11 +137,10 @@ TEST(CourseScenes, LandseaBigLandMatchesTheReference) {
 #else
   HFE_REQUIRE_SHARED(file, "scenes/cs348b/landsea-big.pbrt");
   HFE_REQUIRE_SHARED(refFile, "scenes/cs348b/reference-renders/landsea-big.exr");
-  const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_big_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string cmd =
-      std::string("'") + HFE_HF_TERRAIN + "' --preset sea-l -o '" + (dir / "sea-l.pbrt").string() + "' > /dev/null";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const fs::path dir = hfe::test::testTempDir("test_render_scenes", true);
+  const std::vector<std::string> seaL = {HFE_HF_TERRAIN, "--preset", "sea-l", "-o", (dir / "sea-l.pbrt").string()};
+  const hfe::util::ChildResult made = hfe::util::runChild(seaL);
+  ASSERT_TRUE(made.succeeded()) << hfe::util::commandLine(seaL) << ": " << made.describe() << "\n" << made.err;
   const SceneDesc scene = parseScene(file, {dir});
   ASSERT_EQ(scene.shapes.size(), 3u);
   const int land = 1, sea = 2;
@@ -256,8 +256,7 @@ TEST(CourseScenes, TriangleMeshOfTheLandRendersAsTheHeightfield) {
     for (uint32_t i = 0; i < hf.nx(); ++i)
       mesh << float(i) / float(hf.nx() - 1) << ' ' << float(j) / float(hf.ny() - 1) << '\n';
   mesh << "]\n";
-  const fs::path dir = fs::temp_directory_path() / ("hfe_test_render_mesh_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = hfe::test::testTempDir("test_render_scenes", true);
   std::ofstream(dir / "land.pbrt") << mesh.str();
   std::ifstream in(file);
   std::ostringstream text;

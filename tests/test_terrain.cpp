@@ -171,33 +171,31 @@ TEST(Fbm, InvalidParamsThrow) {
 
 #include <hfembree/io.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include "util/child_process.h"
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
+#include <string>
+#include <vector>
 
 namespace {
 
+using Args = std::vector<std::string>;
+
 std::filesystem::path toolDir() { return hfe::test::testTempDir("test_hf_terrain"); }
 
-int runTool(const std::string& args) {
-  const int status = std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>/dev/null >/dev/null").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// hf_terrain with args: its exit status (-1 if it did not exit), with its standard error in *err if given.
+int runTool(Args args, std::string* err = nullptr) {
+  args.insert(args.begin(), HF_TERRAIN_EXE);
+  const hfe::util::ChildResult r = hfe::util::runChild(args);
+  if (err) *err = r.err;
+  return r.exitCode();
 }
 
-// The same, with the tool's standard error in *err.
-int runTool(const std::string& args, std::string* err) {
-  const std::filesystem::path errFile = toolDir() / "stderr.txt";
-  const int status =
-      std::system((std::string(HF_TERRAIN_EXE) + " " + args + " 2>'" + errFile.string() + "' >/dev/null").c_str());
-  std::ifstream in(errFile);
-  err->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  std::filesystem::remove(errFile);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+// args, then "-o out".
+Args writing(Args args, const std::filesystem::path& out) {
+  args.insert(args.end(), {"-o", out.string()});
+  return args;
 }
 
 // The number after "largest height error " in hf_terrain's summary line; NaN if there is none.
@@ -221,12 +219,11 @@ TEST(HfTerrain, FilesHoldTheGeneratorsHeights) {
   p.amplitude = 0.25f;
   p.seaFraction = 0.2f;
   const std::vector<float> expected = fbm(p);
-  const std::string args =
-      "--nx 61 --ny 47 --seed 12345678901234 --octaves 5 --frequency 3 --gain 0.6 "
-      "--amplitude 0.25 --sea-fraction 0.2 -o ";
-  ASSERT_EQ(runTool(args + (dir / "t.pbrt").string()), 0);
-  ASSERT_EQ(runTool(args + (dir / "t.tif").string()), 0);
-  ASSERT_EQ(runTool(args + (dir / "t.png").string()), 0);
+  const Args args = {"--nx",        "61", "--ny",   "47",  "--seed",      "12345678901234", "--octaves",      "5",
+                     "--frequency", "3",  "--gain", "0.6", "--amplitude", "0.25",           "--sea-fraction", "0.2"};
+  ASSERT_EQ(runTool(writing(args, dir / "t.pbrt")), 0);
+  ASSERT_EQ(runTool(writing(args, dir / "t.tif")), 0);
+  ASSERT_EQ(runTool(writing(args, dir / "t.png")), 0);
   const hfe::io::HeightGrid pbrt = hfe::io::loadPbrtHeightfield((dir / "t.pbrt").string());
   EXPECT_EQ(pbrt.nx, p.nx);
   EXPECT_EQ(pbrt.ny, p.ny);
@@ -240,7 +237,7 @@ TEST(HfTerrain, FilesHoldTheGeneratorsHeights) {
 TEST(HfTerrain, SeaLPresetIsAGentleThousandSquareField) {
   const auto dir = toolDir();
   const std::string out = (dir / "sea-l.pbrt").string();
-  ASSERT_EQ(runTool("--preset sea-l -o " + out), 0);
+  ASSERT_EQ(runTool({"--preset", "sea-l", "-o", out}), 0);
   const hfe::io::HeightGrid g = hfe::io::loadPbrtHeightfield(out);
   EXPECT_EQ(g.nx, 1000u);
   EXPECT_EQ(g.ny, 1000u);
@@ -259,13 +256,14 @@ TEST(HfTerrain, UsageErrorsExitNonZeroAndWriteNothing) {
   const auto dir = toolDir();
   const std::string out = (dir / "x.pbrt").string();
   // Each run loads OpenImageIO's many shared libraries (about a second): a few representative cases.
-  const char* bad[] = {"", "--nx abc -o ", "--preset nosuch -o ", "--sea-fraction 1 -o "};
-  for (const char* args : bad) {
-    EXPECT_NE(runTool(std::string(args) + (std::string(args).empty() ? "" : out)), 0) << args;
-    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  const Args bad[] = {
+      {}, {"--nx", "abc", "-o", out}, {"--preset", "nosuch", "-o", out}, {"--sea-fraction", "1", "-o", out}};
+  for (const Args& args : bad) {
+    EXPECT_NE(runTool(args), 0) << hfe::util::commandLine(args);
+    EXPECT_FALSE(std::filesystem::exists(out)) << hfe::util::commandLine(args);
   }
-  EXPECT_NE(runTool("-o " + (dir / "x.exr").string()), 0);
-  EXPECT_NE(runTool("-o " + (dir / "no" / "such" / "dir.pbrt").string()), 0);
+  EXPECT_NE(runTool({"-o", (dir / "x.exr").string()}), 0);
+  EXPECT_NE(runTool({"-o", (dir / "no" / "such" / "dir.pbrt").string()}), 0);
   std::filesystem::remove_all(dir);
 }
 
@@ -275,11 +273,14 @@ TEST(HfTerrain, UsageErrorsExitNonZeroAndWriteNothing) {
 TEST(HfTerrain, SixteenBitHfeIsTheFloatHeightsToTheNearestStep) {
   const auto dir = toolDir();
   const uint32_t nx = 61, ny = 47;
-  const std::string args = "--nx 61 --ny 47 --seed 987654321 --octaves 6 --amplitude 0.25 --sea-fraction 0.2 ";
+  const Args args = {"--nx",      "61", "--ny",        "47",   "--seed",         "987654321",
+                     "--octaves", "6",  "--amplitude", "0.25", "--sea-fraction", "0.2"};
   const std::string floatFile = (dir / "f.hfe").string(), sixteenFile = (dir / "q.hfe").string();
-  ASSERT_EQ(runTool(args + "-o " + floatFile), 0);
+  ASSERT_EQ(runTool(writing(args, floatFile)), 0);
+  Args sixteenBit = args;
+  sixteenBit.push_back("--16bit");
   std::string summary;
-  ASSERT_EQ(runTool(args + "--16bit -o " + sixteenFile, &summary), 0) << summary;
+  ASSERT_EQ(runTool(writing(sixteenBit, sixteenFile), &summary), 0) << summary;
 
   const hfe::io::HeightGrid f = hfe::io::loadHfe(floatFile);
   ASSERT_FALSE(f.is16Bit());
@@ -333,7 +334,7 @@ TEST(HfTerrain, SixteenBitIsAnErrorWithOtherOutputs) {
   for (const char* name : {"x.png", "x.pbrt"}) {
     const std::string out = (dir / name).string();
     std::string err;
-    EXPECT_NE(runTool("--nx 20 --ny 20 --16bit -o " + out, &err), 0) << name;
+    EXPECT_NE(runTool({"--nx", "20", "--ny", "20", "--16bit", "-o", out}, &err), 0) << name;
     EXPECT_NE(err.find("--16bit"), std::string::npos) << err;
     EXPECT_NE(err.find(".hfe"), std::string::npos) << err;
     EXPECT_FALSE(std::filesystem::exists(out)) << name;
