@@ -74,6 +74,7 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
 
 TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
   ASSERT_TRUE(run_.succeeded()) << output(run_);
+  std::map<std::string, double> buildOf;  // terrain/method: the build time its first record gave
   for (const json& r : doc_.at("records")) {
     const std::string id = r.at("terrain").get<std::string>() + "/" + r.at("ray_set").get<std::string>() + "/" +
                            r.at("method").get<std::string>() + "/" + std::to_string(r.at("threads").get<int>());
@@ -101,7 +102,13 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     const json& toDda = r.at("ratio_to_dda");
     EXPECT_LE(toDda.at("min").get<double>(), toDda.at("median").get<double>()) << id;
     EXPECT_LE(toDda.at("median").get<double>(), toDda.at("max").get<double>()) << id;
-    EXPECT_GE(r.at("build_s").get<double>(), 0) << id;
+    // A build was timed (zero would mean none was), and one build per terrain and method serves all its
+    // ray sets and thread counts, so their records give the same time.
+    const double build = r.at("build_s");
+    EXPECT_GT(build, 0) << id;
+    const auto [first, inserted] =
+        buildOf.emplace(r.at("terrain").get<std::string>() + "/" + r.at("method").get<std::string>(), build);
+    if (!inserted) EXPECT_EQ(build, first->second) << id;
     EXPECT_EQ(r.at("samples").get<uint64_t>(), r.at("nx").get<uint64_t>() * r.at("ny").get<uint64_t>()) << id;
     // floor and grid run beside every method: each has its median per-round difference and ratio to them.
     EXPECT_TRUE(r.at("ns_above_floor").is_number()) << id;
@@ -191,8 +198,15 @@ TEST_F(BenchQuick, DdaStatisticsArePlausible) {
     EXPECT_LE(tests, 2 * visited + 1e-9);  // two triangles a cell at most
     if (method == "dda") EXPECT_LE(tests, 2 * passed + 1e-9);
     const json& blocks = s.at("blocks_visited_per_ray");
-    if (method == "dda-flat") EXPECT_TRUE(blocks.empty()) << "dda-flat builds no block levels";
-    for (const json& b : blocks) EXPECT_GE(b.get<double>(), 0) << method;
+    if (method == "dda-flat") {
+      EXPECT_TRUE(blocks.empty()) << "dda-flat builds no block levels";
+      continue;
+    }
+    // Every ray that meets the box starts its walk with the test of one block: at the top level, or at
+    // the finest where it starts at or below its finest block's highest sample (finest first).
+    ASSERT_FALSE(blocks.empty()) << method;
+    const double first = blocks.front(), top = blocks.back();
+    EXPECT_GE(blocks.size() == 1 ? first : first + top, 1 - 1e-9) << method;
   }
   EXPECT_GT(withStats, 0);
 }
