@@ -3,7 +3,7 @@
 # the memory skip, --fbm sizes); the tracer target, on the build's viewer_offline and stand-in scripts.
 if(TARGET hfe_bench)
   find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev, for reading the JSON back
-  hfe_add_test(test_bench_grid SOURCES test_bench_grid.cpp LIBS hfe_bench embree)
+  hfe_add_test(test_bench_grid SOURCES test_bench_grid.cpp LIBS hfe_bench hfe_test_support embree)
   hfe_add_test(test_bench_targets SOURCES test_bench_targets.cpp LIBS hfe_bench)
   # One round of landsea-big at most: the tracer target's real runs take about 1.2 s each.
   hfe_add_test(test_bench_tracer SOURCES test_bench_tracer.cpp LIBS hfe_bench)

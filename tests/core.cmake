@@ -4,8 +4,9 @@ add_library(hfe_test_support STATIC
   support/agreement.cpp
   support/ray_sets.cpp
   support/scene_pair.cpp
+  support/terrains.cpp
   support/tracing.cpp)
-target_link_libraries(hfe_test_support PUBLIC hfembree hfe_util embree GTest::gtest)
+target_link_libraries(hfe_test_support PUBLIC hfembree hfe_util embree GTest::gtest PRIVATE hfe_terrain)
 target_include_directories(hfe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(hfe_core_test_libs hfe_test_support hfembree hfe_terrain embree TBB::tbb)

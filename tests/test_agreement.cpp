@@ -12,7 +12,7 @@
 #include "support/agreement.h"
 #include "support/brute_force.h"
 #include "support/shared_data.h"
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 namespace hfe::test {
 namespace {
@@ -109,20 +109,9 @@ void checkTerrain(const std::string& name, RTCDevice device, const Heightfield& 
   }
 }
 
-std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amplitude, float sea) {
-  terrain::FbmParams p;
-  p.nx = nx;
-  p.ny = ny;
-  p.seed = seed;
-  p.amplitude = amplitude;
-  p.seaFraction = sea;
-  return terrain::fbm(p);
-}
-
 // An n x n fBm field on [0, n-1]^2, by default with 40 % sea.
 Heightfield fbmField(uint32_t n, uint64_t seed, float amplitude, float sea = 0.4f) {
-  const auto h = fbmHeights(n, n, seed, amplitude, sea);
-  return Heightfield(n, n, h.data(), Placement{0, 0, 1, 1});
+  return fbmHeightfield(n, n, seed, amplitude, sea, Placement{0, 0, 1, 1});
 }
 
 class Agreement : public DeviceTest {};

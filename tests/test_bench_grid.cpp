@@ -7,7 +7,7 @@
 #include "bench/rays.h"
 #include "bench/trace.h"
 
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 #include <gtest/gtest.h>
 
@@ -22,10 +22,7 @@ struct Device {
 };
 
 std::unique_ptr<Heightfield> field(uint32_t nx, uint32_t ny) {
-  terrain::FbmParams p;
-  p.nx = nx, p.ny = ny, p.seed = 7, p.amplitude = 0.1f, p.seaFraction = 0.3f;
-  const std::vector<float> h = terrain::fbm(p);
-  return std::make_unique<Heightfield>(nx, ny, h.data());
+  return std::make_unique<Heightfield>(test::fbmHeightfield(nx, ny, 7, 0.1f, 0.3f));
 }
 
 std::vector<Hit> traceScene(RTCDevice device, RTCGeometry geometry, const RaySet& set) {

@@ -14,19 +14,13 @@
 #include <vector>
 
 #include "support/agreement.h"
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 namespace hfe::test {
 namespace {
 
-std::vector<float> terrainHeights(uint32_t n, uint64_t seed) {
-  terrain::FbmParams p;
-  p.nx = p.ny = n;
-  p.seed = seed;
-  p.amplitude = 12;
-  p.seaFraction = 0.3f;
-  return terrain::fbm(p);
-}
+// The terrain of these tests: n x n samples, relief about +-12, 30 % sea.
+std::vector<float> terrainHeights(uint32_t n, uint64_t seed) { return fbmHeights(n, n, seed, 12, 0.3f); }
 
 // One DDA geometry in one scene, released in the documented order.
 // The DDA geometry's options with its traversal counters on.

@@ -11,7 +11,7 @@
 
 #include "support/agreement.h"
 #include "support/error_message.h"
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 namespace hfe::test {
 namespace {
@@ -88,17 +88,14 @@ TEST(QuantizedHeightfield, InexactQuantizationNamesTheSample) {
 }
 
 TEST(QuantizedHeightfield, LossyQuantizationReportsItsError) {
-  terrain::FbmParams p;
-  p.nx = 300, p.ny = 200, p.seed = 3, p.amplitude = 1234;
-  const auto h = terrain::fbm(p);
-  const Heightfield hf(p.nx, p.ny, h.data(), Placement{0, 0, 10, 10});
+  const Heightfield hf = fbmHeightfield(300, 200, 3, 1234, 0, Placement{0, 0, 10, 10});
   float reported = -1;
   const Heightfield q = quantizeHeightsLossy(hf, &reported);
   ASSERT_TRUE(q.isQuantized());
   EXPECT_EQ(q.quantization().offset, hf.minHeight());
   double worst = 0;
-  for (uint32_t j = 0; j < p.ny; ++j)
-    for (uint32_t i = 0; i < p.nx; ++i) worst = std::max(worst, std::fabs(double(q.height(i, j)) - hf.height(i, j)));
+  for (uint32_t j = 0; j < hf.ny(); ++j)
+    for (uint32_t i = 0; i < hf.nx(); ++i) worst = std::max(worst, std::fabs(double(q.height(i, j)) - hf.height(i, j)));
   EXPECT_EQ(double(reported), worst);
   // Nearest of 65536 levels over the range: half a step, plus the rounding of the decoding.
   const double step = (double(hf.maxHeight()) - hf.minHeight()) / 65535;

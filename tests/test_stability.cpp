@@ -15,7 +15,7 @@
 
 #include "support/agreement.h"
 #include "support/brute_force.h"
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 namespace hfe::test {
 namespace {
@@ -148,15 +148,6 @@ class Stability : public DeviceTest {
     expectAgreement(name + ".all", total, 1e-3, 1e-3);
   }
 };
-
-std::vector<float> fbmHeights(uint32_t nx, uint32_t ny, uint64_t seed, float amplitude) {
-  terrain::FbmParams p;
-  p.nx = nx;
-  p.ny = ny;
-  p.seed = seed;
-  p.amplitude = amplitude;
-  return terrain::fbm(p);
-}
 
 TEST_F(Stability, Cliffs1e4) {
   const uint32_t n = 36;

@@ -22,7 +22,7 @@
 
 #include "support/agreement.h"
 #include "support/brute_force.h"
-#include "terrain/fbm.h"
+#include "support/terrains.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define HFE_TEST_SANITIZED 1
@@ -259,13 +259,9 @@ void print(const std::string& name, const Slips& s, size_t rays) {
 }
 
 std::unique_ptr<Heightfield> fbmField(uint32_t n, uint64_t seed) {
-  terrain::FbmParams f;
-  f.nx = f.ny = n;
-  f.seed = seed;
-  f.amplitude = 0.08f;
-  const std::vector<float> h = terrain::fbm(f);
   // Spacings with full mantissas, away from the origin: no coordinate is a round binary number.
-  return std::make_unique<Heightfield>(n, n, h.data(), Placement{-0.37f, 1.13f, 0.0021f, 0.0019f});
+  return std::make_unique<Heightfield>(
+      fbmHeightfield(n, n, seed, 0.08f, 0, Placement{-0.37f, 1.13f, 0.0021f, 0.0019f}));
 }
 
 class Watertight : public DeviceTest {};
