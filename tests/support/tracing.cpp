@@ -43,28 +43,25 @@ bool laneActive(size_t rayIndex, int width) {
 
 constexpr uint32_t sentinel(int field) { return 0x7FA0BEEFu + uint32_t(field); }
 
+// Of the three, the one for N = 4, 8 or 16 lanes.
+template <int N, class A, class B, class C>
+constexpr auto forWidth(A a, B b, C c) {
+  static_assert(N == 4 || N == 8 || N == 16);
+  if constexpr (N == 4)
+    return a;
+  else if constexpr (N == 8)
+    return b;
+  else
+    return c;
+}
+
 // Embree's packet types and calls for N lanes.
 template <int N>
 struct Packet {
-  static_assert(N == 4 || N == 8 || N == 16);
   using RayHit = std::conditional_t<N == 4, RTCRayHit4, std::conditional_t<N == 8, RTCRayHit8, RTCRayHit16>>;
   using RayOnly = std::conditional_t<N == 4, RTCRay4, std::conditional_t<N == 8, RTCRay8, RTCRay16>>;
-  static void intersect(const int* v, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-    if constexpr (N == 4)
-      rtcIntersect4(v, s, c, r);
-    else if constexpr (N == 8)
-      rtcIntersect8(v, s, c, r);
-    else
-      rtcIntersect16(v, s, c, r);
-  }
-  static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, RayOnly* r) {
-    if constexpr (N == 4)
-      rtcOccluded4(v, s, c, r);
-    else if constexpr (N == 8)
-      rtcOccluded8(v, s, c, r);
-    else
-      rtcOccluded16(v, s, c, r);
-  }
+  static constexpr auto intersect = forWidth<N>(rtcIntersect4, rtcIntersect8, rtcIntersect16);
+  static constexpr auto occluded = forWidth<N>(rtcOccluded4, rtcOccluded8, rtcOccluded16);
 };
 
 template <class RayT>
