@@ -12,18 +12,15 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <random>
 
 #include <unistd.h>
 
 #include "support/error_message.h"
+#include "support/grids.h"
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
-using hfe::io::HeightGrid;
-using hfe::io::HeightStorage;
-using hfe::io::RasterOptions;
-using hfe::io::VoidPolicy;
+using namespace hfe::io;
 
 using hfe::test::errorOf;
 
@@ -144,12 +141,7 @@ TEST(Io16Bit, InterpolatedVoidsRoundToTheStepAndStay16Bit) {
 TEST(Io16Bit, ImagesOfIntegers) {
   const fs::path dir = tempDir();
   // 16-bit PNG written by writePng16: its recorded scale and offset are the quantization, q the stored value.
-  HeightGrid fl;
-  fl.nx = 40;
-  fl.ny = 30;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> d(-0.5f, 0.75f);
-  for (int k = 0; k < 1200; ++k) fl.heights.push_back(d(rng));
+  const HeightGrid fl = hfe::test::randomGrid(40, 30, -0.5f, 0.75f, 3);
   const std::string png = (dir / "h.png").string();
   hfe::io::writePng16(png, fl);
   const HeightGrid g = hfe::io::loadImageHeightfield(png);

@@ -10,12 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <random>
 
 #include <unistd.h>
 
 #include "support/error_message.h"
+#include "support/grids.h"
 #include "support/temp_dir.h"
+#include "util/rng.h"
 
 namespace fs = std::filesystem;
 using hfe::io::HeightGrid;
@@ -27,13 +28,8 @@ namespace {
 fs::path tempDir() { return hfe::test::testTempDir("test_io_binary", true); }
 
 HeightGrid floatGrid(uint32_t nx, uint32_t ny) {
-  HeightGrid g;
-  g.nx = nx;
-  g.ny = ny;
+  HeightGrid g = hfe::test::randomGrid(nx, ny, -500, 4000, 7);
   g.placement = {-1250.5f, 3.25f, 30.0f, 0.125f};
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> d(-500, 4000);
-  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.heights.push_back(d(rng));
   g.heights[3] = -0.0f;
   g.heights[4] = 1e-42f;  // a denormal survives
   return g;
@@ -45,25 +41,35 @@ HeightGrid grid16(uint32_t nx, uint32_t ny) {
   g.ny = ny;
   g.placement = {10, 20, 0.5f, 0.25f};
   g.quantization = {-12.5f, 0.1f};
-  std::mt19937 rng(9);
-  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.samples16.push_back(uint16_t(rng()));
+  hfe::util::SplitMix64 rng(9);
+  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.samples16.push_back(uint16_t(rng.next() >> 48));
   g.samples16[0] = 65535;
   return g;
 }
 
-std::vector<unsigned char> readBytes(const fs::path& p) {
+// g written as dir/g.hfe, its path; the file must be the 64-byte header and the samples.
+std::string writtenHfe(const fs::path& dir, const HeightGrid& g, size_t bytesPerSample) {
+  const std::string path = (dir / "g.hfe").string();
+  hfe::io::writeHfe(path, g);
+  EXPECT_EQ(fs::file_size(path), 64 + bytesPerSample * g.nx * g.ny);
+  return path;
+}
+
+using Bytes = std::vector<unsigned char>;
+
+Bytes readBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void writeBytes(const fs::path& p, const std::vector<unsigned char>& b) {
+void writeBytes(const fs::path& p, const Bytes& b) {
   std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
 }
 
-void putU32(std::vector<unsigned char>& b, size_t at, uint32_t v) {
+void putU32(Bytes& b, size_t at, uint32_t v) {
   for (int k = 0; k < 4; ++k) b[at + k] = static_cast<unsigned char>(v >> (8 * k));
 }
-void putF32(std::vector<unsigned char>& b, size_t at, float f) {
+void putF32(Bytes& b, size_t at, float f) {
   uint32_t bits;
   std::memcpy(&bits, &f, 4);
   putU32(b, at, bits);
@@ -74,9 +80,7 @@ void putF32(std::vector<unsigned char>& b, size_t at, float f) {
 TEST(IoBinary, FloatGridRoundTripsBitForBit) {
   const fs::path dir = tempDir();
   const HeightGrid g = floatGrid(131, 77);
-  const std::string path = (dir / "g.hfe").string();
-  hfe::io::writeHfe(path, g);
-  EXPECT_EQ(fs::file_size(path), 64u + 4u * 131 * 77);
+  const std::string path = writtenHfe(dir, g, 4);
   for (const HeightGrid& back : {hfe::io::loadHfe(path), hfe::io::loadHeightGrid(path)}) {
     ASSERT_EQ(back.nx, g.nx);
     ASSERT_EQ(back.ny, g.ny);
@@ -105,9 +109,7 @@ TEST(IoBinary, FloatGridRoundTripsBitForBit) {
 TEST(IoBinary, Uint16GridRoundTripsWithItsQuantization) {
   const fs::path dir = tempDir();
   const HeightGrid g = grid16(64, 33);
-  const std::string path = (dir / "g.hfe").string();
-  hfe::io::writeHfe(path, g);
-  EXPECT_EQ(fs::file_size(path), 64u + 2u * 64 * 33);
+  const std::string path = writtenHfe(dir, g, 2);
   const HeightGrid back = hfe::io::loadHfe(path);
   ASSERT_TRUE(back.is16Bit());
   EXPECT_EQ(back.samples16, g.samples16);
@@ -138,65 +140,45 @@ TEST(IoBinary, Uint16GridRoundTripsWithItsQuantization) {
 TEST(IoBinary, MalformedFilesAreNamed) {
   const fs::path dir = tempDir();
   const std::string path = (dir / "g.hfe").string();
-  hfe::io::writeHfe(path, floatGrid(16, 8));
-  const std::vector<unsigned char> good = readBytes(path);
   const std::string bad = (dir / "bad.hfe").string();
-  auto expectError = [&](const std::vector<unsigned char>& bytes, const std::string& what) {
-    writeBytes(bad, bytes);
-    const std::string e = errorOf([&] { hfe::io::loadHfe(bad); });
-    EXPECT_NE(e.find(bad + ": "), std::string::npos) << e;
-    EXPECT_NE(e.find(what), std::string::npos) << e;
+  // Each case: an edit of a good file (float, then 16-bit) and what the error must say.
+  using Edit = std::function<void(Bytes&)>;
+  const auto expectErrors = [&](const HeightGrid& grid, const std::vector<std::pair<Edit, std::string>>& cases) {
+    hfe::io::writeHfe(path, grid);
+    for (const auto& [edit, what] : cases) {
+      Bytes b = readBytes(path);
+      edit(b);
+      writeBytes(bad, b);
+      const std::string e = errorOf([&] { hfe::io::loadHfe(bad); });
+      EXPECT_NE(e.find(bad + ": "), std::string::npos) << e;
+      EXPECT_NE(e.find(what), std::string::npos) << e;
+    }
   };
-  std::vector<unsigned char> b = good;
-  b[0] = 'X';
-  expectError(b, "not an .hfe file");
-  b = good;
-  putU32(b, 8, 2);
-  expectError(b, ".hfe version 2 is not supported");
-  b = good;
-  putU32(b, 12, 3);
-  expectError(b, "unknown sample type 3");
-  b = good;
-  b.resize(good.size() - 1);
-  expectError(b, "(truncated)");
-  b = good;
-  b.push_back(0);
-  expectError(b, "(trailing bytes)");
-  expectError({good.begin(), good.begin() + 10}, "shorter than an .hfe header");
-  b = good;
-  putU32(b, 16, 17);  // nx no longer matches the recorded length
-  expectError(b, "the header records 576 bytes, but 17x8 float32 samples take 608");
-  b = good;
-  putU32(b, 16, 1);
-  expectError(b, "1x8 is too small");
-  b = good;
-  putU32(b, 16, 1u << 20);
-  putU32(b, 20, 1u << 20);
-  expectError(b, "is larger than a heightfield may be");
-  b = good;
-  putF32(b, 64 + 4 * (3 * 16 + 5), NAN);
-  expectError(b, "the height at i=5, j=3 is NaN");
-  b = good;
-  putF32(b, 64 + 4 * 17, -INFINITY);
-  expectError(b, "the height at i=1, j=1 is infinite");
-  b = good;
-  putF32(b, 40, 0);
-  expectError(b, "is not finite with positive spacings");
-  b = good;
-  putF32(b, 52, 2);
-  expectError(b, "a float32 file must record offset 0 and scale 1");
-  b = good;
-  b[60] = 1;
-  expectError(b, "reserved header bytes are not zero");
-
-  hfe::io::writeHfe(path, grid16(16, 8));
-  b = readBytes(path);
-  putF32(b, 52, -1);
-  expectError(b, "quantization offset -12.5, scale -1 is not finite with a positive scale");
-  b = readBytes(path);
-  putF32(b, 48, 3e38f);
-  putF32(b, 52, 1e34f);
-  expectError(b, "offset + scale * 65535 finite");
+  expectErrors(
+      floatGrid(16, 8),
+      {
+          {[](Bytes& b) { b[0] = 'X'; }, "not an .hfe file"},
+          {[](Bytes& b) { putU32(b, 8, 2); }, ".hfe version 2 is not supported"},
+          {[](Bytes& b) { putU32(b, 12, 3); }, "unknown sample type 3"},
+          {[](Bytes& b) { b.pop_back(); }, "(truncated)"},
+          {[](Bytes& b) { b.push_back(0); }, "(trailing bytes)"},
+          {[](Bytes& b) { b.resize(10); }, "shorter than an .hfe header"},
+          // nx no longer matches the recorded length
+          {[](Bytes& b) { putU32(b, 16, 17); }, "the header records 576 bytes, but 17x8 float32 samples take 608"},
+          {[](Bytes& b) { putU32(b, 16, 1); }, "1x8 is too small"},
+          {[](Bytes& b) { putU32(b, 16, 1u << 20), putU32(b, 20, 1u << 20); }, "is larger than a heightfield may be"},
+          {[](Bytes& b) { putF32(b, 64 + 4 * (3 * 16 + 5), NAN); }, "the height at i=5, j=3 is NaN"},
+          {[](Bytes& b) { putF32(b, 64 + 4 * 17, -INFINITY); }, "the height at i=1, j=1 is infinite"},
+          {[](Bytes& b) { putF32(b, 40, 0); }, "is not finite with positive spacings"},
+          {[](Bytes& b) { putF32(b, 52, 2); }, "a float32 file must record offset 0 and scale 1"},
+          {[](Bytes& b) { b[60] = 1; }, "reserved header bytes are not zero"},
+      });
+  expectErrors(grid16(16, 8),
+               {
+                   {[](Bytes& b) { putF32(b, 52, -1); },
+                    "quantization offset -12.5, scale -1 is not finite with a positive scale"},
+                   {[](Bytes& b) { putF32(b, 48, 3e38f), putF32(b, 52, 1e34f); }, "offset + scale * 65535 finite"},
+               });
 
   EXPECT_NE(errorOf([&] { hfe::io::loadHfe((dir / "nothere.hfe").string()); }).find("cannot open file"),
             std::string::npos);

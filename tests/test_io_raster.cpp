@@ -10,31 +10,19 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include "support/error_message.h"
-
+#include "support/grids.h"
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
-using hfe::io::HeightGrid;
-using hfe::io::RasterOptions;
-using hfe::io::VoidPolicy;
+using namespace hfe::io;
 using hfe::test::errorOf;
+using hfe::test::randomGrid;
 
 namespace {
 
 fs::path tempDir() { return hfe::test::testTempDir("test_io_raster"); }
-
-HeightGrid randomGrid(uint32_t nx, uint32_t ny, float lo, float hi, unsigned seed) {
-  HeightGrid g;
-  g.nx = nx;
-  g.ny = ny;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> d(lo, hi);
-  for (size_t k = 0; k < size_t(nx) * ny; ++k) g.heights.push_back(d(rng));
-  return g;
-}
 
 // Writes a one-channel image of the given type with OpenImageIO, rows as given (row 0 first).
 template <typename T>
@@ -44,6 +32,11 @@ void writeRaster(const std::string& path, int w, int h, OIIO::TypeDesc type, con
   ASSERT_TRUE(out->open(path, OIIO::ImageSpec(w, h, 1, type)));
   ASSERT_TRUE(out->write_image(type, rows.data()));
   ASSERT_TRUE(out->close());
+}
+
+// The message of the error that loading this image gives (a test failure if it loads).
+std::string imageError(const std::string& path, const RasterOptions& options = {}) {
+  return errorOf([&] { hfe::io::loadImageHeightfield(path, options); });
 }
 
 void writeFloats(const std::string& path, const std::vector<float>& v) {
@@ -174,10 +167,7 @@ TEST(IoRaster, NanInFloatTiffNamesTheSample) {
   rows[2 * 5 + 3] = NAN;
   const std::string path = (dir / "nan.tif").string();
   writeRaster(path, 5, 4, OIIO::TypeDesc::FLOAT, rows);
-  EXPECT_NE(errorOf([&] {
-              hfe::io::loadImageHeightfield(path);
-            }).find(path + ": the height at column 3, row 2 (grid i=3, j=1) is NaN"),
-            std::string::npos);
+  EXPECT_NE(imageError(path).find(path + ": the height at column 3, row 2 (grid i=3, j=1) is NaN"), std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -190,9 +180,7 @@ TEST(IoRaster, Int16VoidsFollowThePolicy) {
   rows[0] = 50;
   const std::string path = (dir / "v.tif").string();
   writeRaster(path, 5, 5, OIIO::TypeDesc::INT16, rows);
-  EXPECT_NE(errorOf([&] {
-              hfe::io::loadImageHeightfield(path);
-            }).find(path + ": 9 void (no-data) samples, the first at column 1, row 1 (grid i=1, j=3)"),
+  EXPECT_NE(imageError(path).find(path + ": 9 void (no-data) samples, the first at column 1, row 1 (grid i=1, j=3)"),
             std::string::npos);
   RasterOptions constant;
   constant.voids = VoidPolicy::Constant;
@@ -200,8 +188,7 @@ TEST(IoRaster, Int16VoidsFollowThePolicy) {
   const HeightGrid c = hfe::io::loadImageHeightfield(path, constant);
   EXPECT_EQ(std::count(c.heights.begin(), c.heights.end(), -7.0f), 9);
   constant.voidFill = NAN;
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(path, constant); }).find("void fill height must be finite"),
-            std::string::npos);
+  EXPECT_NE(imageError(path, constant).find("void fill height must be finite"), std::string::npos);
   RasterOptions interp;
   interp.voids = VoidPolicy::Interpolate;
   const HeightGrid g = hfe::io::loadImageHeightfield(path, interp);
@@ -218,23 +205,20 @@ TEST(IoRaster, Int16VoidsFollowThePolicy) {
   std::vector<int16_t> all(4, -32768);
   const std::string allPath = (dir / "all.tif").string();
   writeRaster(allPath, 2, 2, OIIO::TypeDesc::INT16, all);
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(allPath, interp); }).find("every sample is a void"),
-            std::string::npos);
+  EXPECT_NE(imageError(allPath, interp).find("every sample is a void"), std::string::npos);
   fs::remove_all(dir);
 }
 
 TEST(IoRaster, BadFiles) {
   const fs::path dir = tempDir();
   const std::string missing = (dir / "missing.png").string();
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(missing); }).find(missing + ": cannot open file"),
-            std::string::npos);
+  EXPECT_NE(imageError(missing).find(missing + ": cannot open file"), std::string::npos);
   EXPECT_NE(errorOf([&] { hfe::io::loadSrtmHgt((dir / "N00E000.hgt").string()); }).find("cannot open file"),
             std::string::npos);
   EXPECT_NE(errorOf([&] { hfe::io::loadRawFloat32(dir.string(), 2, 2); }).find("is a directory"), std::string::npos);
   const std::string junk = (dir / "junk.png").string();
   std::ofstream(junk) << "not an image at all";
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(junk); }).find(junk + ": cannot read as an image"),
-            std::string::npos);
+  EXPECT_NE(imageError(junk).find(junk + ": cannot read as an image"), std::string::npos);
   const std::string hgt = (dir / "N10E010.hgt").string();
   std::ofstream(hgt, std::ios::binary) << std::string(1000, '\0');
   EXPECT_NE(errorOf([&] {
@@ -243,7 +227,7 @@ TEST(IoRaster, BadFiles) {
             std::string::npos);
   const std::string tiny = (dir / "tiny.png").string();
   writeRaster(tiny, 1, 8, OIIO::TypeDesc::UINT8, std::vector<uint8_t>(8, 1));
-  EXPECT_NE(errorOf([&] { hfe::io::loadImageHeightfield(tiny); }).find("1x8 is too small"), std::string::npos);
+  EXPECT_NE(imageError(tiny).find("1x8 is too small"), std::string::npos);
   HeightGrid wrong;
   wrong.nx = wrong.ny = 3;
   wrong.heights.resize(8);
