@@ -20,10 +20,7 @@
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
-using hfe::io::HeightGrid;
-using hfe::io::LatLonBox;
-using hfe::io::RasterOptions;
-using hfe::io::VoidPolicy;
+using namespace hfe::io;
 
 using hfe::test::errorOf;
 

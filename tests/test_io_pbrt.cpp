@@ -7,18 +7,19 @@
 #include "io/pbrt_heightfield.h"
 #include "io/pbrt_lexer.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include <unistd.h>
 
+#include "support/error_message.h"
+#include "support/grids.h"
 #include "support/shared_data.h"
-
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -35,12 +36,7 @@ std::string writeText(const fs::path& dir, const std::string& name, const std::s
 }
 
 std::string errorOf(const std::string& path) {
-  try {
-    hfe::io::loadPbrtHeightfield(path);
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "";
+  return hfe::test::errorOf([&] { hfe::io::loadPbrtHeightfield(path); });
 }
 
 // An independent reading of a pbrt heightfield file: whitespace-split words after the '[' of "float Pz".
@@ -56,12 +52,37 @@ std::vector<float> naivePz(const fs::path& path) {
 
 }  // namespace
 
-TEST(IoPbrt, LandLoads) {
+// The CS348B files: each loads with its size and, in order, the file's own Pz values.
+struct CourseFile {
+  const char* name;  // under scenes/cs348b/
+  uint32_t nx, ny;
+};
+void PrintTo(const CourseFile& f, std::ostream* os) { *os << f.name; }
+
+class IoPbrtCourseFile : public ::testing::TestWithParam<CourseFile> {};
+
+TEST_P(IoPbrtCourseFile, LoadsItsSizeAndPz) {
+  HFE_REQUIRE_SHARED(path, std::string("scenes/cs348b/") + GetParam().name);
+  const HeightGrid g = hfe::io::loadPbrtHeightfield(path.string());
+  EXPECT_EQ(g.nx, GetParam().nx);
+  EXPECT_EQ(g.ny, GetParam().ny);
+  EXPECT_EQ(g.heights, naivePz(path));
+}
+
+// hf4x4 has CRLF line ends; sea.pbrt is a "heightfield2" shape.
+INSTANTIATE_TEST_SUITE_P(Cs348b, IoPbrtCourseFile,
+                         ::testing::Values(CourseFile{"land.pbrt", 64, 64}, CourseFile{"hf4x4.pbrt", 4, 4},
+                                           CourseFile{"heightfields2_input/sea.pbrt", 64, 64}),
+                         [](const auto& info) {
+                           std::string name = info.param.name;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(IoPbrt, LandHasTheDocumentedRangeOnTheUnitSquare) {
   HFE_REQUIRE_SHARED(path, "scenes/cs348b/land.pbrt");
   const HeightGrid g = hfe::io::loadPbrtHeightfield(path.string());
-  EXPECT_EQ(g.nx, 64u);
-  EXPECT_EQ(g.ny, 64u);
-  EXPECT_EQ(g.heights, naivePz(path));
   // SOURCES.md: Pz in -0.583..0.659.
   const auto [lo, hi] = std::minmax_element(g.heights.begin(), g.heights.end());
   EXPECT_NEAR(*lo, -0.583, 0.001);
@@ -77,20 +98,9 @@ TEST(IoPbrt, LandLoads) {
   EXPECT_EQ(hf.placement().dy, byDefault.placement().dy);
 }
 
-TEST(IoPbrt, Hf4x4WithCrlfLoads) {
+TEST(IoPbrt, Hf4x4SampleOneOneIsMinusHalf) {
   HFE_REQUIRE_SHARED(path, "scenes/cs348b/hf4x4.pbrt");
-  const HeightGrid g = hfe::io::loadPbrtHeightfield(path.string());
-  EXPECT_EQ(g.nx, 4u);
-  EXPECT_EQ(g.ny, 4u);
-  EXPECT_EQ(g.heights, naivePz(path));
-  EXPECT_EQ(g.height(1, 1), -0.5f);
-}
-
-TEST(IoPbrt, Heightfield2VariantLoads) {
-  HFE_REQUIRE_SHARED(path, "scenes/cs348b/heightfields2_input/sea.pbrt");
-  const HeightGrid g = hfe::io::loadPbrtHeightfield(path.string());
-  EXPECT_EQ(g.nx * g.ny, 4096u);
-  EXPECT_EQ(g.heights, naivePz(path));
+  EXPECT_EQ(hfe::io::loadPbrtHeightfield(path.string()).height(1, 1), -0.5f);
 }
 
 TEST(IoPbrt, SceneParserPathFromParams) {
@@ -110,13 +120,9 @@ TEST(IoPbrt, SceneParserPathFromParams) {
 
 TEST(IoPbrt, WriterRoundTripsExactly) {
   const fs::path dir = tempDir();
-  HeightGrid g;
-  g.nx = 37;
-  g.ny = 23;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-1, 1);
-  std::uniform_int_distribution<int> e(-40, 38);
-  for (size_t k = 0; k < size_t(g.nx) * g.ny; ++k) g.heights.push_back(std::ldexp(u(rng), e(rng)));
+  HeightGrid g = hfe::test::randomGrid(37, 23, -1, 1, 11);
+  // Every binary exponent from -40 to 38 in turn, so that the text of each is written and read.
+  for (size_t k = 0; k < g.heights.size(); ++k) g.heights[k] = std::ldexp(g.heights[k], int(k % 79) - 40);
   // Values whose text is awkward: extremes, a denormal, integers, negative zero.
   g.heights[0] = 3.4028235e38f;
   g.heights[1] = -1.17549435e-38f;
