@@ -23,6 +23,7 @@
 
 #include <unistd.h>
 
+#include "support/error_message.h"
 #include "support/shared_data.h"
 #include "support/temp_dir.h"
 
@@ -54,13 +55,17 @@ std::string scene(const std::string& shape) {
          "WorldEnd\n";
 }
 
-std::string errorOf(const fs::path& p, const std::vector<fs::path>& dirs = {}) {
-  try {
-    parseScene(p, dirs);
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+std::string errorOf(const fs::path& scene) {
+  return hfe::test::errorOf([&] { parseScene(scene); });
+}
+
+// A 3x3 grid of heights 0 to 8, written as .hfe.
+void writeSmallHfe(const fs::path& p) {
+  hfe::io::HeightGrid g;
+  g.nx = g.ny = 3;
+  g.heights = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  fs::create_directories(p.parent_path());
+  hfe::io::writeHfe(p.string(), g);
 }
 
 Image render(const SceneDesc& s, Accel accel = Accel::Dda) {
@@ -185,18 +190,13 @@ TEST(RenderDem, SrtmTileWithVoidsIsInterpolatedAnd16Bit) {
 
 TEST(RenderDem, FilenameIsFoundLikeAnInclude) {
   const fs::path dir = tempDir();
-  hfe::io::HeightGrid g;
-  g.nx = g.ny = 3;
-  g.heights = {0, 1, 2, 3, 4, 5, 6, 7, 8};
   // Next to the file that names it (an included file in a subfolder) ...
-  fs::create_directories(dir / "sub");
-  hfe::io::writeHfe((dir / "sub" / "near.hfe").string(), g);
+  writeSmallHfe(dir / "sub" / "near.hfe");
   writeText(dir / "sub" / "terrain.pbrt", "Shape \"heightfield\" \"string filename\" \"near.hfe\"\n");
   const fs::path main1 = writeText(dir / "m1.pbrt", scene("Include \"sub/terrain.pbrt\""));
   EXPECT_EQ(parseScene(main1).shapes.at(0).heightfield->height(2, 2), 8.0f);
   // ... next to the main scene, or in a search folder (-I).
-  fs::create_directories(dir / "lib");
-  hfe::io::writeHfe((dir / "lib" / "far.hfe").string(), g);
+  writeSmallHfe(dir / "lib" / "far.hfe");
   const fs::path main2 = writeText(dir / "m2.pbrt", scene("Shape \"heightfield\" \"string filename\" \"far.hfe\""));
   const std::string missing = errorOf(main2);
   EXPECT_NE(missing.find("m2.pbrt:9: Shape \"heightfield\": cannot find \"far.hfe\" (looked in"), std::string::npos)
@@ -207,10 +207,7 @@ TEST(RenderDem, FilenameIsFoundLikeAnInclude) {
 
 TEST(RenderDem, BadInputIsAnErrorAtTheShapesLine) {
   const fs::path dir = tempDir();
-  hfe::io::HeightGrid g;
-  g.nx = g.ny = 3;
-  g.heights = {0, 1, 2, 3, 4, 5, 6, 7, 8};
-  hfe::io::writeHfe((dir / "ok.hfe").string(), g);
+  writeSmallHfe(dir / "ok.hfe");
   std::ifstream in(dir / "ok.hfe", std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   writeText(dir / "short.hfe", bytes.substr(0, bytes.size() - 3));

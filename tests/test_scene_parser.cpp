@@ -12,8 +12,8 @@
 
 #include <unistd.h>
 
+#include "support/error_message.h"
 #include "support/shared_data.h"
-
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -35,14 +35,12 @@ const std::string kHeader =
     "Camera \"perspective\"\n"                                                  // line 2
     "WorldBegin\n";                                                             // line 3
 
-std::string errorOf(const fs::path& scene, const std::vector<fs::path>& dirs = {}) {
-  try {
-    parseScene(scene, dirs);
-  } catch (const hfe::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+std::string errorOf(const fs::path& scene) {
+  return hfe::test::errorOf([&] { parseScene(scene); });
 }
+
+// The scene of this text, written to s.pbrt in the test's folder.
+SceneDesc parseText(const std::string& text) { return parseScene(writeText(tempDir(), "s.pbrt", text)); }
 
 void expectNear(Vec3f a, Vec3f b) {
   EXPECT_NEAR(a.x, b.x, 1e-5f);
@@ -54,12 +52,8 @@ void expectNear(Vec3f a, Vec3f b) {
 
 TEST(SceneParser, TransformsComposeAsPbrtV2) {
   // CTM = Translate * Rotate: the rotation applies first. Rotate 90 about z takes +x to +y.
-  const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt",
-                               kHeader +
-                                   "Translate 1 0 0\nRotate 90 0 0 1\nScale 2 2 2\n"
-                                   "Shape \"sphere\"\nWorldEnd\n");
-  const SceneDesc s = parseScene(f);
+  const SceneDesc s =
+      parseText(kHeader + "Translate 1 0 0\nRotate 90 0 0 1\nScale 2 2 2\nShape \"sphere\"\nWorldEnd\n");
   ASSERT_EQ(s.shapes.size(), 1u);
   expectNear(s.shapes[0].objectToWorld.point({1, 0, 0}), {1, 2, 0});
   expectNear(s.shapes[0].objectToWorld.inverse().point({1, 2, 0}), {1, 0, 0});
@@ -67,12 +61,10 @@ TEST(SceneParser, TransformsComposeAsPbrtV2) {
 
 TEST(SceneParser, LookAtAndCoordSysTransformCamera) {
   // pbrt's LookAt: camera +z along the view, +y towards up, +x = up x dir (left-handed).
-  const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt",
-                               "LookAt 1 2 3  1 2 10  0 1 0\nCamera \"perspective\" \"float fov\" 30\n"
-                               "WorldBegin\nAttributeBegin\nCoordSysTransform \"camera\"\n"
-                               "LightSource \"point\" \"color I\" [5 5 5]\nAttributeEnd\nWorldEnd\n");
-  const SceneDesc s = parseScene(f);
+  const SceneDesc s = parseText(
+      "LookAt 1 2 3  1 2 10  0 1 0\nCamera \"perspective\" \"float fov\" 30\n"
+      "WorldBegin\nAttributeBegin\nCoordSysTransform \"camera\"\n"
+      "LightSource \"point\" \"color I\" [5 5 5]\nAttributeEnd\nWorldEnd\n");
   expectNear(s.camera.cameraToWorld.point({0, 0, 0}), {1, 2, 3});
   expectNear(s.camera.cameraToWorld.vector({0, 0, 1}), {0, 0, 1});
   expectNear(s.camera.cameraToWorld.vector({0, 1, 0}), {0, 1, 0});
@@ -84,12 +76,9 @@ TEST(SceneParser, LookAtAndCoordSysTransformCamera) {
 }
 
 TEST(SceneParser, AttributeBlocksRestoreTransformAndMaterial) {
-  const fs::path dir = tempDir();
-  const fs::path f = writeText(dir, "s.pbrt",
-                               kHeader +
-                                   "AttributeBegin\nMaterial \"mirror\"\nTranslate 0 0 5\n"
-                                   "Shape \"sphere\"\nAttributeEnd\nShape \"sphere\"\nWorldEnd\n");
-  const SceneDesc s = parseScene(f);
+  const SceneDesc s = parseText(kHeader +
+                                "AttributeBegin\nMaterial \"mirror\"\nTranslate 0 0 5\n"
+                                "Shape \"sphere\"\nAttributeEnd\nShape \"sphere\"\nWorldEnd\n");
   ASSERT_EQ(s.shapes.size(), 2u);
   EXPECT_EQ(s.materials[size_t(s.shapes[0].material)].kind, MaterialKind::Mirror);
   EXPECT_EQ(s.materials[size_t(s.shapes[1].material)].kind, MaterialKind::Matte);
@@ -98,13 +87,10 @@ TEST(SceneParser, AttributeBlocksRestoreTransformAndMaterial) {
 }
 
 TEST(SceneParser, BareValuesCrlfAndSamplers) {
-  const fs::path dir = tempDir();
-  const fs::path f =
-      writeText(dir, "s.pbrt",
-                "Film \"image\" \"string filename\" \"x.png\" \"integer xresolution\" 20\r\n"
-                "  \"integer yresolution\" [10]\r\nSampler \"bestcandidate\" \"integer pixelsamples\" 6\r\n"
-                "Camera \"perspective\"\r\nWorldBegin\r\nWorldEnd\r\n");
-  const SceneDesc s = parseScene(f);
+  const SceneDesc s = parseText(
+      "Film \"image\" \"string filename\" \"x.png\" \"integer xresolution\" 20\r\n"
+      "  \"integer yresolution\" [10]\r\nSampler \"bestcandidate\" \"integer pixelsamples\" 6\r\n"
+      "Camera \"perspective\"\r\nWorldBegin\r\nWorldEnd\r\n");
   EXPECT_EQ(s.film.filename, "x.png");
   EXPECT_EQ(s.film.xResolution, 20);
   EXPECT_EQ(s.film.yResolution, 10);
