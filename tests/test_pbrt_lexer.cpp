@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "support/error_message.h"
 #include "support/shared_data.h"
+#include "util/rng.h"
 
 using namespace hfe::pbrt;
 using hfe::test::errorOf;
@@ -94,14 +94,13 @@ TEST(PbrtLexer, TokensSurviveMovingTheLexer) {
 
 // Numbers must agree bit for bit with strtod, the C library's correctly rounded conversion.
 TEST(PbrtLexer, NumbersMatchStrtod) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> mantissa(-10, 10);
-  std::uniform_int_distribution<int> exponent(-30, 30);
+  hfe::util::SplitMix64 rng(7);
   std::ostringstream text;
   std::vector<std::string> written;
   char buf[64];
   for (int k = 0; k < 20000; ++k) {
-    const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
+    const double mantissa = -10 + 20 * rng.uniform(), exponent = double(rng.next() % 61) - 30;
+    const double v = mantissa * std::pow(10.0, exponent);
     const char* fmt = k % 3 == 0 ? "%.17g" : k % 3 == 1 ? "%.6f" : "%.3e";
     std::snprintf(buf, sizeof buf, fmt, v);
     written.emplace_back(buf);
@@ -119,12 +118,11 @@ TEST(PbrtLexer, NumbersMatchStrtod) {
 
 TEST(PbrtLexer, OneMillionNumbersOnOneLine) {
   std::string text = "\"float Pz\" [";
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> d(-1, 1);
+  hfe::util::SplitMix64 rng(3);
   std::vector<float> values(1000000);
   char buf[32];
   for (float& v : values) {
-    v = d(rng);
+    v = -1 + 2 * rng.uniformFloat();
     std::snprintf(buf, sizeof buf, " %.9g", v);
     text += buf;
   }

@@ -16,13 +16,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "support/agreement.h"
 #include "support/brute_force.h"
 #include "support/terrains.h"
+#include "util/rng.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define HFE_TEST_SANITIZED 1
@@ -127,9 +127,9 @@ bool overGrid(const Heightfield& hf, double x, double y) { return !std::isnan(su
 // end below the lowest sample, or else just below the surface past the target; rays whose ends would not
 // both lie over the grid are drawn again.
 std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-  const auto index = [&](uint32_t lo, uint32_t hi) { return std::uniform_int_distribution<uint32_t>(lo, hi)(rng); };
+  util::SplitMix64 rng(seed);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  const auto index = [&](uint32_t lo, uint32_t hi) { return lo + uint32_t(rng.next() % (uint64_t(hi) - lo + 1)); };
   const Placement& p = hf.placement();
   const double zmin = hf.minHeight(), zmax = hf.maxHeight(), relief = zmax - zmin;
   std::vector<AimedRay> rays;
@@ -307,8 +307,8 @@ TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
   const auto hf = fbmField(65, 22);
   const Placement& p = hf->placement();
   const double relief = double(hf->maxHeight()) - hf->minHeight();
-  std::mt19937_64 rng(9);
-  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  util::SplitMix64 rng(9);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
   // Origins over the grid: just above the surface, higher above it, and above the highest sample.
   std::vector<Ray> rays;
   for (int k = 0; k < 40; ++k) {
