@@ -4,8 +4,9 @@ add_library(hfe_test_support STATIC
   support/agreement.cpp
   support/ray_sets.cpp
   support/scene_pair.cpp
+  support/terrains.cpp
   support/tracing.cpp)
-target_link_libraries(hfe_test_support PUBLIC hfembree hfembree_internal hfe_util embree GTest::gtest)
+target_link_libraries(hfe_test_support PUBLIC hfembree hfembree_internal hfe_util embree GTest::gtest PRIVATE hfe_terrain)
 target_include_directories(hfe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(hfe_core_test_libs hfe_test_support hfembree hfe_terrain embree TBB::tbb)
@@ -20,3 +21,6 @@ hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_li
 hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_watertight SOURCES test_watertight.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_quantized SOURCES test_quantized.cpp LIBS ${hfe_core_test_libs})
+
+# hfe_util's child-process helper, which hf_bench and the tools' tests run programs with.
+hfe_add_test(test_child_process SOURCES test_child_process.cpp LIBS hfe_util)
