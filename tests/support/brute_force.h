@@ -77,10 +77,12 @@ inline PlaneHit intersectPlane(const std::array<DVec, 3>& tri, const DRay& ray, 
   h.v = dot(r, e1) / den;
   h.t = dot(c, n) / den;
   h.valid = true;
-  const double dl = length(ray.dir), cl = length(c) + originError;
+  const double dl = length(ray.dir), cl = length(c);
   const double emax = std::max({length(e1), length(e2), length(tri[2] - tri[1])});
-  h.tRounding = kFloatEps * length(n) * (cl + std::abs(h.t) * dl) / std::abs(den);
-  h.baryRounding = kFloatEps * (1 + dl * cl * emax / std::abs(den));
+  // The float ray's own rounding, relative (eps), plus the origin's error, already absolute: moving the
+  // origin by originError moves t by up to originError * |n| / |den|, and u, v as a move of c would.
+  h.tRounding = (kFloatEps * (cl + std::abs(h.t) * dl) + originError) * length(n) / std::abs(den);
+  h.baryRounding = kFloatEps * (1 + dl * cl * emax / std::abs(den)) + dl * originError * emax / std::abs(den);
   return h;
 }
 

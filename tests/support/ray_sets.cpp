@@ -2,23 +2,24 @@
 
 #include "support/brute_force.h"
 #include "util/ray_sampling.h"
+#include "util/rng.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <random>
 
 namespace hfe::test {
 
 namespace {
+// The tests' draws from the project's one seeded generator (util/rng.h).
 struct Rng {
   explicit Rng(uint64_t seed) : g(seed) {}
-  double uniform() { return double(g() >> 11) * 0x1p-53; }
+  double uniform() { return g.uniform(); }
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   uint32_t index(uint32_t n) { return uint32_t(uniform() * n) % n; }
-  bool coin() { return (g() >> 63) != 0; }
-  std::mt19937_64 g;
+  bool coin() { return (g.next() >> 63) != 0; }
+  util::SplitMix64 g;
 };
 
 struct Box {
