@@ -10,7 +10,8 @@ add_library(hfembree_io
   srtm_hgt.cpp
   srtm_mosaic.cpp
   raw_float32.cpp
-  hfe_binary.cpp)
+  hfe_binary.cpp
+  read_file.cpp)
 add_library(hfembree::io ALIAS hfembree_io)
 set_target_properties(hfembree_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO)

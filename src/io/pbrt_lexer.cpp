@@ -1,11 +1,11 @@
 // Tokenizer and parameter-list parser for pbrt-v1/v2 scene syntax (see pbrt_lexer.h).
 #include "io/pbrt_lexer.h"
 
+#include "io/read_file.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 namespace hfe::pbrt {
 
@@ -44,18 +44,7 @@ const char* kindName(TokenKind kind) {
 Lexer::Lexer(std::string text, std::string filename)
     : text_(std::make_unique<const std::string>(std::move(text))), filename_(std::move(filename)) {}
 
-Lexer Lexer::fromFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(path + ": cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(path + ": cannot read file");
-  std::string text(static_cast<size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), size)) throw Error(path + ": read error");
-  return Lexer(std::move(text), path);
-}
+Lexer Lexer::fromFile(const std::string& path) { return Lexer(io::detail::readFile(path), path); }
 
 std::string Lexer::location(int line) const { return filename_ + ":" + std::to_string(line); }
 

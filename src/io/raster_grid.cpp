@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
 
@@ -195,18 +193,5 @@ void resizeSamples(std::vector<T>& v, size_t n) {
 template void resizeSamples(std::vector<float>&, size_t);
 template void resizeSamples(std::vector<uint16_t>&, size_t);
 template void resizeSamples(std::vector<int32_t>&, size_t);
-
-std::vector<unsigned char> readFileBytes(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(path + ": cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(path + ": cannot read file");
-  std::vector<unsigned char> bytes(static_cast<size_t>(size));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) throw Error(path + ": read error");
-  return bytes;
-}
 
 }  // namespace hfe::io::detail

@@ -34,9 +34,6 @@ HeightGrid gridFromRaster(const std::string& path, RasterSamples&& raster, float
 template <typename T>
 void resizeSamples(std::vector<T>& v, size_t n);
 
-// The whole file, or an hfe::Error naming it.
-std::vector<unsigned char> readFileBytes(const std::string& path);
-
 // SRTM: the side of a tile from its byte count (0 if it is not a tile's), the metres between samples
 // (dy, and dx at the given centre latitude, dx = dy without one), and the latitude of a tile's centre
 // from its standard name (N22W160: 22.5), if it has one.

@@ -4,12 +4,13 @@
 #include <cstring>
 
 #include "io/raster_grid.h"
+#include "io/read_file.h"
 
 namespace hfe::io {
 
 HeightGrid loadRawFloat32(const std::string& path, uint32_t nx, uint32_t ny, const RasterOptions& options) {
   detail::checkRasterSize(path, nx, ny);
-  const std::vector<unsigned char> bytes = detail::readFileBytes(path);
+  const std::string bytes = detail::readFile(path);
   const uint64_t expected = uint64_t(4) * nx * ny;
   if (bytes.size() != expected)
     throw Error(path + ": " + std::to_string(bytes.size()) + " bytes, but " + std::to_string(nx) + "x" +
@@ -20,7 +21,7 @@ HeightGrid loadRawFloat32(const std::string& path, uint32_t nx, uint32_t ny, con
   raster.values.resize(size_t(nx) * ny);
   for (size_t k = 0; k < raster.values.size(); ++k) {
     // Assembled byte by byte: little-endian whatever the host's order.
-    const unsigned char* b = &bytes[4 * k];
+    const auto* b = reinterpret_cast<const unsigned char*>(&bytes[4 * k]);
     const uint32_t bits = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
     std::memcpy(&raster.values[k], &bits, 4);
   }

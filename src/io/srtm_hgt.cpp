@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "io/raster_grid.h"
+#include "io/read_file.h"
 
 namespace hfe::io {
 
@@ -56,9 +57,10 @@ std::optional<double> srtmCentreLatitude(const std::string& path) {
 }  // namespace detail
 
 HeightGrid loadSrtmHgt(const std::string& path, const RasterOptions& options) {
-  const std::vector<unsigned char> bytes = detail::readFileBytes(path);
-  const uint32_t side = detail::srtmSide(bytes.size());
-  if (!side) throw Error(detail::srtmSizeError(path, bytes.size()));
+  const std::string file = detail::readFile(path);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+  const uint32_t side = detail::srtmSide(file.size());
+  if (!side) throw Error(detail::srtmSizeError(path, file.size()));
   detail::RasterSamples raster;
   raster.width = raster.height = side;
   raster.integers.resize(size_t(side) * side);

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/raster_grid.h"
+#include "io/read_file.h"
 
 namespace fs = std::filesystem;
 
@@ -100,8 +101,9 @@ HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const
   raster.isVoid.assign(n, 1);
 
   for (const Tile& t : tiles) {
-    const std::vector<unsigned char> bytes = detail::readFileBytes(t.path.string());
-    if (detail::srtmSide(bytes.size()) != side) throw Error(detail::srtmSizeError(t.path.string(), bytes.size()));
+    const std::string file = detail::readFile(t.path.string());
+    const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+    if (detail::srtmSide(file.size()) != side) throw Error(detail::srtmSizeError(t.path.string(), file.size()));
     const int64_t tileCol = int64_t(t.lon - lon0) * n1, tileRow = int64_t(t.lat - lat0) * n1;
     for (uint32_t tr = 0; tr < side; ++tr) {
       const int64_t row = tileRow + (n1 - tr);  // from the south, over the whole tiles
