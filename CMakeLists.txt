@@ -37,6 +37,7 @@ endif()
 find_package(embree 3 REQUIRED)  # the core
 if(HFE_BUILD_IO)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenImageIO.cmake)  # hfembree_io, the tracer's textures, io tests
+  find_package(fmt REQUIRED)  # the numbers in messages, of hfembree_io and the tools (Debian libfmt-dev)
 endif()
 if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
   find_package(TBB REQUIRED)  # the terrain generator, the tracer, the benchmark, the tests

@@ -3,7 +3,7 @@
 # consumer.clang_fma test builds an application with clang++, and skips without it; clang-format:
 # scripts/check-format.sh).
 set -euo pipefail
-packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang clang-format)
+packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang clang-format)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

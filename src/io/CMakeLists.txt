@@ -1,6 +1,6 @@
 # hfembree_io: file formats around the core (pbrt scene syntax and heightfields, images, SRTM, raw).
-# OpenImageIO::OpenImageIO comes from the top level (cmake/OpenImageIO.cmake). Installed as the package's
-# component io, target hfembree::io, header <hfembree/io.h>.
+# OpenImageIO::OpenImageIO and fmt::fmt come from the top level (cmake/OpenImageIO.cmake, find_package).
+# Installed as the package's component io, target hfembree::io, header <hfembree/io.h>.
 add_library(hfembree_io
   pbrt_lexer.cpp
   height_grid.cpp
@@ -14,7 +14,7 @@ add_library(hfembree_io
   read_file.cpp)
 add_library(hfembree::io ALIAS hfembree_io)
 set_target_properties(hfembree_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(hfembree_io PUBLIC hfembree PRIVATE OpenImageIO::OpenImageIO fmt::fmt)
 # The samples' huge-page arrays are the core's (core/large_array.h), and its own parts are "io/<header>.h".
 target_include_directories(hfembree_io PRIVATE $<TARGET_PROPERTY:hfembree_internal,INTERFACE_INCLUDE_DIRECTORIES>)
 hfe_internal_headers(hfembree_io io SCOPE PRIVATE)

@@ -1,22 +1,17 @@
 // HeightGrid to the core's Heightfield (float or 16-bit), scaling, and loading by file extension.
 #include <hfembree/io.h>
 
+#include "io/float_text.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <unordered_set>
 
 namespace hfe::io {
 
 namespace {
-
-std::string text(float v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", double(v));
-  return buf;
-}
 
 std::string gridName(const HeightGrid& grid) { return std::to_string(grid.nx) + "x" + std::to_string(grid.ny); }
 
@@ -79,13 +74,14 @@ Heightfield makeHeightfield(const HeightGrid& grid, HeightStorage storage, float
 
 void scaleHeights(HeightGrid& grid, float factor) {
   if (!(std::isfinite(factor) && factor > 0))
-    throw Error("height scale factor " + text(factor) + " must be finite and positive");
+    throw Error("height scale factor " + detail::floatText(factor) + " must be finite and positive");
   if (factor == 1) return;
   if (grid.is16Bit()) {
     const Quantization q{grid.quantization.offset * factor, grid.quantization.scale * factor};
     if (!std::isfinite(q.offset) || !(q.scale > 0) || !std::isfinite(q.offset + q.scale * 65535.0f))
-      throw Error("16-bit heights times " + text(factor) + " leave the quantization's range (offset " + text(q.offset) +
-                  ", scale " + text(q.scale) + ": offset + scale * 65535 must be a finite float)");
+      throw Error("16-bit heights times " + detail::floatText(factor) + " leave the quantization's range (offset " +
+                  detail::floatText(q.offset) + ", scale " + detail::floatText(q.scale) +
+                  ": offset + scale * 65535 must be a finite float)");
     grid.quantization = q;
     for (size_t k = 0; k < grid.heights.size(); ++k) grid.heights[k] = q.offset + q.scale * float(grid.samples16[k]);
     return;
@@ -94,7 +90,7 @@ void scaleHeights(HeightGrid& grid, float factor) {
   for (size_t k = 0; k < grid.heights.size(); ++k)
     if (!std::isfinite(grid.heights[k] * factor))
       throw Error("the height at i=" + std::to_string(k % grid.nx) + ", j=" + std::to_string(k / grid.nx) + " times " +
-                  text(factor) + " is not a finite float");
+                  detail::floatText(factor) + " is not a finite float");
   for (float& h : grid.heights) h *= factor;
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "io/float_text.h"
 #include "io/raster_grid.h"
 
 namespace hfe::io {
@@ -61,27 +62,21 @@ void putF32(unsigned char* b, float f) {
   putU32(b, bits);
 }
 
-std::string text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 std::string sampleAt(size_t k, uint32_t nx) { return "i=" + std::to_string(k % nx) + ", j=" + std::to_string(k / nx); }
 
 void checkPlacement(const std::string& path, const Placement& p) {
   if (!(std::isfinite(p.x0) && std::isfinite(p.y0) && std::isfinite(p.dx) && std::isfinite(p.dy) && p.dx > 0 &&
         p.dy > 0))
-    throw Error(path + ": placement x0 " + text(p.x0) + ", y0 " + text(p.y0) + ", dx " + text(p.dx) + ", dy " +
-                text(p.dy) + " is not finite with positive spacings");
+    throw Error(path + ": placement x0 " + detail::floatText(p.x0) + ", y0 " + detail::floatText(p.y0) + ", dx " +
+                detail::floatText(p.dx) + ", dy " + detail::floatText(p.dy) + " is not finite with positive spacings");
 }
 
 void checkQuantization(const std::string& path, const Quantization& q) {
   // The core's condition (hfembree.h): offset + scale * 65535 finite, scale > 0.
   if (!(std::isfinite(q.offset) && std::isfinite(q.scale) && q.scale > 0 &&
         std::isfinite(q.offset + q.scale * 65535.0f)))
-    throw Error(path + ": 16-bit quantization offset " + text(q.offset) + ", scale " + text(q.scale) +
-                " is not finite with a positive scale (offset + scale * 65535 finite)");
+    throw Error(path + ": 16-bit quantization offset " + detail::floatText(q.offset) + ", scale " +
+                detail::floatText(q.scale) + " is not finite with a positive scale (offset + scale * 65535 finite)");
 }
 
 // Reads n little-endian elements of size bytes straight into data, 64 MiB a call.

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <type_traits>
 
+#include "io/float_text.h"
 #include "io/raster_grid.h"
 
 namespace hfe::io {
@@ -47,12 +47,6 @@ void readInteger(OIIO::ImageInput& in, const std::string& path, int channel, OII
     raster.isVoid.resize(n);
     for (size_t k = 0; k < n; ++k) raster.isVoid[k] = data[k] == std::numeric_limits<int16_t>::min();
   }
-}
-
-std::string text9(float v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
 }
 
 void checkWritable(const std::string& path, const HeightGrid& grid) {
@@ -149,10 +143,10 @@ void writePng16(const std::string& path, const HeightGrid& grid) {
         grid, [&](float h) { return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l)); });
   }
   OIIO::ImageSpec spec(int(grid.nx), int(grid.ny), 1, OIIO::TypeDesc::UINT16);
-  spec.attribute(kScaleAttr, text9(scale));
-  spec.attribute(kOffsetAttr, text9(offset));
-  spec.attribute("ImageDescription",
-                 "hfembree heights: height = " + text9(offset) + " + " + text9(scale) + " * value; row 0 is north");
+  spec.attribute(kScaleAttr, detail::floatText(scale));
+  spec.attribute(kOffsetAttr, detail::floatText(offset));
+  spec.attribute("ImageDescription", "hfembree heights: height = " + detail::floatText(offset) + " + " +
+                                         detail::floatText(scale) + " * value; row 0 is north");
   writeImage(path, spec, data.data());
 }
 

@@ -5,6 +5,8 @@
 
 #include "io/pbrt_lexer.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -22,8 +24,7 @@ uint32_t gridSide(const std::vector<pbrt::Param>& params, const char* name, cons
   if (p->type != "integer" || p->numbers.size() != 1)
     throw Error(where + "\"" + name + "\" must be one integer (\"integer " + name + "\" [n])");
   const double v = p->numbers[0];
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
+  const std::string text = fmt::format("{:.17g}", v);  // all 17 digits: the value as written
   if (v < 2) throw Error(where + name + " = " + text + ", at least 2 needed");
   if (v > kMaxSide) throw Error(where + name + " = " + text + " is too large");
   return uint32_t(v);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "io/float_text.h"
 #include "io/raster_grid.h"
 #include "io/read_file.h"
 
@@ -15,12 +16,6 @@ namespace fs = std::filesystem;
 namespace hfe::io {
 
 namespace {
-
-std::string degrees(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 struct Tile {
   int lat, lon;
@@ -48,8 +43,8 @@ std::string srtmTileName(int latitude, int longitude) {
 }
 
 HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const RasterOptions& options) {
-  const std::string boxText = "latitude " + degrees(box.south) + ".." + degrees(box.north) + ", longitude " +
-                              degrees(box.west) + ".." + degrees(box.east);
+  const std::string boxText = "latitude " + detail::floatText(box.south) + ".." + detail::floatText(box.north) +
+                              ", longitude " + detail::floatText(box.west) + ".." + detail::floatText(box.east);
   const std::string where = folder + ": SRTM mosaic of " + boxText;
   if (!(box.south >= -90 && box.north <= 90 && box.south < box.north && box.west >= -180 && box.east <= 180 &&
         box.west < box.east))
