@@ -47,7 +47,7 @@ if(HFE_BUILD_TOOLS)
   add_subdirectory(bench)
   # viewer_offline, the tracer's command line, at build/viewer_offline as the README runs it.
   add_executable(viewer_offline viewer_offline.cpp)
-  target_link_libraries(viewer_offline PRIVATE hfembree_render CLI11::CLI11)
+  target_link_libraries(viewer_offline PRIVATE hfembree_render CLI11::CLI11 fmt::fmt)
   target_compile_options(viewer_offline PRIVATE -Wall -Wextra)
   set_target_properties(viewer_offline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

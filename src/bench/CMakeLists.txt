@@ -25,7 +25,7 @@ add_library(hfe_bench STATIC
   tracer_target.cpp)
 hfe_internal_headers(hfe_bench bench)
 target_link_libraries(hfe_bench PUBLIC hfembree hfembree_internal hfembree_io hfe_terrain hfe_util nlohmann_json::nlohmann_json
-  PRIVATE hfembree_render TBB::tbb)
+  PRIVATE hfembree_render TBB::tbb fmt::fmt)
 target_compile_options(hfe_bench PRIVATE -Wall -Wextra)
 
 add_executable(hf_bench hf_bench.cpp)

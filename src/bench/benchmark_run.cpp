@@ -3,10 +3,11 @@
 #include "bench/process_memory.h"
 #include "bench/trace.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <map>
 
 namespace hfe::bench {
@@ -180,18 +181,10 @@ std::vector<std::pair<std::string, size_t>> setSizes(const std::vector<RaySet>& 
   return out;
 }
 
-std::string seconds(double s) {
-  char out[32];
-  std::snprintf(out, sizeof out, "%.2f s", s);
-  return out;
-}
+std::string seconds(double s) { return fmt::format("{:.2f} s", s); }
 
 // Bytes as GiB with two decimals.
-std::string inGiB(double bytes) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.2f GiB", bytes / double(int64_t(1) << 30));
-  return s;
-}
+std::string inGiB(double bytes) { return fmt::format("{:.2f} GiB", bytes / double(int64_t(1) << 30)); }
 
 // Empty if a build needing `bytes` at its peak fits beside what the process holds, else why not.
 std::string memoryShortfall(const RunConfig& config, double bytes) {
@@ -210,11 +203,10 @@ std::string skipReason(const RunConfig& config, Method method, uint64_t samples,
   *estimate = estimateMemory(method, samples);
   const std::string why = memoryShortfall(config, estimate->peakBytes);
   if (why.empty()) return "";
-  char perSample[96];
-  std::snprintf(perSample, sizeof perSample, "%.0f B/sample at its build peak, %.0f held after",
-                estimate->peakPerSample, estimate->heldPerSample);
-  return "skipped, not attempted: needs about " + inGiB(estimate->peakBytes) + " (" + perSample +
-         ", measured on fBm 4096²; " + inGiB(estimate->heldBytes) + " held) and " + why;
+  return fmt::format(
+      "skipped, not attempted: needs about {} ({:.0f} B/sample at its build peak, {:.0f} held after, measured on "
+      "fBm 4096²; {} held) and {}",
+      inGiB(estimate->peakBytes), estimate->peakPerSample, estimate->heldPerSample, inGiB(estimate->heldBytes), why);
 }
 
 }  // namespace
@@ -298,11 +290,9 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
     std::string sixteenError;
     if (std::find(config.methods.begin(), config.methods.end(), Method::Dda16) != config.methods.end()) try {
         sixteen = sixteenBitTerrain(terrain);
-        char line[160];
-        std::snprintf(line, sizeof line, "  16-bit heights: %s, largest error %.3g, step %.3g (%.2f s)",
-                      sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError, sixteen.hf->quantization().scale,
-                      sixteen.seconds);
-        config.log(line);
+        config.log(fmt::format("  16-bit heights: {}, largest error {:.3g}, step {:.3g} ({:.2f} s)",
+                               sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError,
+                               sixteen.hf->quantization().scale, sixteen.seconds));
       } catch (const Error& e) {
         sixteenError = e.what();
       }

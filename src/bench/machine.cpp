@@ -1,5 +1,7 @@
 #include "bench/machine.h"
 
+#include <fmt/format.h>
+
 #include <sys/utsname.h>
 
 #include <ctime>
@@ -32,10 +34,7 @@ Machine describeMachine(RTCDevice device) {
   std::istringstream kb(procField("/proc/meminfo", "MemTotal"));
   double kib = 0;
   if (kb >> kib) {
-    std::ostringstream gib;
-    gib.precision(3);
-    gib << kib / (1024.0 * 1024.0) << " GiB";
-    m.memory = gib.str();
+    m.memory = fmt::format("{:.3g} GiB", kib / (1024.0 * 1024.0));
   }
   if (utsname u; uname(&u) == 0) m.os = std::string(u.sysname) + " " + u.release;
 #if defined(__clang__)

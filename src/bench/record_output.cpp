@@ -2,6 +2,9 @@
 
 #include <hfembree/hfembree.h>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -82,27 +85,14 @@ nlohmann::ordered_json toJson(const Record& r) {
 }
 
 std::string humanBytes(double b) {
-  char s[32];
-  if (b >= 1 << 30)
-    std::snprintf(s, sizeof s, "%.2fG", b / (1 << 30));
-  else if (b >= 1 << 20)
-    std::snprintf(s, sizeof s, "%.1fM", b / (1 << 20));
-  else
-    std::snprintf(s, sizeof s, "%.0fk", b / 1024);
-  return s;
+  if (b >= 1 << 30) return fmt::format("{:.2f}G", b / (1 << 30));
+  if (b >= 1 << 20) return fmt::format("{:.1f}M", b / (1 << 20));
+  return fmt::format("{:.0f}k", b / 1024);
 }
 
 }  // namespace
 
-std::string blockVisits(const std::vector<double>& perLevel) {
-  std::string s;
-  char v[32];
-  for (double b : perLevel) {
-    std::snprintf(v, sizeof v, "%s%.1f", s.empty() ? "" : "/", b);
-    s += v;
-  }
-  return s;
-}
+std::string blockVisits(const std::vector<double>& perLevel) { return fmt::format("{:.1f}", fmt::join(perLevel, "/")); }
 
 void writeTable(std::ostream& out, const std::vector<Record>& records) {
   char line[480];

@@ -4,6 +4,8 @@
 #include "bench/report_data.h"
 #include "bench/targets.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <fstream>
 
@@ -24,7 +26,8 @@ void writeReport(const ReportConfig& config, RTCDevice device, util::MemoryMonit
   plotReport(config, data);
   std::ofstream md(config.dir / "report.md");
   writeReportMarkdown(md, config, data, describeMachine(device).loadAverage, elapsed());
-  config.run.log("report written to " + (config.dir / "report.md").string() + " in " + fmt("%.0f", elapsed()) + " s");
+  config.run.log("report written to " + (config.dir / "report.md").string() + " in " +
+                 fmt::format("{:.0f}", elapsed()) + " s");
 }
 
 }  // namespace hfe::bench

@@ -51,7 +51,4 @@ void plotReport(const ReportConfig& config, const ReportData& data);
 void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const ReportData& data,
                          const std::string& endLoadAverage, double wallSeconds);
 
-// printf-style formatting of one number, for the tables.
-std::string fmt(const char* f, double v);
-
 }  // namespace hfe::bench

@@ -3,13 +3,15 @@
 #include "bench/report_data.h"
 #include "bench/targets.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 
 namespace hfe::bench {
 
 namespace {
 
-std::string mib(double bytes) { return fmt("%.1f", bytes / (1 << 20)); }
+std::string mib(double bytes) { return fmt::format("{:.1f}", bytes / (1 << 20)); }
 
 void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& data, const std::string& endLoad,
                 double wallSeconds) {
@@ -20,9 +22,10 @@ void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& 
      << "(1, 5, 15 min) at the start " << mc.loadAverage << ", at the end " << endLoad
      << ": other work on the machine slows the figures down.\n\n"
      << "**Command:** `" << config.command << "` (regenerate everything, this file included, with "
-     << "`scripts/bench-report.sh`). Wall time " << fmt("%.0f", wallSeconds) << " s: main run and tracer target "
-     << fmt("%.0f", data.mainSeconds) << " s, size sweep " << fmt("%.0f", data.sweepSeconds) << " s, renders "
-     << fmt("%.0f", data.renderSeconds) << " s.\n\n"
+     << "`scripts/bench-report.sh`). Wall time " << fmt::format("{:.0f}", wallSeconds)
+     << " s: main run and tracer target " << fmt::format("{:.0f}", data.mainSeconds) << " s, size sweep "
+     << fmt::format("{:.0f}", data.sweepSeconds) << " s, renders " << fmt::format("{:.0f}", data.renderSeconds)
+     << " s.\n\n"
      << "Every method traces the same rays through Embree (`rtcIntersect1`, `rtcOccluded1` for shadow rays) on "
      << "the same threads; " << config.run.rays << " rays per set (shadow: one per camera hit), " << config.run.repeats
      << " timed repeats, each right after an untimed pass of the same method (the method before it in the round "
@@ -42,10 +45,11 @@ void writeHeadline(std::ostream& md, const ReportConfig& config, const std::vect
         const Record *d = findRecord(records, t, s, "dda", th), *b = findRecord(records, t, s, "bvh", th),
                      *g = findRecord(records, t, s, "grid", th);
         if (!d || !b || !g) continue;
-        md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
-           << fmt("%.2f", b->mraysMedian) << " | " << fmt("%.2f", g->mraysMedian) << " | " << fmt("%.2f", d->ratioToBvh)
-           << " | " << fmt("%.2f", d->ratioToGrid) << " | " << fmt("%.1f", d->bytesPerSample()) << " | "
-           << fmt("%.1f", b->bytesPerSample()) << " | " << fmt("%.1f", g->bytesPerSample()) << " |\n";
+        md << "| " << t << " | " << s << " | " << th << " | " << fmt::format("{:.2f}", d->mraysMedian) << " | "
+           << fmt::format("{:.2f}", b->mraysMedian) << " | " << fmt::format("{:.2f}", g->mraysMedian) << " | "
+           << fmt::format("{:.2f}", d->ratioToBvh) << " | " << fmt::format("{:.2f}", d->ratioToGrid) << " | "
+           << fmt::format("{:.1f}", d->bytesPerSample()) << " | " << fmt::format("{:.1f}", b->bytesPerSample()) << " | "
+           << fmt::format("{:.1f}", g->bytesPerSample()) << " |\n";
       }
   md << "\n### Where dda is slower than bvh or grid\n\n";
   int losses = 0;
@@ -54,9 +58,9 @@ void writeHeadline(std::ostream& md, const ReportConfig& config, const std::vect
       const Record *b = findRecord(records, r.terrain, r.raySet, "bvh", r.threads),
                    *g = findRecord(records, r.terrain, r.raySet, "grid", r.threads);
       std::string against;
-      if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt("%.2f", r.ratioToBvh);
+      if (b && r.ratioToBvh < 1) against += "bvh ×" + fmt::format("{:.2f}", r.ratioToBvh);
       if (g && r.ratioToGrid < 1)
-        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt("%.2f", r.ratioToGrid);
+        against += std::string(against.empty() ? "" : ", ") + "grid ×" + fmt::format("{:.2f}", r.ratioToGrid);
       if (against.empty()) continue;
       md << "- " << r.terrain << ", " << r.raySet << " rays, " << r.threads << " thread(s): " << against << "\n";
       ++losses;
@@ -84,10 +88,11 @@ void writeSixteenBit(std::ostream& md, const ReportConfig& config, const ReportD
     const Record *d = findRecord(data.records, t, firstSet, "dda", 1),
                  *q = findRecord(data.records, t, firstSet, "dda16", 1);
     if (!d || !q) continue;
-    md << "| " << t << " | " << (q->exactHeights ? "exact" : "lossy") << " | " << fmt("%.2e", q->maxHeightError)
-       << " | " << fmt("%.2e", q->heightStep) << " | " << fmt("%.2f", d->bytesPerSample()) << " | "
-       << fmt("%.2f", q->bytesPerSample()) << " | " << fmt("%.3f", d->buildSeconds) << " | "
-       << fmt("%.3f", q->buildSeconds) << " | " << fmt("%.3f", q->quantizeSeconds) << " |\n";
+    md << "| " << t << " | " << (q->exactHeights ? "exact" : "lossy") << " | "
+       << fmt::format("{:.2e}", q->maxHeightError) << " | " << fmt::format("{:.2e}", q->heightStep) << " | "
+       << fmt::format("{:.2f}", d->bytesPerSample()) << " | " << fmt::format("{:.2f}", q->bytesPerSample()) << " | "
+       << fmt::format("{:.3f}", d->buildSeconds) << " | " << fmt::format("{:.3f}", q->buildSeconds) << " | "
+       << fmt::format("{:.3f}", q->quantizeSeconds) << " |\n";
   }
   md << "\n| terrain | rays | thr | dda Mrays/s | dda16 | dda16/dda [min, max] | dda16 hit/miss | dda hit/miss | "
         "dda16 max \\|Δt\\|/t |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -97,21 +102,22 @@ void writeSixteenBit(std::ostream& md, const ReportConfig& config, const ReportD
         const Record *d = findRecord(data.records, t, s, "dda", th), *q = findRecord(data.records, t, s, "dda16", th);
         if (!d || !q) continue;
         ratios.push_back(q->ratioToDda);
-        md << "| " << t << " | " << s << " | " << th << " | " << fmt("%.2f", d->mraysMedian) << " | "
-           << fmt("%.2f", q->mraysMedian) << " | " << fmt("%.3f", q->ratioToDda) << " ["
-           << fmt("%.3f", q->ratioToDdaMin) << ", " << fmt("%.3f", q->ratioToDdaMax) << "] | "
+        md << "| " << t << " | " << s << " | " << th << " | " << fmt::format("{:.2f}", d->mraysMedian) << " | "
+           << fmt::format("{:.2f}", q->mraysMedian) << " | " << fmt::format("{:.3f}", q->ratioToDda) << " ["
+           << fmt::format("{:.3f}", q->ratioToDdaMin) << ", " << fmt::format("{:.3f}", q->ratioToDdaMax) << "] | "
            << q->accuracy.hitMissDisagreements << " | " << d->accuracy.hitMissDisagreements << " | "
-           << fmt("%.1e", q->accuracy.relDtMax) << " |\n";
+           << fmt::format("{:.1e}", q->accuracy.relDtMax) << " |\n";
       }
   if (!ratios.empty()) {
     std::sort(ratios.begin(), ratios.end());
-    md << "\ndda16/dda over these " << ratios.size() << " rows: lowest " << fmt("%.3f", ratios.front()) << ", median "
-       << fmt("%.3f", ratios[ratios.size() / 2]) << ", highest " << fmt("%.3f", ratios.back()) << ".\n";
+    md << "\ndda16/dda over these " << ratios.size() << " rows: lowest " << fmt::format("{:.3f}", ratios.front())
+       << ", median " << fmt::format("{:.3f}", ratios[ratios.size() / 2]) << ", highest "
+       << fmt::format("{:.3f}", ratios.back()) << ".\n";
   }
   md << "\n";
 }
 
-std::string gibText(double bytes) { return fmt("%.2f", bytes / double(int64_t(1) << 30)); }
+std::string gibText(double bytes) { return fmt::format("{:.2f}", bytes / double(int64_t(1) << 30)); }
 
 // Camera-ray throughput at 16385^2 against 1000^2, one thread: the issue asks for at most 1.5x.
 void writeLargeThroughputCheck(std::ostream& md, const ReportData& data) {
@@ -124,11 +130,12 @@ void writeLargeThroughputCheck(std::ostream& md, const ReportData& data) {
       continue;
     }
     const double ratio = small->mraysMedian / large->mraysMedian;
-    md << fmt("%.2f", small->mraysMedian) << " [" << fmt("%.2f", small->mraysMin) << ", "
-       << fmt("%.2f", small->mraysMax) << "] Mrays/s at 1000², " << fmt("%.2f", large->mraysMedian) << " ["
-       << fmt("%.2f", large->mraysMin) << ", " << fmt("%.2f", large->mraysMax) << "] at 16385²: 1000² is "
-       << fmt("%.2f", ratio) << "× as fast (from " << fmt("%.2f", small->mraysMin / large->mraysMax) << " to "
-       << fmt("%.2f", small->mraysMax / large->mraysMin)
+    md << fmt::format("{:.2f}", small->mraysMedian) << " [" << fmt::format("{:.2f}", small->mraysMin) << ", "
+       << fmt::format("{:.2f}", small->mraysMax) << "] Mrays/s at 1000², " << fmt::format("{:.2f}", large->mraysMedian)
+       << " [" << fmt::format("{:.2f}", large->mraysMin) << ", " << fmt::format("{:.2f}", large->mraysMax)
+       << "] at 16385²: 1000² is " << fmt::format("{:.2f}", ratio) << "× as fast (from "
+       << fmt::format("{:.2f}", small->mraysMin / large->mraysMax) << " to "
+       << fmt::format("{:.2f}", small->mraysMax / large->mraysMin)
        << "× over the repeats' ranges); target at most 1.5×: " << (ratio <= 1.5 ? "met" : "**missed**") << ".\n";
   }
 }
@@ -168,10 +175,12 @@ void writeCostVsSize(std::ostream& md, const ReportConfig& config, const ReportD
       }
     if (!any) continue;
     const Record* d16 = findRecord(data.sweep, size.name(), "camera", "dda16", 1);
-    md << "| " << size.label() << " | " << fmt("%.0f", double(any->samples())) << " | "
-       << fmt("%.2f", any->terrainSeconds) << " | " << (d16 ? fmt("%.2f", d16->quantizeSeconds) : "—") << " | "
-       << (d16 ? fmt("%.2e", d16->maxHeightError) + " (" + fmt("%.2e", d16->heightStep) + ")" : "—") << " | "
-       << gibText(double(any->peakProcessBytes)) << " | " << (any->reference.empty() ? "—" : any->reference) << " |\n";
+    md << "| " << size.label() << " | " << fmt::format("{:.0f}", double(any->samples())) << " | "
+       << fmt::format("{:.2f}", any->terrainSeconds) << " | "
+       << (d16 ? fmt::format("{:.2f}", d16->quantizeSeconds) : "—") << " | "
+       << (d16 ? fmt::format("{:.2e}", d16->maxHeightError) + " (" + fmt::format("{:.2e}", d16->heightStep) + ")" : "—")
+       << " | " << gibText(double(any->peakProcessBytes)) << " | " << (any->reference.empty() ? "—" : any->reference)
+       << " |\n";
   }
   md << "\n| size | method | camera Mrays/s [min, max] | camera ns/ray | random ns/ray | build s | bytes/sample |\n"
      << "|---|---|---|---|---|---|---|\n";
@@ -188,10 +197,10 @@ void writeCostVsSize(std::ostream& md, const ReportConfig& config, const ReportD
           }
         continue;
       }
-      md << "| " << size.label() << " | " << name << " | " << fmt("%.2f", c->mraysMedian) << " ["
-         << fmt("%.2f", c->mraysMin) << ", " << fmt("%.2f", c->mraysMax) << "] | " << fmt("%.1f", c->nsPerRay())
-         << " | " << fmt("%.1f", r->nsPerRay()) << " | " << fmt("%.2f", c->buildSeconds) << " | "
-         << fmt("%.2f", c->bytesPerSample()) << " |\n";
+      md << "| " << size.label() << " | " << name << " | " << fmt::format("{:.2f}", c->mraysMedian) << " ["
+         << fmt::format("{:.2f}", c->mraysMin) << ", " << fmt::format("{:.2f}", c->mraysMax) << "] | "
+         << fmt::format("{:.1f}", c->nsPerRay()) << " | " << fmt::format("{:.1f}", r->nsPerRay()) << " | "
+         << fmt::format("{:.2f}", c->buildSeconds) << " | " << fmt::format("{:.2f}", c->bytesPerSample()) << " |\n";
     }
   md << "\nCamera rays at 16385² against 1000² (1 thread; 1000² from the main run):\n\n";
   writeLargeThroughputCheck(md, data);
@@ -208,8 +217,9 @@ void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
      << render.note << "\n\n"
      << "| scene | accel | spp | build s | render s | RMSE | relMSE |\n|---|---|---|---|---|---|---|\n";
   for (const RenderPoint& p : render.points)
-    md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt("%.3f", p.buildSeconds) << " | "
-       << fmt("%.3f", p.renderSeconds) << " | " << fmt("%.3e", p.rmse) << " | " << fmt("%.3e", p.relMse) << " |\n";
+    md << "| " << p.scene << " | " << p.accel << " | " << p.spp << " | " << fmt::format("{:.3f}", p.buildSeconds)
+       << " | " << fmt::format("{:.3f}", p.renderSeconds) << " | " << fmt::format("{:.3e}", p.rmse) << " | "
+       << fmt::format("{:.3e}", p.relMse) << " |\n";
   if (render.sixteenBit.empty()) return;
   md << "\n### Image error of 16-bit heights against float\n\n"
      << "dda16 here renders the scene with every heightfield quantized on purpose (`hfe::quantizeHeightsLossy`), "
@@ -219,9 +229,9 @@ void writeRenderError(std::ostream& md, const RenderErrorResult& render) {
      << "| scene | spp | max height error | relief | RMSE vs float | relMSE vs float | pixels differing |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const SixteenBitImageError& e : render.sixteenBit)
-    md << "| " << e.scene << " | " << e.spp << " | " << fmt("%.2e", e.maxHeightError) << " | " << fmt("%.3g", e.relief)
-       << " | " << fmt("%.3e", e.rmse) << " | " << fmt("%.3e", e.relMse) << " | " << e.differingPixels << " of "
-       << e.pixels << " |\n";
+    md << "| " << e.scene << " | " << e.spp << " | " << fmt::format("{:.2e}", e.maxHeightError) << " | "
+       << fmt::format("{:.3g}", e.relief) << " | " << fmt::format("{:.3e}", e.rmse) << " | "
+       << fmt::format("{:.3e}", e.relMse) << " | " << e.differingPixels << " of " << e.pixels << " |\n";
 }
 
 void throughputTable(std::ostream& md, const std::vector<Record>& rs, const std::string& terrain,
@@ -239,8 +249,8 @@ void throughputTable(std::ostream& md, const std::vector<Record>& rs, const std:
         md << " — |";
         continue;
       }
-      md << " " << fmt("%.2f", r->mraysMedian) << " [" << fmt("%.2f", r->mraysMin) << ", " << fmt("%.2f", r->mraysMax)
-         << "] ×" << fmt("%.2f", r->ratioToBvh) << " |";
+      md << " " << fmt::format("{:.2f}", r->mraysMedian) << " [" << fmt::format("{:.2f}", r->mraysMin) << ", "
+         << fmt::format("{:.2f}", r->mraysMax) << "] ×" << fmt::format("{:.2f}", r->ratioToBvh) << " |";
     }
     md << "\n";
   }
@@ -272,17 +282,17 @@ void writeBuildAndMemory(std::ostream& md, const ReportConfig& config, const Rep
     for (const auto& m : methodNames(config.run.methods)) {
       const Record* r = findRecord(data.records, t, config.run.raySets[0], m, 1);
       if (!r) continue;
-      md << "| " << t << " | " << m << " | " << fmt("%.3f", r->buildSeconds) << " | " << mib(double(r->embreeBytes))
-         << " | " << mib(double(r->embreePeakBytes)) << " | " << mib(double(r->libraryBytes)) << " | "
-         << fmt("%.2f", r->bytesPerSample()) << " |\n";
+      md << "| " << t << " | " << m << " | " << fmt::format("{:.3f}", r->buildSeconds) << " | "
+         << mib(double(r->embreeBytes)) << " | " << mib(double(r->embreePeakBytes)) << " | "
+         << mib(double(r->libraryBytes)) << " | " << fmt::format("{:.2f}", r->bytesPerSample()) << " |\n";
     }
   md << "\nPer terrain, generating or loading it (its float heightfield made) and the process's peak resident "
         "memory while it was measured (VmHWM, reset at its start; every method built side by side):\n\n";
   for (const std::string& t : data.terrains())
     for (const Record& r : data.records)
       if (r.terrain == t) {
-        md << "- " << t << ": " << fmt("%.2f", r.terrainSeconds) << " s, peak " << mib(double(r.peakProcessBytes))
-           << " MiB\n";
+        md << "- " << t << ": " << fmt::format("{:.2f}", r.terrainSeconds) << " s, peak "
+           << mib(double(r.peakProcessBytes)) << " MiB\n";
         break;
       }
 }
@@ -303,10 +313,11 @@ void writeAccuracy(std::ostream& md, const ReportConfig& config, const ReportDat
         if (!r || !r->tracesSurface) continue;
         const Accuracy& a = r->accuracy;
         md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
-           << fmt("%.1e", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
+           << fmt::format("{:.1e}", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
            << a.primIDUnexplained << " ("
-           << fmt("%.1e", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit))) << ") | "
-           << a.primIDExplained << " | " << fmt("%.1e", a.relDtMax) << " | " << fmt("%.1e", a.relDtP999) << " |\n";
+           << fmt::format("{:.1e}", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit))) << ") | "
+           << a.primIDExplained << " | " << fmt::format("{:.1e}", a.relDtMax) << " | "
+           << fmt::format("{:.1e}", a.relDtP999) << " |\n";
       }
 }
 
@@ -325,10 +336,10 @@ void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const Repo
       for (const std::string m : {"dda", "dda-nocellbounds", "dda-flat"}) {
         const Record* r = findRecord(data.records, t, s, m, 1);
         if (!r || !r->hasStats) continue;
-        md << "| " << t << " | " << s << " | " << m << " | " << fmt("%.3f", r->boxRays) << " | "
-           << fmt("%.2f", r->cellsVisited) << " | " << fmt("%.2f", r->cellsPassed) << " | "
-           << fmt("%.2f", r->triangleTests) << " | " << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited))
-           << " |\n";
+        md << "| " << t << " | " << s << " | " << m << " | " << fmt::format("{:.3f}", r->boxRays) << " | "
+           << fmt::format("{:.2f}", r->cellsVisited) << " | " << fmt::format("{:.2f}", r->cellsPassed) << " | "
+           << fmt::format("{:.2f}", r->triangleTests) << " | "
+           << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited)) << " |\n";
       }
 }
 

@@ -18,12 +18,6 @@ std::string SweepSize::label() const {
   return nx == ny ? std::to_string(nx) + "²" : std::to_string(nx) + "×" + std::to_string(ny);
 }
 
-std::string fmt(const char* f, double v) {
-  char s[64];
-  std::snprintf(s, sizeof s, f, v);
-  return s;
-}
-
 std::vector<std::string> ReportData::terrains() const {
   std::vector<std::string> out;
   for (const Record& r : records)

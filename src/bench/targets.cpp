@@ -1,5 +1,7 @@
 #include "bench/targets.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -10,14 +12,8 @@ const std::vector<std::string> kTerrains{"fbm1000", "fbm4096", "puget1k", "land6
 const std::vector<std::string> kSets{"camera", "topdown", "grazing", "random", "shadow"};
 const std::vector<Method> kMethods{Method::Dda, Method::Bvh, Method::Grid, Method::Floor};
 
-std::string fmt(const char* f, double v) {
-  char s[64];
-  std::snprintf(s, sizeof s, f, v);
-  return s;
-}
-
 // A Mrays/s figure, or a dash where the method has none.
-std::string speed(double mrays) { return mrays > 0 ? fmt("%.2f", mrays) : "-"; }
+std::string speed(double mrays) { return mrays > 0 ? fmt::format("{:.2f}", mrays) : "-"; }
 
 struct Tally {
   int rows = 0, met = 0, gridMet = 0;
@@ -110,8 +106,8 @@ void writeTargetsTable(std::ostream& out, const std::vector<TargetRow>& rows) {
       out << line;
       continue;
     }
-    const std::string toGrid = r.ratioToGrid > 0 ? fmt("%.2f", r.ratioToGrid) : "-";
-    const std::string aboveFloor = r.hasFloor ? fmt("%.1f", r.nsAboveFloor) : "-";
+    const std::string toGrid = r.ratioToGrid > 0 ? fmt::format("{:.2f}", r.ratioToGrid) : "-";
+    const std::string aboveFloor = r.hasFloor ? fmt::format("{:.1f}", r.nsAboveFloor) : "-";
     std::snprintf(line, sizeof line, "%-11s %-8s %3d %8s %8s %8s %8s %7.2f %6.1f %-6s %8s %-6s %9s %8llu %6llu %8.1e\n",
                   r.terrain.c_str(), r.raySet.c_str(), r.threads, speed(r.dda).c_str(), speed(r.bvh).c_str(),
                   speed(r.grid).c_str(), speed(r.floor).c_str(), r.ratioToBvh, r.target, r.met() ? "met" : "MISSED",
@@ -148,11 +144,11 @@ void writeTargetsMarkdown(std::ostream& md, const std::vector<TargetRow>& rows) 
       continue;
     }
     md << speed(r.dda) << " | " << speed(r.bvh) << " | " << speed(r.grid) << " | " << speed(r.floor) << " | "
-       << fmt("%.2f", r.ratioToBvh) << " | " << fmt("%.1f", r.target) << " | " << (r.met() ? "met" : "**missed**")
-       << " | " << (r.ratioToGrid > 0 ? fmt("%.2f", r.ratioToGrid) : "—") << " | "
-       << (r.ratioToGrid > 0 ? (r.gridMet() ? "met" : "**missed**") : "—") << " | "
-       << (r.hasFloor ? fmt("%.1f", r.nsAboveFloor) : "—") << " | " << r.accuracy.hitMissDisagreements << " | "
-       << r.accuracy.primIDUnexplained << " | " << fmt("%.1e", r.accuracy.relDtMax) << " |\n";
+       << fmt::format("{:.2f}", r.ratioToBvh) << " | " << fmt::format("{:.1f}", r.target) << " | "
+       << (r.met() ? "met" : "**missed**") << " | " << (r.ratioToGrid > 0 ? fmt::format("{:.2f}", r.ratioToGrid) : "—")
+       << " | " << (r.ratioToGrid > 0 ? (r.gridMet() ? "met" : "**missed**") : "—") << " | "
+       << (r.hasFloor ? fmt::format("{:.1f}", r.nsAboveFloor) : "—") << " | " << r.accuracy.hitMissDisagreements
+       << " | " << r.accuracy.primIDUnexplained << " | " << fmt::format("{:.1e}", r.accuracy.relDtMax) << " |\n";
   }
   md << "\n";
 }

@@ -4,6 +4,8 @@
 
 #include "bench/render_error.h"
 
+#include <fmt/format.h>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -28,12 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string fmt(const char* f, double v) {
-  char s[64];
-  std::snprintf(s, sizeof s, f, v);
-  return s;
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -161,7 +157,7 @@ ChildOutput runChild(const std::vector<std::string>& args, double timeoutSeconds
   }
   child.wall = std::chrono::duration<double>(Clock::now() - start).count();
   if (timedOut)
-    throw Error(joined(args) + ": still running after " + fmt("%g", timeoutSeconds) + " s, killed" +
+    throw Error(joined(args) + ": still running after " + fmt::format("{:g}", timeoutSeconds) + " s, killed" +
                 outputTails(child));
   if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0)
     throw Error(joined(args) + " failed: " + describeStatus(child.status) + outputTails(child));
@@ -307,19 +303,19 @@ void writeTracerTargetTable(std::ostream& out, const TracerTargetResult& r) {
     out << line;
   }
   std::snprintf(line, sizeof line, "%-6s %8.3f (viewer_offline --help: start-up alone)\n", "--help", r.helpWall);
-  out << line << "render bvh/dda " << fmt("%.2f", r.renderRatio) << " (target ≥ "
-      << fmt("%.1f", TracerTargetResult::kTargetRatio) << "): " << verdict(r.ratioMet()) << "\n"
-      << "dda wall " << fmt("%.2f", r.dda.wall) << " s (target ≤ " << fmt("%.2f", TracerTargetResult::kTargetWall)
-      << " s): " << verdict(r.wallMet()) << "\n";
+  out << line << "render bvh/dda " << fmt::format("{:.2f}", r.renderRatio) << " (target ≥ "
+      << fmt::format("{:.1f}", TracerTargetResult::kTargetRatio) << "): " << verdict(r.ratioMet()) << "\n"
+      << "dda wall " << fmt::format("{:.2f}", r.dda.wall) << " s (target ≤ "
+      << fmt::format("{:.2f}", TracerTargetResult::kTargetWall) << " s): " << verdict(r.wallMet()) << "\n";
 }
 
 void writeTracerTargetMarkdown(std::ostream& md, const TracerTargetResult& r) {
   md << "### Tracer target\n\n"
      << "Issue 8's target 4: landsea-big traced by viewer_offline on " << r.threads
-     << " threads, its render phase with dda at least " << fmt("%.1f", TracerTargetResult::kTargetRatio)
-     << "× faster than with bvh, and the whole dda command within " << fmt("%.2f", TracerTargetResult::kTargetWall)
-     << " s of wall time. dda and bvh each run " << r.rounds << (r.rounds == 1 ? " time" : " times")
-     << ", alternating, as `" << r.command
+     << " threads, its render phase with dda at least " << fmt::format("{:.1f}", TracerTargetResult::kTargetRatio)
+     << "× faster than with bvh, and the whole dda command within "
+     << fmt::format("{:.2f}", TracerTargetResult::kTargetWall) << " s of wall time. dda and bvh each run " << r.rounds
+     << (r.rounds == 1 ? " time" : " times") << ", alternating, as `" << r.command
      << "`; medians in seconds, the ratio the median of the per-round ratios. Start-up is the wall time minus "
         "the tracer's own timed phases (parse, build, render, write).\n\n";
   if (!r.measured()) {
@@ -328,14 +324,14 @@ void writeTracerTargetMarkdown(std::ostream& md, const TracerTargetResult& r) {
   }
   md << "| accel | wall | start-up | parse | build | render | write |\n|---|---|---|---|---|---|---|\n";
   for (const auto& [name, f] : {std::pair{"dda", r.dda}, std::pair{"bvh", r.bvh}})
-    md << "| " << name << " | " << fmt("%.3f", f.wall) << " | " << fmt("%.3f", f.startup) << " | "
-       << fmt("%.3f", f.parse) << " | " << fmt("%.3f", f.build) << " | " << fmt("%.3f", f.render) << " | "
-       << fmt("%.3f", f.write) << " |\n";
+    md << "| " << name << " | " << fmt::format("{:.3f}", f.wall) << " | " << fmt::format("{:.3f}", f.startup) << " | "
+       << fmt::format("{:.3f}", f.parse) << " | " << fmt::format("{:.3f}", f.build) << " | "
+       << fmt::format("{:.3f}", f.render) << " | " << fmt::format("{:.3f}", f.write) << " |\n";
   const auto mdVerdict = [](bool met) { return met ? "met" : "**missed**"; };
-  md << "\n`viewer_offline --help` (start-up alone): " << fmt("%.3f", r.helpWall) << " s. Render bvh/dda "
-     << fmt("%.2f", r.renderRatio) << " (target ≥ " << fmt("%.1f", TracerTargetResult::kTargetRatio)
-     << "): " << mdVerdict(r.ratioMet()) << "; dda wall " << fmt("%.2f", r.dda.wall) << " s (target ≤ "
-     << fmt("%.2f", TracerTargetResult::kTargetWall) << " s): " << mdVerdict(r.wallMet()) << ".\n\n";
+  md << "\n`viewer_offline --help` (start-up alone): " << fmt::format("{:.3f}", r.helpWall) << " s. Render bvh/dda "
+     << fmt::format("{:.2f}", r.renderRatio) << " (target ≥ " << fmt::format("{:.1f}", TracerTargetResult::kTargetRatio)
+     << "): " << mdVerdict(r.ratioMet()) << "; dda wall " << fmt::format("{:.2f}", r.dda.wall) << " s (target ≤ "
+     << fmt::format("{:.2f}", TracerTargetResult::kTargetWall) << " s): " << mdVerdict(r.wallMet()) << ".\n\n";
 }
 
 nlohmann::ordered_json tracerTargetJson(const TracerTargetResult& r) {

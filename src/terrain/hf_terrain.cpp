@@ -6,6 +6,7 @@
 //   hf_terrain --nx 16385 --ny 16385 --sea-fraction 0.3 --16bit -o big-terrain-16bit.hfe
 #include <hfembree/io.h>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -104,14 +105,11 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
 
 std::string describe(const Options& o) {
   const FbmParams& p = o.params;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "hf_terrain%s%s --nx %u --ny %u --seed %llu --octaves %d --frequency %g --lacunarity %g "
-                "--gain %g --amplitude %g --sea-fraction %g%s",
-                o.presetName.empty() ? "" : " --preset ", o.presetName.c_str(), p.nx, p.ny,
-                static_cast<unsigned long long>(p.seed), p.octaves, double(p.baseFrequency), double(p.lacunarity),
-                double(p.gain), double(p.amplitude), double(p.seaFraction), o.sixteenBit ? " --16bit" : "");
-  return buf;
+  return fmt::format(
+      "hf_terrain{}{} --nx {} --ny {} --seed {} --octaves {} --frequency {:g} --lacunarity {:g} --gain {:g} "
+      "--amplitude {:g} --sea-fraction {:g}{}",
+      o.presetName.empty() ? "" : " --preset ", o.presetName, p.nx, p.ny, p.seed, p.octaves, p.baseFrequency,
+      p.lacunarity, p.gain, p.amplitude, p.seaFraction, o.sixteenBit ? " --16bit" : "");
 }
 
 // Replaces the grid's float heights by 16-bit samples, quantized on purpose by the core's
