@@ -21,6 +21,15 @@ option(HFE_BUILD_TOOLS "Build viewer_offline, hf_terrain and hf_bench; needs HFE
 option(HFE_BUILD_TESTS "Build the GoogleTest suite; needs GoogleTest and TBB" ${PROJECT_IS_TOP_LEVEL})
 option(HFE_INSTALL "Generate install rules and the CMake package (hfembreeConfig.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(HFE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python module hfembree (python/; pybind11, Python 3 and numpy from Debian). Not under the sanitizers:
+# an instrumented extension cannot be loaded into the uninstrumented interpreter. Defaults to HFE_BUILD_TOOLS,
+# so that the core-only build (-DHFE_BUILD_IO=OFF -DHFE_BUILD_TOOLS=OFF -DHFE_BUILD_TESTS=OFF) needs Embree alone.
+option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${HFE_BUILD_TOOLS})
+set(hfe_build_python ${HFE_BUILD_PYTHON})
+if(HFE_BUILD_PYTHON AND HFE_SANITIZE)
+  message(STATUS "hfembree: HFE_SANITIZE is on, so the Python module (HFE_BUILD_PYTHON) is not built")
+  set(hfe_build_python OFF)
+endif()
 if(HFE_BUILD_TOOLS AND NOT HFE_BUILD_IO)
   message(FATAL_ERROR "HFE_BUILD_TOOLS needs HFE_BUILD_IO (the tools read and write terrain files)")
 endif()
@@ -39,8 +48,8 @@ if(HFE_BUILD_IO)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenImageIO.cmake)  # hfembree_io, the tracer's textures, io tests
   find_package(fmt REQUIRED)  # the numbers in messages, of hfembree_io and the tools (Debian libfmt-dev)
 endif()
-if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
-  find_package(TBB REQUIRED)  # the terrain generator, the tracer, the benchmark, the tests
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS OR hfe_build_python)
+  find_package(TBB REQUIRED)  # the terrain generator, the tracer, the benchmark, the tests, the Python module
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/HfeInternalHeaders.cmake)  # hfe_internal_headers()
@@ -51,12 +60,6 @@ if(HFE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The Python module hfembree (python/; pybind11, Python 3 and numpy from Debian). Not under the sanitizers:
-# an instrumented extension cannot be loaded into the uninstrumented interpreter. Defaults to HFE_BUILD_TOOLS,
-# so that the core-only build (-DHFE_BUILD_IO=OFF -DHFE_BUILD_TOOLS=OFF -DHFE_BUILD_TESTS=OFF) needs Embree alone.
-option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${HFE_BUILD_TOOLS})
-if(HFE_BUILD_PYTHON AND HFE_SANITIZE)
-  message(STATUS "hfembree: HFE_SANITIZE is on, so the Python module (HFE_BUILD_PYTHON) is not built")
-elseif(HFE_BUILD_PYTHON)
+if(hfe_build_python)
   add_subdirectory(python)
 endif()

@@ -10,14 +10,12 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 find_package(pybind11 2.6 CONFIG REQUIRED)
-if(NOT TARGET TBB::tbb)
-  find_package(TBB REQUIRED)  # the queries run in a tbb::parallel_for
-endif()
 
 set(hfe_py_package_dir ${PROJECT_BINARY_DIR}/python/hfembree)
 
 pybind11_add_module(_hfembree MODULE NO_EXTRAS module.cpp)
-target_link_libraries(_hfembree PRIVATE hfembree embree TBB::tbb)
+# hfe_util: the ray batches (tbb::parallel_for).
+target_link_libraries(_hfembree PRIVATE hfembree hfe_util embree TBB::tbb)
 if(TARGET hfembree_io)
   # load(), load_raw() and write_image() need the loaders and OpenImageIO.
   target_link_libraries(_hfembree PRIVATE hfembree_io OpenImageIO::OpenImageIO)
@@ -41,7 +39,7 @@ add_custom_target(hfembree_python ALL DEPENDS _hfembree ${hfe_py_outputs})
 # plain C++ loop over the library's API.
 if(TARGET hfembree_io)
   add_executable(hfe_throughput_cpp throughput_cpp.cpp)
-  target_link_libraries(hfe_throughput_cpp PRIVATE hfembree hfembree_io embree TBB::tbb)
+  target_link_libraries(hfe_throughput_cpp PRIVATE hfembree hfembree_io hfe_util embree TBB::tbb)
   target_compile_options(hfe_throughput_cpp PRIVATE -Wall -Wextra)
   set_target_properties(hfe_throughput_cpp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 endif()

@@ -11,12 +11,12 @@
 #include <OpenImageIO/imageio.h>
 #endif
 
+#include "util/ray_batch.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <atomic>
 #include <cmath>
@@ -227,11 +227,7 @@ class PyHeightfield {
     float* uv = h.uv.mutable_data();
     float* normal = h.normal.mutable_data();
     forEachRay(b, [&](RTCIntersectContext* context, const RTCRay& ray, size_t k) {
-      RTCRayHit rh;
-      rh.ray = ray;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      RTCRayHit rh = hfe::util::makeRayHit(ray);
       if (rh.ray.tnear <= rh.ray.tfar) rtcIntersect1(scene_, context, &rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         t[k] = kInf;
@@ -271,37 +267,16 @@ class PyHeightfield {
   }
 
  private:
-  // Calls perRay(context, ray, k) for every ray k of the batch, in a tbb::parallel_for on all cores with the
+  // Calls perRay(context, ray, k) for every ray k of the batch, on all cores (util::forEachRay) with the
   // GIL released; the rays are shared by intersect and occluded.
   template <class PerRay>
   static void forEachRay(const RayBatch& b, PerRay&& perRay) {
     const float* org = b.origins.data();
     const float* dir = b.directions.data();
     py::gil_scoped_release release;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, b.n, 256), [&](const tbb::blocked_range<size_t>& range) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      for (size_t k = range.begin(); k < range.end(); ++k) {
-        RTCRay ray;
-        setRay(ray, org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]);
-        perRay(&context, ray, k);
-      }
+    hfe::util::forEachRay(b.n, [&](RTCIntersectContext* context, size_t k) {
+      perRay(context, hfe::util::makeRay(org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]), k);
     });
-  }
-
-  static void setRay(RTCRay& r, const float* o, const float* d, float tnear, float tfar) {
-    r.org_x = o[0];
-    r.org_y = o[1];
-    r.org_z = o[2];
-    r.dir_x = d[0];
-    r.dir_y = d[1];
-    r.dir_z = d[2];
-    r.tnear = tnear;
-    r.tfar = tfar;
-    r.time = 0;
-    r.mask = 0xFFFFFFFFu;
-    r.id = 0;
-    r.flags = 0;
   }
   void release() {
     if (scene_) rtcReleaseScene(scene_);

@@ -1,6 +1,7 @@
 // The C++ side of tests/python/measure_throughput.py: traces the rays of a file through the library's DDA
 // geometry the way a C++ application would (one scene, rtcIntersect1 or rtcOccluded1 in a tbb::parallel_for
-// over the rays, results into arrays), and prints the rays per second of each timed repeat as JSON.
+// over the rays, util::forEachRay as the module's, results into arrays), and prints the rays per second of
+// each timed repeat as JSON.
 //
 //   hfe_throughput_cpp TERRAIN RAYS intersect|occluded REPEATS [--voids interpolate]
 //
@@ -8,8 +9,7 @@
 #include <hfembree/hfembree.h>
 #include <hfembree/io.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include "util/ray_batch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -50,29 +50,21 @@ int main(int argc, char** argv) {
     std::vector<unsigned> prim(n);
     std::vector<char> blockedBytes(n);
     auto pass = [&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (size_t k = r.begin(); k < r.end(); ++k) {
-          const float* p = &rays[8 * k];
-          RTCRayHit rh;
-          rh.ray.org_x = p[0], rh.ray.org_y = p[1], rh.ray.org_z = p[2];
-          rh.ray.dir_x = p[3], rh.ray.dir_y = p[4], rh.ray.dir_z = p[5];
-          rh.ray.tnear = p[6], rh.ray.tfar = p[7];
-          rh.ray.time = 0, rh.ray.mask = ~0u, rh.ray.id = 0, rh.ray.flags = 0;
-          if (occluded) {
-            rtcOccluded1(scene, &context, &rh.ray);
-            blockedBytes[k] = rh.ray.tfar < 0;
-            continue;
-          }
-          rh.hit.geomID = rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-          rtcIntersect1(scene, &context, &rh);
-          const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-          t[k] = hit ? rh.ray.tfar : 1.0f / 0.0f;
-          prim[k] = rh.hit.primID;
-          uv[2 * k] = rh.hit.u, uv[2 * k + 1] = rh.hit.v;
-          normal[3 * k] = rh.hit.Ng_x, normal[3 * k + 1] = rh.hit.Ng_y, normal[3 * k + 2] = rh.hit.Ng_z;
+      hfe::util::forEachRay(n, [&](RTCIntersectContext* context, size_t k) {
+        const float* p = &rays[8 * k];
+        RTCRay ray = hfe::util::makeRay(p, p + 3, p[6], p[7]);
+        if (occluded) {
+          rtcOccluded1(scene, context, &ray);
+          blockedBytes[k] = ray.tfar < 0;
+          return;
         }
+        RTCRayHit rh = hfe::util::makeRayHit(ray);
+        rtcIntersect1(scene, context, &rh);
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        t[k] = hit ? rh.ray.tfar : 1.0f / 0.0f;
+        prim[k] = rh.hit.primID;
+        uv[2 * k] = rh.hit.u, uv[2 * k + 1] = rh.hit.v;
+        normal[3 * k] = rh.hit.Ng_x, normal[3 * k + 1] = rh.hit.Ng_y, normal[3 * k + 2] = rh.hit.Ng_z;
       });
     };
     pass();  // untimed

@@ -29,8 +29,8 @@ hfe_internal_headers(hfembree_internal core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
 target_link_libraries(hfembree_internal INTERFACE hfembree)
 
 # The parts below are clients of the core through its public header; each folder owns its targets, the
-# tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) and
-# hfe_terrain (the fBm generator) serve the tools and the tests alike.
+# tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) serves
+# the tools, the tests and the Python module; hfe_terrain (the fBm generator) the tools and the tests.
 if(HFE_BUILD_IO)
   add_subdirectory(io)
 endif()
@@ -38,8 +38,10 @@ if(HFE_BUILD_TOOLS)
   # All three tools parse their options with CLI11 (Debian libcli11-dev, header-only).
   find_package(CLI11 CONFIG REQUIRED)
 endif()
-if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS OR hfe_build_python)
   add_subdirectory(util)
+endif()
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
   add_subdirectory(terrain)
 endif()
 if(HFE_BUILD_TOOLS)

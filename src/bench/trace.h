@@ -9,7 +9,7 @@
 namespace hfe::bench {
 
 // Traces every ray of the set (rtcIntersect1, or rtcOccluded1 for occlusion sets) on `threads` threads
-// that take chunks of rays from a shared counter, writes one Hit per ray to *hits (resized) and returns
+// (a TBB task arena of that many, util::forEachRay), writes one Hit per ray to *hits (resized) and returns
 // the wall-clock seconds from the first ray to the last.
 double traceRays(RTCScene scene, const RaySet& set, int threads, std::vector<Hit>* hits);
 

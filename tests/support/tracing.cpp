@@ -1,5 +1,7 @@
 #include "support/tracing.h"
 
+#include "util/ray_batch.h"
+
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -81,10 +83,6 @@ void setRayLane(RayT& r, int k, const Ray& in) {
   r.mask[k] = ~0u;
   r.id[k] = unsigned(k);
   r.flags[k] = 0;
-}
-
-void setRay(RTCRay& r, const Ray& in) {
-  r = {in.org.x, in.org.y, in.org.z, in.tnear, in.dir.x, in.dir.y, in.dir.z, 0.0f, in.tfar, ~0u, 0u, 0u};
 }
 
 // The packet structs are arrays of 4-byte fields of N lanes each: lane k of field f is word f*N + k.
@@ -174,7 +172,7 @@ std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Pat
     ctx.filter = filter;
     RTCRayHit rh;
     std::memset(&rh, 0, sizeof(rh));
-    setRay(rh.ray, rays[i]);
+    rh.ray = util::makeRay(rays[i].org, rays[i].dir, rays[i].tnear, rays[i].tfar);
     TraceResult& res = out[i];
     if (path == Path::Occluded1) {
       rtcOccluded1(scene, &ctx, &rh.ray);
