@@ -14,7 +14,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(hfe_py_package_dir ${PROJECT_BINARY_DIR}/python/hfembree)
 
 pybind11_add_module(_hfembree MODULE NO_EXTRAS module.cpp)
-# hfe_util: the ray batches (tbb::parallel_for).
+# hfe_util: the ray batches (tbb::parallel_for) and Embree's memory monitor.
 target_link_libraries(_hfembree PRIVATE hfembree hfe_util embree TBB::tbb)
 if(TARGET hfembree_io)
   # load(), load_raw() and write_image() need the loaders and OpenImageIO.

@@ -11,6 +11,7 @@
 #include <OpenImageIO/imageio.h>
 #endif
 
+#include "util/memory_monitor.h"
 #include "util/ray_batch.h"
 
 #include <pybind11/numpy.h>
@@ -18,7 +19,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -145,7 +145,7 @@ RayBatch rayBatch(py::handle origins, py::handle directions, py::handle tnear, p
 
 // ---- Embree ownership -----------------------------------------------------------------------------------
 
-// An Embree device that keeps its first error and counts its own allocations (rtcSetDeviceMemoryMonitor).
+// An Embree device that keeps its first error and counts its own allocations (util::MemoryMonitor).
 class Device {
  public:
   Device() {
@@ -154,14 +154,17 @@ class Device {
       throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) +
                                ")");
     rtcSetDeviceErrorFunction(device_, &Device::onError, this);
-    rtcSetDeviceMemoryMonitorFunction(device_, &Device::onMemory, this);
+    memory_.emplace(device_);
   }
-  ~Device() { rtcReleaseDevice(device_); }
+  ~Device() {
+    memory_.reset();  // unregisters itself from the device, which must still be there
+    rtcReleaseDevice(device_);
+  }
   Device(const Device&) = delete;
   Device& operator=(const Device&) = delete;
 
   RTCDevice get() const { return device_; }
-  int64_t bytes() const { return bytes_.load(); }
+  int64_t bytes() const { return memory_->current(); }
   // Raises the device's first error since the last check, as a RuntimeError.
   void check(const char* during) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -177,12 +180,8 @@ class Device {
     std::lock_guard<std::mutex> lock(d->mutex_);
     if (d->error_.empty()) d->error_ = std::to_string(int(code)) + " " + (message ? message : "");
   }
-  static bool onMemory(void* self, ssize_t bytes, bool /*post*/) {
-    static_cast<Device*>(self)->bytes_.fetch_add(int64_t(bytes));
-    return true;
-  }
   RTCDevice device_ = nullptr;
-  std::atomic<int64_t> bytes_{0};
+  std::optional<hfe::util::MemoryMonitor> memory_;
   std::mutex mutex_;
   std::string error_;
 };
