@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 
 namespace hfe::bench {
 namespace {
@@ -209,6 +210,231 @@ std::string skipReason(const RunConfig& config, Method method, uint64_t samples,
       inGiB(estimate->peakBytes), estimate->peakPerSample, estimate->heldPerSample, inGiB(estimate->heldBytes), why);
 }
 
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+bool measures(const RunConfig& config, Method method) {
+  return std::find(config.methods.begin(), config.methods.end(), method) != config.methods.end();
+}
+
+// The configured sets by name, without rays: for the records of a terrain that never had its sets made.
+std::vector<std::pair<std::string, size_t>> namedSets(const RunConfig& config) {
+  std::vector<std::pair<std::string, size_t>> out;
+  for (const std::string& s : config.raySets) out.push_back({s, 0});
+  return out;
+}
+
+// Empty if the terrain can be had within the memory budget, else why it is not generated. Only an fBm
+// terrain is checked: the generator holds 16 bytes a sample (doubles, floats, the sea quantile's copy), then
+// the heightfield copies the floats, so one past the budget is not generated at all.
+std::string generationShortfall(const RunConfig& config, const TerrainSpec& spec) {
+  if (!spec.path.empty() || !spec.scene.empty()) return "";
+  const double need = 20.0 * double(spec.nx) * double(spec.ny);
+  const std::string why = memoryShortfall(config, need);
+  return why.empty() ? "" : "terrain not generated: its fBm needs about " + inGiB(need) + " and " + why;
+}
+
+// The method every other is compared with: config.reference, else grid, else dda, the first that fits and
+// builds. Its hits are what every method is compared with, and it makes the shadow rays.
+struct Reference {
+  std::unique_ptr<BuiltMethod> built;         // null where none could be built
+  std::map<Method, std::string> buildErrors;  // candidates that failed, not built twice
+};
+
+Reference buildReference(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor,
+                         const Heightfield& hf) {
+  Reference ref;
+  std::string note;
+  for (Method candidate : {config.reference, Method::Grid, Method::Dda}) {
+    // grid only where it is measured anyway: built for the reference alone, it would cost 30 B/sample.
+    if (ref.built || (candidate == Method::Grid && candidate != config.reference && !measures(config, Method::Grid)))
+      continue;
+    MemoryEstimate estimate;
+    if (std::string why = skipReason(config, candidate, hf.sampleCount(), &estimate); !why.empty()) {
+      note += "  reference " + methodName(candidate) + ": " + why + "\n";
+      continue;
+    }
+    try {
+      ref.built = std::make_unique<BuiltMethod>(device, monitor, hf, candidate);
+    } catch (const Error& e) {
+      note += "  reference " + methodName(candidate) + ": " + e.what() + "\n";
+      ref.buildErrors[candidate] = e.what();
+    }
+  }
+  if (!note.empty()) config.log(note.substr(0, note.size() - 1));
+  return ref;
+}
+
+// The reference's hits on every set, its primIDs as pbrt's (a grid reference's too), as every method's
+// are compared.
+std::vector<std::vector<Hit>> referenceHits(const RunConfig& config, const BuiltMethod& reference,
+                                            const std::vector<RaySet>& sets) {
+  std::vector<std::vector<Hit>> hits(sets.size());
+  for (size_t s = 0; s < sets.size(); ++s) {
+    traceRays(reference.scene(), sets[s], config.threads.back(), &hits[s]);
+    reference.toPbrtPrimIDs(&hits[s]);
+  }
+  return hits;
+}
+
+// dda16's heightfield where dda16 is measured, or why there is none. Kept until the terrain is done, for
+// dda16's statistics build (the geometry shares its samples anyway).
+struct SixteenBit {
+  SixteenBitTerrain terrain;
+  std::string error;
+};
+
+SixteenBit sixteenBitHeights(const RunConfig& config, const Terrain& terrain) {
+  SixteenBit out;
+  if (!measures(config, Method::Dda16)) return out;
+  try {
+    out.terrain = sixteenBitTerrain(terrain);
+    config.log(fmt::format("  16-bit heights: {}, largest error {:.3g}, step {:.3g} ({:.2f} s)",
+                           out.terrain.exact ? "exact" : "quantized, lossy", out.terrain.maxError,
+                           out.terrain.hf->quantization().scale, out.terrain.seconds));
+  } catch (const Error& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+// The heightfield a method traces: dda16 the 16-bit heights, every other method the floats.
+const Heightfield& fieldFor(Method method, const Terrain& terrain, const SixteenBit& sixteen) {
+  return method == Method::Dda16 ? *sixteen.terrain.hf : *terrain.hf;
+}
+
+// Every method of the run in its order, the reference (owned->front()) in its place, the others built into
+// *owned. One without 16-bit heights, past the memory budget or that fails to build gets failed records
+// instead (skipped ones with the estimate). Every method stays built until the terrain is done, for the
+// interleaved repeats.
+std::vector<const BuiltMethod*> buildMethods(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor,
+                                             const Terrain& terrain, const SixteenBit& sixteen,
+                                             const std::map<Method, std::string>& buildErrors,
+                                             const std::vector<RaySet>& sets,
+                                             std::vector<std::unique_ptr<BuiltMethod>>* owned,
+                                             std::vector<Record>* records) {
+  const Heightfield& hf = *terrain.hf;
+  const auto fail = [&](Method method, const std::string& error) {
+    failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, error, records);
+  };
+  const Method reference = owned->front()->method();
+  std::vector<const BuiltMethod*> built;
+  for (Method method : config.methods) {
+    if (method == reference) {
+      built.push_back(owned->front().get());
+      continue;
+    }
+    if (method == Method::Dda16 && !sixteen.terrain.hf) {
+      config.log("  dda16: 16-bit heights: " + sixteen.error);
+      fail(method, "16-bit heights: " + sixteen.error);
+      continue;
+    }
+    MemoryEstimate estimate;
+    if (const std::string why = skipReason(config, method, hf.sampleCount(), &estimate); !why.empty()) {
+      config.log("  " + methodName(method) + ": " + why);
+      const size_t from = records->size();
+      fail(method, why);
+      for (size_t n = from; n < records->size(); ++n)
+        (*records)[n].skipped = true, (*records)[n].neededBytes = estimate.peakBytes,
+        (*records)[n].neededHeldBytes = estimate.heldBytes;
+      continue;
+    }
+    if (const auto failed = buildErrors.find(method); failed != buildErrors.end()) {
+      fail(method, failed->second);
+      continue;
+    }
+    try {
+      owned->push_back(std::make_unique<BuiltMethod>(device, monitor, fieldFor(method, terrain, sixteen), method));
+      built.push_back(owned->back().get());
+      config.log("  " + methodName(method) + ": built in " + seconds(owned->back()->buildSeconds()));
+    } catch (const Error& e) {
+      config.log("  " + methodName(method) + ": " + e.what());
+      fail(method, e.what());
+    }
+  }
+  return built;
+}
+
+// The DDA methods' per-ray statistics, each from a statistics-collecting build of its own, attached to its
+// records from `first` on.
+void addDdaStats(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor, const Terrain& terrain,
+                 const SixteenBit& sixteen, const std::vector<RaySet>& sets, std::vector<Record>* records,
+                 size_t first) {
+  for (Method method : config.methods)
+    if (isDda(method) && (method != Method::Dda16 || sixteen.terrain.hf)) try {
+        addStats(device, monitor, fieldFor(method, terrain, sixteen), method, sets, records, first);
+      } catch (const Error& e) {
+        config.log("  " + methodName(method) + " statistics: " + e.what());
+      }
+}
+
+// What every record of a measured terrain, from `first` on, shares: the reference, the time the terrain
+// took, the process's peak memory and, for dda16, its heights' quantization.
+void describeTerrain(std::vector<Record>* records, size_t first, Method reference, double terrainSeconds, int64_t peak,
+                     const SixteenBit& sixteen) {
+  for (size_t n = first; n < records->size(); ++n) {
+    Record& r = (*records)[n];
+    r.reference = methodName(reference);
+    r.terrainSeconds = terrainSeconds;
+    r.peakProcessBytes = peak;
+    if (r.method == methodName(Method::Dda16) && sixteen.terrain.hf) {
+      r.exactHeights = sixteen.terrain.exact;
+      r.maxHeightError = sixteen.terrain.maxError;
+      r.heightStep = sixteen.terrain.hf->quantization().scale;
+      r.quantizeSeconds = sixteen.terrain.seconds;
+    }
+  }
+}
+
+// One terrain, its records appended: generated or loaded, its reference built and traced, every method
+// built and measured, then the DDA methods' statistics. A terrain that cannot be generated, or has no
+// reference, gets failed records for every method instead.
+void runTerrain(const RunConfig& config, RTCDevice device, util::MemoryMonitor& monitor, const TerrainSpec& spec,
+                std::vector<Record>* records, std::vector<std::string>* descriptions) {
+  const auto start = Clock::now();
+  const size_t first = records->size();
+  resetPeakResident();
+  if (const std::string error = generationShortfall(config, spec); !error.empty()) {
+    config.log("terrain " + spec.name + ": " + error);
+    for (Method m : config.methods)
+      failedRecords(spec.name, spec.nx, spec.ny, m, namedSets(config), config, error, records);
+    return;
+  }
+  const Terrain terrain = loadTerrain(spec, config.rays, config.seed);
+  const double terrainSeconds = since(start);
+  const Heightfield& hf = *terrain.hf;
+  config.log("terrain " + terrain.name + ": " + terrain.description + " (" + seconds(terrainSeconds) + ")");
+  if (descriptions)
+    descriptions->push_back(terrain.name + " (" + std::to_string(hf.nx()) + "×" + std::to_string(hf.ny()) +
+                            "): " + terrain.description);
+  Reference ref = buildReference(config, device, monitor, hf);
+  if (!ref.built) {
+    config.log("  no reference could be built, terrain skipped");
+    for (Method m : config.methods)
+      failedRecords(terrain.name, hf.nx(), hf.ny(), m, namedSets(config), config, "no reference could be built",
+                    records);
+    return;
+  }
+  const Method reference = ref.built->method();
+  config.log("  reference " + methodName(reference) + ": built in " + seconds(ref.built->buildSeconds()));
+  const std::vector<RaySet> sets = makeRaySets(config, terrain, *ref.built);
+  const std::vector<std::vector<Hit>> hits = referenceHits(config, *ref.built, sets);
+  const SixteenBit sixteen = sixteenBitHeights(config, terrain);
+  std::vector<std::unique_ptr<BuiltMethod>> owned;
+  owned.push_back(std::move(ref.built));
+  const std::vector<const BuiltMethod*> built =
+      buildMethods(config, device, monitor, terrain, sixteen, ref.buildErrors, sets, &owned, records);
+  const size_t measured = records->size();
+  measure(config, terrain, built, sets, hits, records);
+  owned.clear();  // before the statistics builds, which need memory of their own
+  if (config.ddaStats) addDdaStats(config, device, monitor, terrain, sixteen, sets, records, measured);
+  const int64_t peak = peakResidentBytes();
+  describeTerrain(records, first, reference, terrainSeconds, peak, sixteen);
+  config.log("  " + terrain.name + " done in " + seconds(since(start)) + ", peak process memory " +
+             inGiB(double(peak)));
+}
+
 }  // namespace
 
 const std::vector<std::string>& allRaySets() {
@@ -221,143 +447,8 @@ std::vector<Record> runBenchmark(const RunConfig& config, RTCDevice device, util
   if (config.threads.empty() || config.repeats < 1 || config.rays < 1)
     throw Error("benchmark needs at least one thread count, one repeat and one ray");
   monitor.setLimit(config.memoryLimit);
-  using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  std::vector<std::pair<std::string, size_t>> namedSets;
-  for (const std::string& s : config.raySets) namedSets.push_back({s, 0});
   std::vector<Record> records;
-  for (const TerrainSpec& spec : config.terrains) {
-    const auto start = Clock::now();
-    const size_t first = records.size();
-    resetPeakResident();
-    if (spec.path.empty() && spec.scene.empty()) {
-      // The fBm generator holds 16 bytes a sample (doubles, floats, the sea quantile's copy), then the
-      // heightfield copies the floats: a terrain past the budget is not generated at all.
-      const double need = 20.0 * double(spec.nx) * double(spec.ny);
-      if (const std::string why = memoryShortfall(config, need); !why.empty()) {
-        const std::string error = "terrain not generated: its fBm needs about " + inGiB(need) + " and " + why;
-        config.log("terrain " + spec.name + ": " + error);
-        for (Method m : config.methods)
-          failedRecords(spec.name, spec.nx, spec.ny, m, namedSets, config, error, &records);
-        continue;
-      }
-    }
-    const Terrain terrain = loadTerrain(spec, config.rays, config.seed);
-    const double terrainSeconds = since(start);
-    const Heightfield& hf = *terrain.hf;
-    config.log("terrain " + terrain.name + ": " + terrain.description + " (" + seconds(terrainSeconds) + ")");
-    if (descriptions)
-      descriptions->push_back(terrain.name + " (" + std::to_string(hf.nx()) + "×" + std::to_string(hf.ny()) +
-                              "): " + terrain.description);
-    // The reference: its hits are what every method is compared with, and it makes the shadow rays.
-    // Every method stays built until the terrain is done, for the interleaved repeats.
-    std::vector<std::unique_ptr<BuiltMethod>> owned;
-    std::string referenceNote;
-    std::map<Method, std::string> buildErrors;  // candidates that failed, not built twice
-    const bool gridRun = std::find(config.methods.begin(), config.methods.end(), Method::Grid) != config.methods.end();
-    for (Method candidate : {config.reference, Method::Grid, Method::Dda}) {
-      // grid only where it is measured anyway: built for the reference alone, it would cost 30 B/sample.
-      if (!owned.empty() || (candidate == Method::Grid && candidate != config.reference && !gridRun)) continue;
-      MemoryEstimate estimate;
-      if (std::string why = skipReason(config, candidate, hf.sampleCount(), &estimate); !why.empty()) {
-        referenceNote += "  reference " + methodName(candidate) + ": " + why + "\n";
-        continue;
-      }
-      try {
-        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, hf, candidate));
-      } catch (const Error& e) {
-        referenceNote += "  reference " + methodName(candidate) + ": " + e.what() + "\n";
-        buildErrors[candidate] = e.what();
-      }
-    }
-    if (!referenceNote.empty()) config.log(referenceNote.substr(0, referenceNote.size() - 1));
-    if (owned.empty()) {
-      config.log("  no reference could be built, terrain skipped");
-      for (Method m : config.methods)
-        failedRecords(terrain.name, hf.nx(), hf.ny(), m, namedSets, config, "no reference could be built", &records);
-      continue;
-    }
-    const Method reference = owned[0]->method();
-    config.log("  reference " + methodName(reference) + ": built in " + seconds(owned[0]->buildSeconds()));
-    const std::vector<RaySet> sets = makeRaySets(config, terrain, *owned[0]);
-    std::vector<std::vector<Hit>> referenceHits(sets.size());
-    for (size_t s = 0; s < sets.size(); ++s) {
-      traceRays(owned[0]->scene(), sets[s], config.threads.back(), &referenceHits[s]);
-      owned[0]->toPbrtPrimIDs(&referenceHits[s]);  // a grid reference's hits, as every method's are compared
-    }
-    // dda16's heightfield, kept for its statistics build (the geometry shares its samples anyway).
-    SixteenBitTerrain sixteen;
-    std::string sixteenError;
-    if (std::find(config.methods.begin(), config.methods.end(), Method::Dda16) != config.methods.end()) try {
-        sixteen = sixteenBitTerrain(terrain);
-        config.log(fmt::format("  16-bit heights: {}, largest error {:.3g}, step {:.3g} ({:.2f} s)",
-                               sixteen.exact ? "exact" : "quantized, lossy", sixteen.maxError,
-                               sixteen.hf->quantization().scale, sixteen.seconds));
-      } catch (const Error& e) {
-        sixteenError = e.what();
-      }
-    const auto fieldFor = [&](Method m) -> const Heightfield& { return m == Method::Dda16 ? *sixteen.hf : hf; };
-    std::vector<const BuiltMethod*> built;
-    for (Method method : config.methods) {
-      if (method == reference) {
-        built.push_back(owned[0].get());
-        continue;
-      }
-      if (method == Method::Dda16 && !sixteen.hf) {
-        config.log("  dda16: 16-bit heights: " + sixteenError);
-        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, "16-bit heights: " + sixteenError,
-                      &records);
-        continue;
-      }
-      MemoryEstimate estimate;
-      if (const std::string why = skipReason(config, method, hf.sampleCount(), &estimate); !why.empty()) {
-        config.log("  " + methodName(method) + ": " + why);
-        const size_t from = records.size();
-        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, why, &records);
-        for (size_t n = from; n < records.size(); ++n)
-          records[n].skipped = true, records[n].neededBytes = estimate.peakBytes,
-          records[n].neededHeldBytes = estimate.heldBytes;
-        continue;
-      }
-      if (const auto failed = buildErrors.find(method); failed != buildErrors.end()) {
-        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, failed->second, &records);
-        continue;
-      }
-      try {
-        owned.push_back(std::make_unique<BuiltMethod>(device, monitor, fieldFor(method), method));
-        built.push_back(owned.back().get());
-        config.log("  " + methodName(method) + ": built in " + seconds(owned.back()->buildSeconds()));
-      } catch (const Error& e) {
-        config.log("  " + methodName(method) + ": " + e.what());
-        failedRecords(terrain.name, hf.nx(), hf.ny(), method, setSizes(sets), config, e.what(), &records);
-      }
-    }
-    const size_t measured = records.size();
-    measure(config, terrain, built, sets, referenceHits, &records);
-    owned.clear();  // before the statistics builds, which need memory of their own
-    if (config.ddaStats)
-      for (Method method : config.methods)
-        if (isDda(method) && (method != Method::Dda16 || sixteen.hf)) try {
-            addStats(device, monitor, fieldFor(method), method, sets, &records, measured);
-          } catch (const Error& e) {
-            config.log("  " + methodName(method) + " statistics: " + e.what());
-          }
-    const int64_t peak = peakResidentBytes();
-    for (size_t n = first; n < records.size(); ++n) {
-      Record& r = records[n];
-      r.reference = methodName(reference);
-      r.terrainSeconds = terrainSeconds;
-      r.peakProcessBytes = peak;
-      if (r.method == methodName(Method::Dda16) && sixteen.hf) {
-        r.exactHeights = sixteen.exact;
-        r.maxHeightError = sixteen.maxError;
-        r.heightStep = sixteen.hf->quantization().scale;
-        r.quantizeSeconds = sixteen.seconds;
-      }
-    }
-    config.log("  " + terrain.name + " done in " + seconds(since(start)) + ", peak process memory " +
-               inGiB(double(peak)));
-  }
+  for (const TerrainSpec& spec : config.terrains) runTerrain(config, device, monitor, spec, &records, descriptions);
   return records;
 }
 
