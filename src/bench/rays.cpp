@@ -46,6 +46,21 @@ Vec3d pointOnTop(const Heightfield& hf, const Frame& fr, SplitMix64& rng) {
   return {x, y, cellTop(hf, x, y)};
 }
 
+// `count` rays from points uniform over the field, on top of the surface there (pointOnTop): ray(frame, rng,
+// origin) raises each origin and aims it, drawing from the set's own random numbers.
+template <class MakeRay>
+RaySet fromAboveSurface(const char* name, const Heightfield& hf, size_t count, uint64_t seed, MakeRay ray) {
+  const Frame fr(hf);
+  SplitMix64 rng(seed);
+  RaySet set{name, false, {}};
+  set.rays.reserve(count);
+  for (size_t n = 0; n < count; ++n) {
+    const Vec3d origin = pointOnTop(hf, fr, rng);
+    set.rays.push_back(ray(fr, rng, origin));
+  }
+  return set;
+}
+
 // A pinhole camera's rays in scanline order (coherent, as a renderer traces them), one jittered ray per
 // pixel of a width x height image with the given aspect, width*height close to count.
 RaySet pinhole(const char* name, Vec3d eye, Vec3d target, Vec3d upHint, double fovDegrees, double aspect, size_t count,
@@ -82,31 +97,19 @@ RaySet topdownRays(const Heightfield& hf, size_t count, uint64_t seed) {
 }
 
 RaySet grazingRays(const Heightfield& hf, size_t count, uint64_t seed) {
-  const Frame fr(hf);
-  SplitMix64 rng(seed);
-  RaySet set{"grazing", false, {}};
-  set.rays.reserve(count);
-  for (size_t n = 0; n < count; ++n) {
-    Vec3d origin = pointOnTop(hf, fr, rng);
+  return fromAboveSurface("grazing", hf, count, seed, [](const Frame& fr, SplitMix64& rng, Vec3d origin) {
     origin.z += 1e-3 * fr.relief;
     const double elevation = (1 + 2 * rng.uniform()) * kPi / 180, azimuth = 2 * kPi * rng.uniform();
-    set.rays.push_back(makeRay(origin, util::elevationAzimuth(elevation, azimuth)));
-  }
-  return set;
+    return makeRay(origin, util::elevationAzimuth(elevation, azimuth));
+  });
 }
 
 RaySet randomRays(const Heightfield& hf, size_t count, uint64_t seed) {
-  const Frame fr(hf);
-  SplitMix64 rng(seed);
-  RaySet set{"random", false, {}};
-  set.rays.reserve(count);
-  for (size_t n = 0; n < count; ++n) {
-    Vec3d origin = pointOnTop(hf, fr, rng);
+  return fromAboveSurface("random", hf, count, seed, [](const Frame& fr, SplitMix64& rng, Vec3d origin) {
     origin.z += rng.uniform() * fr.relief;
     const double u1 = rng.uniform();
-    set.rays.push_back(makeRay(origin, util::uniformSphere(u1, rng.uniform())));
-  }
-  return set;
+    return makeRay(origin, util::uniformSphere(u1, rng.uniform()));
+  });
 }
 
 Vec3 shadowLight(const Heightfield& hf) {
