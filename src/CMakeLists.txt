@@ -60,19 +60,20 @@ endif()
 if(HFE_INSTALL)
   include(CMakePackageConfigHelpers)
   set(hfe_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
-  install(TARGETS hfembree EXPORT hfembreeTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
-  install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/hfembree.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
-  install(EXPORT hfembreeTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
-  if(TARGET hfembree_io)
-    install(TARGETS hfembree_io EXPORT hfembreeIoTargets
+  # A library of the package: its target in the export set `export`, its public header, and the export's
+  # targets file.
+  function(hfe_install_library target header export)
+    install(TARGETS ${target} EXPORT ${export}
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
       RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
-    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/io.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
-    install(EXPORT hfembreeIoTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree
+      COMPONENT hfembree)
+    install(EXPORT ${export} NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+  endfunction()
+  hfe_install_library(hfembree hfembree.h hfembreeTargets)
+  if(TARGET hfembree_io)
+    hfe_install_library(hfembree_io io.h hfembreeIoTargets)
     # The installed io component repairs Debian 12's OpenImageIO target as the build does.
     install(FILES ${PROJECT_SOURCE_DIR}/cmake/OpenImageIO.cmake DESTINATION ${hfe_cmake_dir}
       RENAME hfembreeFindOpenImageIO.cmake COMPONENT hfembree)
