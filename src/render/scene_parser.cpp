@@ -61,6 +61,17 @@ ParamSet readParams(pbrt::Lexer& lex, int line, const std::string& directive) {
   }
 }
 
+// A directive `Name "type" params`: its type, then its parameter list, whose errors name it `Name "type"`.
+struct TypedParams {
+  std::string type;
+  ParamSet ps;
+};
+TypedParams readTypedParams(pbrt::Lexer& lex, int line, const char* name) {
+  std::string type(lex.expectString());
+  ParamSet ps = readParams(lex, line, name + (" " + inQuotes(type)));
+  return {std::move(type), std::move(ps)};
+}
+
 class Parser {
  public:
   Parser(const fs::path& file, std::vector<fs::path> searchDirs) : mainFile_(file), searchDirs_(std::move(searchDirs)) {
@@ -255,16 +266,14 @@ class Parser {
 
   // The acceleration structure is the command line's --accel; pbrt's choice has no effect on the image.
   void accelerator(const Directive& d) {
-    const std::string type(d.lex.expectString());
     static const std::set<std::string> kKnown = {"bvh", "kdtree", "grid"};
-    ParamSet ps = readParams(d.lex, d.line, "Accelerator " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "Accelerator");
     if (!kKnown.count(type)) ps.error("unknown accelerator");
     ps.checkAllUsed();
   }
 
   void materialDirective(const Directive& d) {
-    const std::string type(d.lex.expectString());
-    ParamSet ps = readParams(d.lex, d.line, "Material " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "Material");
     gs_.material = material(type, ps);
   }
 
@@ -306,10 +315,7 @@ class Parser {
   }
 
   void film(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "Film " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "Film");
     if (type != "image") ps.error("unsupported film (only \"image\")");
     FilmDesc& f = scene_.film;
     f.filename = ps.getString("filename", f.filename);
@@ -326,10 +332,7 @@ class Parser {
   }
 
   void sampler(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "Sampler " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "Sampler");
     SamplerDesc& s = scene_.sampler;
     s.name = type;
     int count = 0;
@@ -363,10 +366,7 @@ class Parser {
   }
 
   void camera(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "Camera " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "Camera");
     if (type != "perspective") ps.error("unsupported camera (only \"perspective\")");
     if (!ctm_.invertible()) ps.error("the camera transform is singular");
     CameraDesc& c = scene_.camera;
@@ -396,10 +396,7 @@ class Parser {
   }
 
   void pixelFilter(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "PixelFilter " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "PixelFilter");
     if (type != "box") ps.error("unsupported filter (only \"box\")");
     if (ps.getFloat("xwidth", 0.5f) != 0.5f || ps.getFloat("ywidth", 0.5f) != 0.5f)
       ps.error("only the default box width 0.5 is supported");
@@ -407,10 +404,7 @@ class Parser {
   }
 
   void surfaceIntegrator(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "SurfaceIntegrator " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "SurfaceIntegrator");
     // For point, spot and distant lights, whitted and directlighting compute the same image.
     if (type != "directlighting" && type != "whitted")
       ps.error("unsupported integrator (only \"directlighting\" and \"whitted\")");
@@ -532,10 +526,7 @@ class Parser {
   }
 
   void light(const Directive& d) {
-    pbrt::Lexer& lex = d.lex;
-    const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "LightSource " + inQuotes(type));
+    auto [type, ps] = readTypedParams(d.lex, d.line, "LightSource");
     LightDesc l;
     const Rgb sc = ps.getRgb("scale", Rgb(1));
     if (type == "point") {
@@ -579,8 +570,9 @@ class Parser {
   void shape(const Directive& d) {
     pbrt::Lexer& lex = d.lex;
     const int line = d.line;
-    const std::string type(lex.expectString());
-    ParamSet ps = readParams(lex, line, "Shape " + inQuotes(type));
+    TypedParams typed = readTypedParams(lex, line, "Shape");
+    const std::string& type = typed.type;  // named, not structured bindings: the lambdas below capture them
+    ParamSet& ps = typed.ps;
     ShapeDesc s;
     s.location = {lex.filename(), line};
     s.typeName = type;
