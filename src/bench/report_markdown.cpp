@@ -13,6 +13,16 @@ namespace {
 
 std::string mib(double bytes) { return fmt::format("{:.1f}", bytes / (1 << 20)); }
 
+// f(record) for each single-thread record of the main run, terrain by terrain, set by set and method by
+// method in the order given: the rows of the per-ray tables.
+template <class F>
+void forEachRow(const ReportConfig& config, const ReportData& data, const std::vector<std::string>& methods, F f) {
+  for (const std::string& t : data.terrains())
+    for (const std::string& s : config.run.raySets)
+      for (const std::string& m : methods)
+        if (const Record* r = findRecord(data.records, t, s, m, 1)) f(*r);
+}
+
 void writeIntro(std::ostream& md, const ReportConfig& config, const ReportData& data, const std::string& endLoad,
                 double wallSeconds) {
   const Machine& mc = config.machine;
@@ -305,20 +315,16 @@ void writeAccuracy(std::ostream& md, const ReportConfig& config, const ReportDat
         "out: it hits nothing by design.\n\n"
      << "| terrain | rays | method | hit/miss | primID | shared | max \\|dt\\|/t | 99.9% \\|dt\\|/t |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& t : data.terrains())
-    for (const std::string& s : config.run.raySets)
-      for (const auto& m : methodNames(config.run.methods)) {
-        if (m == "bvh") continue;
-        const Record* r = findRecord(data.records, t, s, m, 1);
-        if (!r || !r->tracesSurface) continue;
-        const Accuracy& a = r->accuracy;
-        md << "| " << t << " | " << s << " | " << m << " | " << a.hitMissDisagreements << " ("
-           << fmt::format("{:.1e}", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
-           << a.primIDUnexplained << " ("
-           << fmt::format("{:.1e}", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit))) << ") | "
-           << a.primIDExplained << " | " << fmt::format("{:.1e}", a.relDtMax) << " | "
-           << fmt::format("{:.1e}", a.relDtP999) << " |\n";
-      }
+  forEachRow(config, data, methodNames(config.run.methods), [&](const Record& r) {
+    if (r.method == "bvh" || !r.tracesSurface) return;
+    const Accuracy& a = r.accuracy;
+    md << "| " << r.terrain << " | " << r.raySet << " | " << r.method << " | " << a.hitMissDisagreements << " ("
+       << fmt::format("{:.1e}", double(a.hitMissDisagreements) / double(std::max<uint64_t>(1, a.rays))) << ") | "
+       << a.primIDUnexplained << " ("
+       << fmt::format("{:.1e}", double(a.primIDUnexplained) / double(std::max<uint64_t>(1, a.bothHit))) << ") | "
+       << a.primIDExplained << " | " << fmt::format("{:.1e}", a.relDtMax) << " | " << fmt::format("{:.1e}", a.relDtP999)
+       << " |\n";
+  });
 }
 
 void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const ReportData& data) {
@@ -331,16 +337,13 @@ void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const Repo
         "whose range the walk tested, per hierarchy level, finest first.\n\n"
      << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests | blocks |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& t : data.terrains())
-    for (const std::string& s : config.run.raySets)
-      for (const std::string m : {"dda", "dda-nocellbounds", "dda-flat"}) {
-        const Record* r = findRecord(data.records, t, s, m, 1);
-        if (!r || !r->hasStats) continue;
-        md << "| " << t << " | " << s << " | " << m << " | " << fmt::format("{:.3f}", r->boxRays) << " | "
-           << fmt::format("{:.2f}", r->cellsVisited) << " | " << fmt::format("{:.2f}", r->cellsPassed) << " | "
-           << fmt::format("{:.2f}", r->triangleTests) << " | "
-           << (r->blocksVisited.empty() ? "—" : blockVisits(r->blocksVisited)) << " |\n";
-      }
+  forEachRow(config, data, {"dda", "dda-nocellbounds", "dda-flat"}, [&](const Record& r) {
+    if (!r.hasStats) return;
+    md << "| " << r.terrain << " | " << r.raySet << " | " << r.method << " | " << fmt::format("{:.3f}", r.boxRays)
+       << " | " << fmt::format("{:.2f}", r.cellsVisited) << " | " << fmt::format("{:.2f}", r.cellsPassed) << " | "
+       << fmt::format("{:.2f}", r.triangleTests) << " | "
+       << (r.blocksVisited.empty() ? "—" : blockVisits(r.blocksVisited)) << " |\n";
+  });
 }
 
 void writeTerrains(std::ostream& md, const ReportData& data) {
