@@ -7,10 +7,9 @@
 
 namespace hfe::render {
 
+// An aggregate: Vec3f{x, y, z}, or {} for zero.
 struct Vec3f {
   float x = 0, y = 0, z = 0;
-  Vec3f() = default;
-  constexpr Vec3f(float x_, float y_, float z_) : x(x_), y(y_), z(z_) {}
   float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
   float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
 };
