@@ -32,8 +32,8 @@ hfe_internal_headers(hfembree_internal core DIR ${CMAKE_CURRENT_SOURCE_DIR}/core
 target_link_libraries(hfembree_internal INTERFACE hfembree)
 
 # The parts below are clients of the core through its public header; each folder owns its targets, the
-# tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) and
-# hfe_terrain (the fBm generator) serve the tools and the tests alike.
+# tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) serves
+# the tools, the tests and the Python module; hfe_terrain (the fBm generator) the tools and the tests.
 if(HFE_BUILD_IO)
   add_subdirectory(io)
 endif()
@@ -41,8 +41,10 @@ if(HFE_BUILD_TOOLS)
   # All three tools parse their options with CLI11 (Debian libcli11-dev, header-only).
   find_package(CLI11 CONFIG REQUIRED)
 endif()
-if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS OR hfe_build_python)
   add_subdirectory(util)
+endif()
+if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS)
   add_subdirectory(terrain)
 endif()
 if(HFE_BUILD_TOOLS)
@@ -50,7 +52,7 @@ if(HFE_BUILD_TOOLS)
   add_subdirectory(bench)
   # viewer_offline, the tracer's command line, at build/viewer_offline as the README runs it.
   add_executable(viewer_offline viewer_offline.cpp)
-  target_link_libraries(viewer_offline PRIVATE hfembree_render CLI11::CLI11)
+  target_link_libraries(viewer_offline PRIVATE hfembree_render CLI11::CLI11 fmt::fmt)
   target_compile_options(viewer_offline PRIVATE -Wall -Wextra)
   set_target_properties(viewer_offline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
@@ -61,19 +63,20 @@ endif()
 if(HFE_INSTALL)
   include(CMakePackageConfigHelpers)
   set(hfe_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/hfembree)
-  install(TARGETS hfembree EXPORT hfembreeTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
-  install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/hfembree.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
-  install(EXPORT hfembreeTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
-  if(TARGET hfembree_io)
-    install(TARGETS hfembree_io EXPORT hfembreeIoTargets
+  # A library of the package: its target in the export set `export`, its public header, and the export's
+  # targets file.
+  function(hfe_install_library target header export)
+    install(TARGETS ${target} EXPORT ${export}
       ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
       LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT hfembree
       RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT hfembree)
-    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/io.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree COMPONENT hfembree)
-    install(EXPORT hfembreeIoTargets NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree
+      COMPONENT hfembree)
+    install(EXPORT ${export} NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
+  endfunction()
+  hfe_install_library(hfembree hfembree.h hfembreeTargets)
+  if(TARGET hfembree_io)
+    hfe_install_library(hfembree_io io.h hfembreeIoTargets)
     # The installed io component repairs Debian 12's OpenImageIO target as the build does.
     install(FILES ${PROJECT_SOURCE_DIR}/cmake/OpenImageIO.cmake DESTINATION ${hfe_cmake_dir}
       RENAME hfembreeFindOpenImageIO.cmake COMPONENT hfembree)

@@ -7,19 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "io/float_text.h"
 #include "io/raster_grid.h"
+#include "io/read_file.h"
 
 namespace fs = std::filesystem;
 
 namespace hfe::io {
 
 namespace {
-
-std::string degrees(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 struct Tile {
   int lat, lon;
@@ -47,8 +43,8 @@ std::string srtmTileName(int latitude, int longitude) {
 }
 
 HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const RasterOptions& options) {
-  const std::string boxText = "latitude " + degrees(box.south) + ".." + degrees(box.north) + ", longitude " +
-                              degrees(box.west) + ".." + degrees(box.east);
+  const std::string boxText = "latitude " + detail::floatText(box.south) + ".." + detail::floatText(box.north) +
+                              ", longitude " + detail::floatText(box.west) + ".." + detail::floatText(box.east);
   const std::string where = folder + ": SRTM mosaic of " + boxText;
   if (!(box.south >= -90 && box.north <= 90 && box.south < box.north && box.west >= -180 && box.east <= 180 &&
         box.west < box.east))
@@ -100,8 +96,9 @@ HeightGrid loadSrtmMosaic(const std::string& folder, const LatLonBox& box, const
   raster.isVoid.assign(n, 1);
 
   for (const Tile& t : tiles) {
-    const std::vector<unsigned char> bytes = detail::readFileBytes(t.path.string());
-    if (detail::srtmSide(bytes.size()) != side) throw Error(detail::srtmSizeError(t.path.string(), bytes.size()));
+    const std::string file = detail::readFile(t.path.string());
+    const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+    if (detail::srtmSide(file.size()) != side) throw Error(detail::srtmSizeError(t.path.string(), file.size()));
     const int64_t tileCol = int64_t(t.lon - lon0) * n1, tileRow = int64_t(t.lat - lat0) * n1;
     for (uint32_t tr = 0; tr < side; ++tr) {
       const int64_t row = tileRow + (n1 - tr);  // from the south, over the whole tiles
