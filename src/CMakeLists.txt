@@ -1,10 +1,11 @@
 # The core library: Embree only.
 include(GNUInstallDirs)
 # Its parts are in core/ (the heightfield, the hierarchy, the walk, the cell test, the reference mesh,
-# shading normals); hf_usergeom.cpp is the Embree glue alone.
+# shading normals, hit points); hf_usergeom.cpp is the Embree glue alone.
 add_library(hfembree
   core/heightfield.cpp
   core/hierarchy.cpp
+  core/hit_point.cpp
   core/shading_normals.cpp
   core/triangle_mesh.cpp
   hf_usergeom.cpp)

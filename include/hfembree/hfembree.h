@@ -186,6 +186,25 @@ void releaseHeightfieldGeometry(RTCGeometry geometry);
 // Throws hfe::Error if the geometry has none.
 Vec3 shadingNormal(RTCGeometry geometry, unsigned primID, float u, float v);
 
+// A hit's point and how far rounding may have moved it: for each axis, |exact - p| <= error, where exact is
+// the point the hit names exactly, (1-u-v)*v0 + u*v1 + v*v2 over the float vertices of its triangle.
+struct HitPoint {
+  Vec3 p;
+  Vec3 error;
+};
+// The point of a hit (primID, u, v) of either geometry, in the heightfield's own space, with its bound.
+// Embree's convention: u weights the triangle's second vertex, v its third (the triangles as
+// newTriangleGeometry lists them). Takes the heightfield, not a geometry; hfe::Error for a primID past
+// hf.triangleCount().
+HitPoint hitPoint(const Heightfield& hf, unsigned primID, float u, float v);
+// The origin of a secondary ray of direction w that leaves the hit (a shadow or reflection ray), to trace
+// with tnear = 0: p moved along Ng (the geometric normal Embree reports, any length) to w's side, by the
+// most the error box reaches along it, each coordinate then one float further from p. The exact plane of
+// the triangle is behind it, so the ray does not find its own triangle again (pbrt-v4's offset). In the
+// same space as hit and Ng: for a heightfield inside an instance, object space. hfe::Error if Ng is zero
+// or not finite.
+Vec3 offsetRayOrigin(const HitPoint& hit, const Vec3& Ng, const Vec3& w);
+
 // Bytes the library itself holds for a heightfield geometry: heights, block ranges, normals if any.
 // Embree's own allocations for it are not included (measure those with a device memory monitor).
 size_t heightfieldGeometryBytes(RTCGeometry geometry);
