@@ -20,3 +20,13 @@ hfe_add_test(test_embree_api SOURCES test_embree_api.cpp LIBS ${hfe_core_test_li
 hfe_add_test(test_stability SOURCES test_stability.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_watertight SOURCES test_watertight.cpp LIBS ${hfe_core_test_libs})
 hfe_add_test(test_quantized SOURCES test_quantized.cpp LIBS ${hfe_core_test_libs})
+# hitPoint and offsetRayOrigin: 1M rays a case (fBm, far from the origin, and with the loaders an SRTM tile);
+# a tenth of them under the sanitizers, where the full count would take minutes.
+hfe_add_test(test_hit_point SOURCES test_hit_point.cpp LIBS ${hfe_core_test_libs})
+if(TARGET hfembree_io)
+  target_link_libraries(test_hit_point PRIVATE hfembree_io)
+  target_compile_definitions(test_hit_point PRIVATE HFE_TEST_WITH_IO=1)
+endif()
+if(HFE_SANITIZE)
+  target_compile_definitions(test_hit_point PRIVATE HFE_HIT_POINT_RAYS=100000)
+endif()

@@ -199,10 +199,12 @@ struct HitPoint {
 HitPoint hitPoint(const Heightfield& hf, unsigned primID, float u, float v);
 // The origin of a secondary ray of direction w that leaves the hit (a shadow or reflection ray), to trace
 // with tnear = 0: p moved along Ng (the geometric normal Embree reports, any length) to w's side, by the
-// most the error box reaches along it, each coordinate then one float further from p. The exact plane of
-// the triangle is behind it, so the ray does not find its own triangle again (pbrt-v4's offset). In the
-// same space as hit and Ng: for a heightfield inside an instance, object space. hfe::Error if Ng is zero
-// or not finite.
+// most the error box reaches along it, each coordinate then one float further from p (pbrt-v4's offset).
+// The triangle's exact plane is then strictly behind the origin, and neither geometry finds the triangle
+// again (tests/test_hit_point.cpp: none of 14 million such rays; from p itself, about half do). In the
+// space of hit and Ng: for a heightfield inside an instance, object space (an application that maps the
+// origin to world space, and Embree mapping it back, must widen the error by their rounding). hfe::Error
+// if Ng is zero or not finite.
 Vec3 offsetRayOrigin(const HitPoint& hit, const Vec3& Ng, const Vec3& w);
 
 // Bytes the library itself holds for a heightfield geometry: heights, block ranges, normals if any.
