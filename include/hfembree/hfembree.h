@@ -197,6 +197,8 @@ struct HitPoint {
 // newTriangleGeometry lists them). Takes the heightfield, not a geometry; hfe::Error for a primID past
 // hf.triangleCount().
 HitPoint hitPoint(const Heightfield& hf, unsigned primID, float u, float v);
+// The same for any triangle (v0, v1, v2) and hit (u, v) on it, such as a mesh of the application's own.
+HitPoint hitPoint(const Vec3& v0, const Vec3& v1, const Vec3& v2, float u, float v);
 // The origin of a secondary ray of direction w that leaves the hit (a shadow or reflection ray), to trace
 // with tnear = 0: p moved along Ng (the geometric normal Embree reports, any length) to w's side, by the
 // most the error box reaches along it, each coordinate then one float further from p (pbrt-v4's offset).

@@ -47,19 +47,21 @@ Axis interpolate(float a0, float a1, float a2, float b1, float b2) {
 
 }  // namespace
 
+HitPoint hitPoint(const Vec3& v0, const Vec3& v1, const Vec3& v2, float u, float v) {
+  const Axis x = interpolate(v0.x, v1.x, v2.x, u, v);
+  const Axis y = interpolate(v0.y, v1.y, v2.y, u, v);
+  const Axis z = interpolate(v0.z, v1.z, v2.z, u, v);
+  return {{x.p, y.p, z.p}, {x.error, y.error, z.error}};
+}
+
 HitPoint hitPoint(const Heightfield& hf, unsigned primID, float u, float v) {
   if (primID >= hf.triangleCount())
     throw Error("hitPoint: primID " + std::to_string(primID) + " is not a triangle of this " + std::to_string(hf.nx()) +
                 "x" + std::to_string(hf.ny()) + " heightfield (it has " + std::to_string(hf.triangleCount()) + ")");
   const CellTriangle c = cellOfPrimitive(hf, primID);
   // The triangle's vertices in Embree's order, as newTriangleGeometry lists them.
-  const Vec3 v0 = hf.vertex(c.i, c.j);
-  const Vec3 v1 = c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1);
-  const Vec3 v2 = c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1);
-  const Axis x = interpolate(v0.x, v1.x, v2.x, u, v);
-  const Axis y = interpolate(v0.y, v1.y, v2.y, u, v);
-  const Axis z = interpolate(v0.z, v1.z, v2.z, u, v);
-  return {{x.p, y.p, z.p}, {x.error, y.error, z.error}};
+  if (c.k == 0) return hitPoint(hf.vertex(c.i, c.j), hf.vertex(c.i + 1, c.j), hf.vertex(c.i + 1, c.j + 1), u, v);
+  return hitPoint(hf.vertex(c.i, c.j), hf.vertex(c.i + 1, c.j + 1), hf.vertex(c.i, c.j + 1), u, v);
 }
 
 Vec3 offsetRayOrigin(const HitPoint& hit, const Vec3& Ng, const Vec3& w) {
