@@ -9,6 +9,11 @@ if(TARGET hf_terrain)
   target_compile_definitions(test_render_scenes PRIVATE HFE_HF_TERRAIN="$<TARGET_FILE:hf_terrain>")
   add_dependencies(test_render_scenes hf_terrain)
 endif()
+# Secondary rays from heightfield hits through instances, and from meshes, never find their own triangle.
+hfe_add_test(test_render_spawn SOURCES test_render_spawn.cpp LIBS hfembree_render hfe_terrain)
+if(HFE_SANITIZE)
+  target_compile_definitions(test_render_spawn PRIVATE HFE_RENDER_REDUCED=1)
+endif()
 hfe_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS hfembree_render)
 target_compile_definitions(test_render_cli PRIVATE HFE_VIEWER_OFFLINE="$<TARGET_FILE:viewer_offline>"
                                                    HFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -22,7 +22,7 @@ Rgb DirectLighting::li(const Ray& ray, int depth, uint64_t* rays) const {
       const Rgb f = bsdf.f(wo, ls.wi);
       if (f.isBlack()) continue;
       ++*rays;
-      if (scene_.occluded({sp.p, ls.shadowDir, hit.rayEpsilon, ls.tFar})) continue;
+      if (scene_.occluded(scene_.spawnRay(hit, ls.shadowDir, ls.tFar))) continue;
       l += f * ls.li * absDot(ls.wi, sp.ns);
     }
   }
@@ -31,7 +31,7 @@ Rgb DirectLighting::li(const Ray& ray, int depth, uint64_t* rays) const {
     const Vec3f wi = -wo + 2 * dot(wo, n) * n;
     const Rgb kr = bsdf.specularReflectance();
     if (!kr.isBlack() && absDot(wi, n) != 0)
-      l += kr * li({sp.p, wi, hit.rayEpsilon, std::numeric_limits<float>::infinity()}, depth + 1, rays);
+      l += kr * li(scene_.spawnRay(hit, wi, std::numeric_limits<float>::infinity()), depth + 1, rays);
   }
   return l;
 }

@@ -52,6 +52,58 @@ void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToW
   *t = float(bt), *u = float(cu), *v = float(cv);
 }
 
+// A ray leaving a heightfield hit in world direction dir. Its origin is offset in object space, where the
+// hit's error bound is (hfe::offsetRayOrigin), and mapped to world space in double, rounded once. Then
+// Embree maps it back with its own float inverse W of the matrix (an adjugate over the determinant),
+// three products and sums a coordinate. Counting those roundings, with the adjugate's cancellations
+// bounded by Hadamard's ratio H = |c0||c1||c2| / |det| of the linear part's columns (1 for rotations and
+// scales, larger with shear), the origin Embree tests from is within
+//   E_a = gamma(64) * H * |W_a|_1 * max_j (|o_j| + |t_j|)      (t the translation, o the world origin)
+// of ours on each object axis, ours included (test_render_spawn measures under 2 u of the terms). Moving
+// the origin along the normal by E as well puts it under the neighbouring triangle of a concave crease,
+// where a shadow ray then meets that triangle (tried: texture.pbrt, 19 of 230,000 shadow rays). So, as
+// pbrt-v4 does for a ray mapped into an instance, that error is taken along the ray: tnear is where the
+// ray, rising by n.w a unit of t, has climbed past E's reach along n. A ray too close to the plane to
+// climb at all starts past twice the triangle's longest edge, beyond any point of it.
+Ray instancedSpawnRay(const Transform& objectToWorld, const SurfaceHit& hit, Vec3f dir, float tFar) {
+  const auto& m = objectToWorld.matrix().m;
+  const auto& mi = objectToWorld.inverseMatrix().m;
+  double w[3];
+  for (int a = 0; a < 3; ++a) w[a] = double(mi[a][0]) * dir.x + double(mi[a][1]) * dir.y + double(mi[a][2]) * dir.z;
+  const hfe::Vec3 o = hfe::offsetRayOrigin(hit.surfacePoint, hit.surfaceNg, {float(w[0]), float(w[1]), float(w[2])});
+  const double q[3] = {o.x, o.y, o.z};
+  float ow[3];
+  double col[3] = {0, 0, 0}, reach = 0, dirReach = 0;
+  for (int r = 0; r < 3; ++r) {
+    ow[r] = float(m[r][0] * q[0] + m[r][1] * q[1] + m[r][2] * q[2] + m[r][3]);
+    for (int c = 0; c < 3; ++c) col[c] += double(m[r][c]) * m[r][c];
+    reach = std::max(reach, std::fabs(double(ow[r])) + std::fabs(m[r][3]));
+    dirReach = std::max(dirReach, std::fabs(double(dir[r])));
+  }
+  const double det = m[0][0] * (double(m[1][1]) * m[2][2] - double(m[1][2]) * m[2][1]) -
+                     m[0][1] * (double(m[1][0]) * m[2][2] - double(m[1][2]) * m[2][0]) +
+                     m[0][2] * (double(m[1][0]) * m[2][1] - double(m[1][1]) * m[2][0]);
+  constexpr double u = 0x1p-24, gamma64 = 64 * u / (1 - 64 * u);  // float's unit roundoff; pbrt's gamma(64)
+  const double scale = gamma64 * std::sqrt(col[0] * col[1] * col[2]) / std::fabs(det);
+  // Along the unit normal: how far E reaches, how fast the ray climbs, and what the same rounding of the
+  // direction Embree maps (no translation) may take from that.
+  const hfe::Vec3& ng = hit.surfaceNg;
+  const double len = std::sqrt(double(ng.x) * ng.x + double(ng.y) * ng.y + double(ng.z) * ng.z);
+  const double n[3] = {ng.x / len, ng.y / len, ng.z / len};
+  double errReach = 0, dirErr = 0, climb = 0, wlen = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double row = std::fabs(mi[a][0]) + std::fabs(mi[a][1]) + std::fabs(mi[a][2]);
+    errReach += std::fabs(n[a]) * scale * row * reach;
+    dirErr += std::fabs(n[a]) * scale * row * dirReach;
+    climb += n[a] * w[a];
+    wlen += w[a] * w[a];
+  }
+  climb = std::fabs(climb);  // the origin is on w's side: the ray climbs away from the plane
+  const double cap = 2 * hit.surfaceExtent / std::sqrt(wlen);
+  const double tNear = climb > dirErr ? std::min(errReach / (climb - dirErr), cap) : cap;
+  return {{ow[0], ow[1], ow[2]}, dir, float(tNear * (1 + 4 * u)), tFar};
+}
+
 }  // namespace
 
 struct RenderScene::ShapeData {
@@ -198,6 +250,16 @@ void RenderScene::addTriangleMesh(const ShapeDesc& s, ShapeData* d) {
   shapeOfTopGeometry_[id] = int(shapes_.size());
 }
 
+Ray RenderScene::spawnRay(const SurfaceHit& hit, Vec3f dir, float tFar) const {
+  if (!hit.hasSurfacePoint) return {hit.sp.p, dir, hit.rayEpsilon, tFar};
+  const ShapeData& d = *shapes_[size_t(hit.shape)];
+  if (d.desc->kind == ShapeKind::TriangleMesh) {  // in world space: no instance to map through
+    const hfe::Vec3 o = hfe::offsetRayOrigin(hit.surfacePoint, hit.surfaceNg, {dir.x, dir.y, dir.z});
+    return {{o.x, o.y, o.z}, dir, 0, tFar};
+  }
+  return instancedSpawnRay(d.objectToWorld, hit, dir, tFar);
+}
+
 bool RenderScene::occluded(const Ray& ray) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -234,7 +296,9 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
   sp.p = ray.org + ray.dir * t;
   out->material = d.desc->material;
   out->shape = shapeOfTopGeometry_[top];
-  out->rayEpsilon = 1e-3f * t;
+  out->primID = prim;
+  out->rayEpsilon = 0;
+  out->hasSurfacePoint = false;
   switch (d.desc->kind) {
     case ShapeKind::Heightfield: {
       // The normal and (s, t) come from the heightfield's own vertices and the hit's (primID, u, v), the
@@ -245,7 +309,12 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
       const hfe::Vec3 b = c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1);
       const hfe::Vec3 e = c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1);
       const Vec3f e1{b.x - a.x, b.y - a.y, b.z - a.z}, e2{e.x - a.x, e.y - a.y, e.z - a.z};
-      sp.ng = normalize(d.objectToWorld.normal(cross(e1, e2)));
+      const Vec3f ng = cross(e1, e2);
+      sp.ng = normalize(d.objectToWorld.normal(ng));
+      out->hasSurfacePoint = true;
+      out->surfacePoint = hfe::hitPoint(hf, prim, u, v);
+      out->surfaceNg = {ng.x, ng.y, ng.z};
+      out->surfaceExtent = std::sqrt(std::max({lengthSquared(e1), lengthSquared(e2), lengthSquared(e2 - e1)}));
       if (d.normals) {
         const hfe::Vec3 n = d.normals->interpolate(prim, u, v);
         sp.ns = normalize(d.objectToWorld.normal({n.x, n.y, n.z}));
@@ -266,8 +335,17 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
       const ShapeDesc& s = *d.desc;
       const uint32_t i0 = s.indices[3 * prim], i1 = s.indices[3 * prim + 1], i2 = s.indices[3 * prim + 2];
       const float b0 = 1 - u - v;
-      sp.ng = normalize(cross(d.p[i1] - d.p[i0], d.p[i2] - d.p[i0]));
+      const Vec3f ng = cross(d.p[i1] - d.p[i0], d.p[i2] - d.p[i0]);
+      sp.ng = normalize(ng);
       sp.ns = sp.ng;
+      const auto vec = [](Vec3f a) { return hfe::Vec3{a.x, a.y, a.z}; };
+      if (std::isfinite(lengthSquared(ng)) && lengthSquared(ng) > 0) {
+        out->hasSurfacePoint = true;
+        out->surfacePoint = hfe::hitPoint(vec(d.p[i0]), vec(d.p[i1]), vec(d.p[i2]), u, v);
+        out->surfaceNg = vec(ng);
+      } else {
+        out->rayEpsilon = 1e-3f * t;  // a sliver with no normal in float: pbrt-v2's epsilon
+      }
       if (!d.n.empty()) {
         const Vec3f n = b0 * d.n[i0] + u * d.n[i1] + v * d.n[i2];
         if (lengthSquared(n) > 0) sp.ns = normalize(n);

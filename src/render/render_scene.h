@@ -49,7 +49,15 @@ struct SurfaceHit {
   ShadingPoint sp;
   int material = 0;
   int shape = 0;         // index into SceneDesc::shapes
-  float rayEpsilon = 0;  // as pbrt-v2: 1e-3 t for triangles and heightfields, 5e-4 t for quadrics
+  unsigned primID = 0;   // the shape's primitive that was hit
+  float rayEpsilon = 0;  // as pbrt-v2, 5e-4 t for quadrics: the tnear of the rays that leave them
+  // Triangles (heightfields and meshes): the hit point in the space the triangle is stored in (a
+  // heightfield's object space, a mesh's world space) with its rounding bound (hfe::hitPoint), and the
+  // triangle's normal there, from which rays leave without an epsilon (RenderScene::spawnRay).
+  bool hasSurfacePoint = false;
+  hfe::HitPoint surfacePoint;
+  hfe::Vec3 surfaceNg;
+  float surfaceExtent = 0;  // heightfields: the triangle's longest edge, in object space
 };
 
 class RenderScene {
@@ -62,6 +70,11 @@ class RenderScene {
 
   bool intersect(const Ray& ray, SurfaceHit* hit) const;
   bool occluded(const Ray& ray) const;
+  // The ray from a hit in direction dir up to tFar (a shadow or reflection ray) that does not find the hit
+  // surface again: from a triangle, offset past the hit point's error (hfe::offsetRayOrigin), from a
+  // heightfield with a tnear that covers the instance's mapping of the origin; from a quadric, pbrt-v2's
+  // tnear = rayEpsilon.
+  Ray spawnRay(const SurfaceHit& hit, Vec3f dir, float tFar) const;
 
   const SceneDesc& desc() const { return desc_; }
   const TextureSet& textures() const { return *textures_; }
