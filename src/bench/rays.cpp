@@ -117,23 +117,27 @@ Vec3 shadowLight(const Heightfield& hf) {
 
 RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits) {
   const Vec3d light = toDouble(shadowLight(hf));
-  const Placement& p = hf.placement();
-  // Off the surface along its normal by a thousandth of a cell, so the ray cannot hit its own triangle.
-  const double offset = 1e-3 * std::min(std::abs(p.dx), std::abs(p.dy));
   RaySet set{"shadow", true, {}};
   for (size_t n = 0; n < camera.rays.size(); ++n) {
     const Hit& h = cameraHits[n];
     if (!h.hit()) continue;
     const Ray& r = camera.rays[n];
     const Vec3d o{r.org[0], r.org[1], r.org[2]}, d{r.dir[0], r.dir[1], r.dir[2]};
-    const Vec3d hitPoint = o + double(h.t) * d;
     const CellTriangle c = cellOfPrimitive(hf, h.primID);
-    const Vec3d v0 = toDouble(hf.vertex(c.i, c.j)), v2 = toDouble(hf.vertex(c.i + 1, c.j + 1));
-    const Vec3d v1 = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i, c.j + 1));
-    Vec3d normal = normalize(cross(v1 - v0, v2 - v0));
-    if (dot(normal, d) > 0) normal = -1.0 * normal;
-    const Vec3d origin = hitPoint + offset * normal;
-    set.rays.push_back(makeRay(origin, light - origin, 1.0f));
+    const Vec3d v0 = toDouble(hf.vertex(c.i, c.j));
+    const Vec3d v1 = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1));
+    const Vec3d v2 = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1));
+    // The hit's barycentrics on its pbrt triangle, from t: the reference may be the grid geometry, whose
+    // u, v are the tile's. The triangle is a graph over (x, y), so its 2x2 system in x and y gives them.
+    const Vec3d e1 = v1 - v0, e2 = v2 - v0, q = o + double(h.t) * d - v0;
+    const double det = e1.x * e2.y - e1.y * e2.x;
+    const double b1 = std::clamp((q.x * e2.y - q.y * e2.x) / det, 0.0, 1.0);
+    const double b2 = std::clamp((e1.x * q.y - e1.y * q.x) / det, 0.0, 1.0 - b1);
+    // Off the surface towards the light past the hit point's rounding error (hfe::offsetRayOrigin), so the
+    // ray cannot hit its own triangle; it then reaches the light at t = 1.
+    const HitPoint p = hitPoint(hf, h.primID, float(b1), float(b2));
+    const Vec3 origin = offsetRayOrigin(p, util::toFloat(cross(e1, e2)), util::toFloat(light - toDouble(p.p)));
+    set.rays.push_back(makeRay(toDouble(origin), light - toDouble(origin), 1.0f));
   }
   return set;
 }
