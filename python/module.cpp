@@ -34,6 +34,7 @@ namespace py = pybind11;
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // ---- argument checks ----------------------------------------------------------------------------------
 
@@ -192,6 +193,7 @@ struct Hits {
   py::array_t<float> t;
   py::array_t<uint32_t> primId;
   py::array_t<float> uv, normal;
+  py::array_t<float> point, pointError;  // hfe::hitPoint of each hit; NaN rows for misses
 };
 
 // The heightfield, its own device and a scene holding only its DDA geometry.
@@ -220,12 +222,19 @@ class PyHeightfield {
 
   Hits intersect(const RayBatch& b) {
     const size_t n = b.n;
-    Hits h{py::array_t<float>(py::ssize_t(n)), py::array_t<uint32_t>(py::ssize_t(n)),
-           py::array_t<float>({py::ssize_t(n), py::ssize_t(2)}), py::array_t<float>({py::ssize_t(n), py::ssize_t(3)})};
+    const py::ssize_t rows = py::ssize_t(n);
+    Hits h{py::array_t<float>(rows),
+           py::array_t<uint32_t>(rows),
+           py::array_t<float>({rows, py::ssize_t(2)}),
+           py::array_t<float>({rows, py::ssize_t(3)}),
+           py::array_t<float>({rows, py::ssize_t(3)}),
+           py::array_t<float>({rows, py::ssize_t(3)})};
     float* t = h.t.mutable_data();
     uint32_t* prim = h.primId.mutable_data();
     float* uv = h.uv.mutable_data();
     float* normal = h.normal.mutable_data();
+    float* point = h.point.mutable_data();
+    float* pointError = h.pointError.mutable_data();
     forEachRay(b, [&](RTCIntersectContext* context, const RTCRay& ray, size_t k) {
       RTCRayHit rh;
       rh.ray = ray;
@@ -238,6 +247,7 @@ class PyHeightfield {
         prim[k] = RTC_INVALID_GEOMETRY_ID;
         uv[2 * k] = uv[2 * k + 1] = 0;
         normal[3 * k] = normal[3 * k + 1] = normal[3 * k + 2] = 0;
+        for (int a = 0; a < 3; ++a) point[3 * k + a] = pointError[3 * k + a] = kNaN;
         return;
       }
       t[k] = rh.ray.tfar;
@@ -249,6 +259,9 @@ class PyHeightfield {
       normal[3 * k] = rh.hit.Ng_x * inv;
       normal[3 * k + 1] = rh.hit.Ng_y * inv;
       normal[3 * k + 2] = rh.hit.Ng_z * inv;
+      const hfe::HitPoint p = hfe::hitPoint(hf_, rh.hit.primID, rh.hit.u, rh.hit.v);
+      point[3 * k] = p.p.x, point[3 * k + 1] = p.p.y, point[3 * k + 2] = p.p.z;
+      pointError[3 * k] = p.error.x, pointError[3 * k + 1] = p.error.y, pointError[3 * k + 2] = p.error.z;
     });
     device_.check("intersect");
     return h;
@@ -315,6 +328,30 @@ class PyHeightfield {
   RTCScene scene_ = nullptr;
   RTCGeometry geometry_ = nullptr;
 };
+
+// Origins for rays leaving the hits in the given directions (hfe::offsetRayOrigin); NaN rows for misses.
+py::array_t<float> offsetOrigins(const Hits& hits, py::handle directions) {
+  const FloatArray d = vectors(directions, "directions");
+  const size_t n = size_t(hits.t.shape(0));
+  if (size_t(d.shape(0)) != n)
+    argError("directions", "has " + std::to_string(d.shape(0)) + " rays, hits has " + std::to_string(n));
+  py::array_t<float> out({py::ssize_t(n), py::ssize_t(3)});
+  float* o = out.mutable_data();
+  const float *t = hits.t.data(), *p = hits.point.data(), *e = hits.pointError.data(), *ng = hits.normal.data();
+  const float* w = d.data();
+  for (size_t k = 0; k < n; ++k) {
+    if (!(t[k] < kInf)) {
+      o[3 * k] = o[3 * k + 1] = o[3 * k + 2] = kNaN;
+      continue;
+    }
+    const hfe::HitPoint hp{{p[3 * k], p[3 * k + 1], p[3 * k + 2]}, {e[3 * k], e[3 * k + 1], e[3 * k + 2]}};
+    // The normalised normal: the direction of Embree's Ng, all the offset needs.
+    const hfe::Vec3 q =
+        hfe::offsetRayOrigin(hp, {ng[3 * k], ng[3 * k + 1], ng[3 * k + 2]}, {w[3 * k], w[3 * k + 1], w[3 * k + 2]});
+    o[3 * k] = q.x, o[3 * k + 1] = q.y, o[3 * k + 2] = q.z;
+  }
+  return out;
+}
 
 // Embree's bytes for the same surface as a native triangle mesh in a default scene (hf_bench's "bvh"),
 // measured on a device of its own and freed again.
@@ -484,11 +521,20 @@ uv:      (N, 2) float32, Embree's barycentrics of the hit in that triangle: p = 
          0 where missed.
 normal:  (N, 3) float32, the geometric normal: Embree's unnormalised Ng = cross(v1-v0, v2-v0), normalised
          (it points to +z, up, for dx, dy > 0, whichever side the ray came from); 0 where missed.
-hit:     (N,) bool, t < inf.)")
+point:   (N, 3) float32, the hit point (1-u-v) v0 + u v1 + v v2 from prim_id and uv (hfe::hitPoint), on
+         the triangle within point_error; NaN where missed (a miss has no point, and NaN cannot pass for
+         one).
+point_error: (N, 3) float32, per axis a bound of |exact point - point|, the exact point being that
+         interpolation in exact arithmetic over the float vertices; NaN where missed.
+hit:     (N,) bool, t < inf.
+
+offset_origins(hits, directions) turns point and point_error into origins for shadow or reflection rays.)")
       .def_readonly("t", &Hits::t)
       .def_readonly("prim_id", &Hits::primId)
       .def_readonly("uv", &Hits::uv)
       .def_readonly("normal", &Hits::normal)
+      .def_readonly("point", &Hits::point)
+      .def_readonly("point_error", &Hits::pointError)
       .def_property_readonly("hit",
                              [](const Hits& h) {
                                const size_t n = size_t(h.t.shape(0));
@@ -505,6 +551,14 @@ hit:     (N,) bool, t < inf.)")
         for (py::ssize_t k = 0; k < h.t.shape(0); ++k) hits += t[k] < kInf;
         return "<hfembree.Hits: " + std::to_string(h.t.shape(0)) + " rays, " + std::to_string(hits) + " hits>";
       });
+
+  m.def("offset_origins", &offsetOrigins, py::arg("hits"), py::arg("directions"),
+        R"((N, 3) float32 origins for rays leaving the hits of Heightfield.intersect() in the given directions,
+shadow or reflection rays, to trace with tnear=0 (hfe::offsetRayOrigin): each hit's point moved along its
+normal, to the side its direction leaves by, past point_error, and then one float further on each axis.
+Such a ray does not find its own triangle again, where one from hits.point itself does about half the
+time. directions: (N, 3), one a hit, any length (checked as intersect() checks them). Rows of misses are
+NaN: select hits.hit before tracing, as intersect() rejects NaN origins.)");
 
   py::class_<PyHeightfield>(m, "Heightfield", kHeightfieldDoc)
       .def(py::init(&fromArray), py::arg("heights"), py::arg("x0") = 0.0f, py::arg("y0") = 0.0f, py::arg("dx") = 1.0f,
@@ -549,7 +603,9 @@ hit:     (N,) bool, t < inf.)")
             return h.intersect(rayBatch(origins, directions, tnear, tfar));
           },
           py::arg("origins"), py::arg("directions"), py::arg("tnear") = 0.0f, py::arg("tfar") = kInf,
-          (std::string("The nearest hit of each ray, as Hits (t, prim_id, uv, normal, hit).\n") + kRayArgsDoc).c_str())
+          (std::string("The nearest hit of each ray, as Hits (t, prim_id, uv, normal, point, point_error, hit).\n") +
+           kRayArgsDoc)
+              .c_str())
       .def(
           "occluded",
           [](PyHeightfield& h, py::object origins, py::object directions, py::object tnear, py::object tfar) {

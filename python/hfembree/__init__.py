@@ -4,16 +4,17 @@
     hf = hfembree.Heightfield(heights, x0=0.0, y0=0.0, dx=1.0, dy=1.0)  # heights: (ny, nx), row j = y
     hf = hfembree.load("N44W072.hgt", voids="interpolate")               # any format hfe::io reads
     hits = hf.intersect(origins, directions, tnear=0.0, tfar=np.inf)     # (N, 3) float32 or float64
-    hits.t, hits.prim_id, hits.uv, hits.normal, hits.hit
+    hits.t, hits.prim_id, hits.uv, hits.normal, hits.point, hits.point_error, hits.hit
+    shadow_origins = hfembree.offset_origins(hits, sun)                  # (N, 3): trace with tnear=0
     blocked = hf.occluded(origins, directions)                           # (N,) bool
 
 Errors: bad arguments (shape, dtype, NaN, lengths) raise ValueError naming the argument; errors of the
 C++ library (hfe::Error: invalid placement, missing or malformed files) raise hfembree.Error, a
 subclass of ValueError; an Embree failure raises RuntimeError.
 """
-from ._hfembree import Error, Heightfield, Hits, INVALID_ID, __version__, has_io
+from ._hfembree import Error, Heightfield, Hits, INVALID_ID, __version__, has_io, offset_origins
 
-__all__ = ["Error", "Heightfield", "Hits", "INVALID_ID", "__version__", "has_io"]
+__all__ = ["Error", "Heightfield", "Hits", "INVALID_ID", "__version__", "has_io", "offset_origins"]
 
 if has_io:
     from ._hfembree import load, load_raw, write_image
