@@ -36,7 +36,11 @@ std::vector<RaySet> makeRaySets(const RunConfig& config, const Terrain& terrain,
     std::vector<Hit> hits;
     traceRays(reference.scene(), sets.back(), int(config.threads.back()), &hits);
     reference.toPbrtPrimIDs(&hits);  // the shadow rays leave the hit triangle along its normal
-    RaySet s = shadowRays(hf, sets.back(), hits);
+    // Also dda16's surface, which lies up to half a step off a float terrain that has no quantization of
+    // its own (sixteenBitTerrain: relief / 65535 steps); a whole step, whatever --methods says, so that
+    // every run traces the same rays.
+    const float slack = terrain.quantization ? 0.0f : (hf.maxHeight() - hf.minHeight()) / 65535.0f;
+    RaySet s = shadowRays(hf, sets.back(), hits, slack);
     if (!wanted("camera")) sets.pop_back();
     sets.push_back(std::move(s));
   }

@@ -115,7 +115,7 @@ Vec3 shadowLight(const Heightfield& hf) {
   return {float(fr.box.lower.x - 0.3 * fr.ext), float(fr.cy + 0.2 * fr.ext), float(fr.box.upper.z + 0.4 * fr.ext)};
 }
 
-RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits) {
+RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits, float surfaceSlack) {
   const Vec3d light = toDouble(shadowLight(hf));
   RaySet set{"shadow", true, {}};
   for (size_t n = 0; n < camera.rays.size(); ++n) {
@@ -134,8 +134,11 @@ RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector
     const double b1 = std::clamp((q.x * e2.y - q.y * e2.x) / det, 0.0, 1.0);
     const double b2 = std::clamp((e1.x * q.y - e1.y * q.x) / det, 0.0, 1.0 - b1);
     // Off the surface towards the light past the hit point's rounding error (hfe::offsetRayOrigin), so the
-    // ray cannot hit its own triangle; it then reaches the light at t = 1.
-    const HitPoint p = hitPoint(hf, h.primID, float(b1), float(b2));
+    // ray cannot hit its own triangle, and past surfaceSlack in height, so that it leaves a surface that
+    // far off too: moved along the normal by |n_z| * slack, a point rises by slack above the plane. It then
+    // reaches the light at t = 1.
+    HitPoint p = hitPoint(hf, h.primID, float(b1), float(b2));
+    p.error.z += surfaceSlack;
     const Vec3 origin = offsetRayOrigin(p, util::toFloat(cross(e1, e2)), util::toFloat(light - toDouble(p.p)));
     set.rays.push_back(makeRay(toDouble(origin), light - toDouble(origin), 1.0f));
   }

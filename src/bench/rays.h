@@ -40,8 +40,11 @@ RaySet topdownRays(const Heightfield& hf, size_t count, uint64_t seed);
 RaySet grazingRays(const Heightfield& hf, size_t count, uint64_t seed);
 // Incoherent: random origins above the surface, directions uniform on the sphere, in random order.
 RaySet randomRays(const Heightfield& hf, size_t count, uint64_t seed);
-// From each hit of the camera rays (as the reference traced them) toward a point light, for rtcOccluded1.
-RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits);
+// From each hit of the camera rays (as the reference traced them) toward a point light, for rtcOccluded1:
+// from hfe::offsetRayOrigin, past the hit point's rounding and past surfaceSlack in height, the most
+// another surface the set is traced against lies off hf (dda16's lossy 16-bit heights).
+RaySet shadowRays(const Heightfield& hf, const RaySet& camera, const std::vector<Hit>& cameraHits,
+                  float surfaceSlack = 0);
 
 // The point light the shadow rays aim at.
 Vec3 shadowLight(const Heightfield& hf);
