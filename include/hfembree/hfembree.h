@@ -204,9 +204,9 @@ HitPoint hitPoint(const Vec3& v0, const Vec3& v1, const Vec3& v2, float u, float
 // most the error box reaches along it, each coordinate then one float further from p (pbrt-v4's offset).
 // The triangle's exact plane is then strictly behind the origin, and neither geometry finds the triangle
 // again (tests/test_hit_point.cpp: none of 14 million such rays; from p itself, about half do). In the
-// space of hit and Ng: for a heightfield inside an instance, object space (an application that maps the
-// origin to world space, and Embree mapping it back, must widen the error by their rounding). hfe::Error
-// if Ng is zero or not finite.
+// space of hit and Ng: for a heightfield inside an instance, object space; the rounding of the origin's
+// way to world space and Embree's back through the instance is then the application's to allow for (the
+// tracer, src/render/render_scene.cpp, takes it as a tnear). hfe::Error if Ng is zero or not finite.
 Vec3 offsetRayOrigin(const HitPoint& hit, const Vec3& Ng, const Vec3& w);
 
 // Bytes the library itself holds for a heightfield geometry: heights, block ranges, normals if any.
