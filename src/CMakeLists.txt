@@ -1,13 +1,14 @@
 # The core library: Embree only.
 include(GNUInstallDirs)
 # Its parts are in core/ (the heightfield, the hierarchy, the walk, the cell test, the reference mesh,
-# shading normals, the geometry's construction); hf_usergeom.cpp is the Embree glue alone: the bounds,
-# intersect and occluded callbacks.
+# shading normals, hit points, the geometry's construction); hf_usergeom.cpp is the Embree glue alone: the
+# bounds, intersect and occluded callbacks.
 add_library(hfembree
   core/floor.cpp
   core/heightfield.cpp
   core/heightfield_geometry.cpp
   core/hierarchy.cpp
+  core/hit_point.cpp
   core/shading_normals.cpp
   core/triangle_mesh.cpp
   hf_usergeom.cpp)
