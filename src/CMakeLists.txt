@@ -9,8 +9,13 @@ add_library(hfembree
   core/heightfield_geometry.cpp
   core/hierarchy.cpp
   core/hit_point.cpp
+  core/isa.cpp
   core/shading_normals.cpp
   core/triangle_mesh.cpp
+  core/wide_tree.cpp
+  core/wide_walk_avx2.cpp
+  core/wide_walk_avx512.cpp
+  core/wide_walk_sse2.cpp
   hf_usergeom.cpp)
 add_library(hfembree::hfembree ALIAS hfembree)
 target_include_directories(hfembree PUBLIC

@@ -2,8 +2,7 @@
 // intersect and occluded callbacks run the walk of core/traversal.h. Packets (N > 1) are traced lane by
 // lane; inactive lanes are never read for tracing nor written. The geometry itself is made in
 // core/heightfield_geometry.cpp.
-#include "core/geometry_data.h"
-#include "core/traversal.h"
+#include "core/lane_tracing.h"
 
 #include <cmath>
 #include <limits>
@@ -13,117 +12,24 @@
 namespace hfe::detail {
 namespace {
 
-// Embree's packets are at most 16 wide; a hit packet of that width for the filter callbacks.
-constexpr unsigned kMaxPacket = 16;
-struct alignas(64) HitPacket {
-  uint32_t words[kMaxPacket * (7 + RTC_MAX_INSTANCE_LEVEL_COUNT)];
-};
-
-// Lane i's way out of the walk, as Embree's own epilogs (Intersect1Epilog1, Occluded1Epilog1) take it, in
-// three steps: the candidate, an RTCHit of the walk's hit; the filters, the geometry's and the context's;
-// the commit of an accepted hit into the lane. The HitPolicy of core/traversal.h: occlusion is any-hit.
-template <class Args, bool kOcclusion>
-struct LaneEpilog {
-  static constexpr bool kAnyHit = kOcclusion;
-  const Args* args;
-  RTCRayN* ray;
-  unsigned N, i;
-  const LaneRay& lane;
-
-  // hit.t is the walk's, in the lane's rescaled units; a t that is not finite in the ray's is no hit.
-  bool accept(const TriangleHit& hit, unsigned primID) const {
-    const float t = lane.toRay(hit.t);
-    if (!(t < kInf)) return false;
-    HitPacket packet;
-    RTCHitN* candidate = reinterpret_cast<RTCHitN*>(&packet);
-    const RTCHit h = candidateHit(hit, primID);
-    rtcCopyHitToHitN(candidate, &h, N, i);
-    if (!passesFilters(candidate, t)) return false;
-    commit(candidate);
-    return true;
-  }
-
-  RTCHit candidateHit(const TriangleHit& hit, unsigned primID) const {
-    RTCHit h;
-    h.Ng_x = hit.Ng.x, h.Ng_y = hit.Ng.y, h.Ng_z = hit.Ng.z;
-    h.u = hit.u, h.v = hit.v;
-    h.primID = primID, h.geomID = args->geomID;
-    for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) h.instID[l] = args->context->instID[l];
-    return h;
-  }
-
-  // Embree's filters read the candidate's distance from the ray's tfar: it is set to t for the call, and
-  // stays so if the candidate is accepted (the committed distance), restored if it is rejected. They may
-  // also change the candidate, which the commit then takes as they left it.
-  bool passesFilters(RTCHitN* candidate, float t) const {
-    int valid[kMaxPacket] = {};
-    valid[i] = -1;
-    const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, candidate, N};
-    float& tfar = RTCRayN_tfar(ray, N, i);
-    const float saved = tfar;
-    tfar = t;
-    if constexpr (kOcclusion)
-      rtcFilterOcclusion(args, &filter);
-    else
-      rtcFilterIntersection(args, &filter);
-    if (valid[i] != 0) return true;
-    tfar = saved;
-    return false;
-  }
-
-  void commit(RTCHitN* candidate) const {
-    if constexpr (kOcclusion) {
-      RTCRayN_tfar(ray, N, i) = -kInf;  // Embree's mark of an occluded ray
-    } else {
-      const RTCHit h = rtcGetHitFromHitN(candidate, N, i);
-      rtcCopyHitToHitN(RTCRayHitN_HitN(args->rayhit, N), &h, N, i);
-    }
+// The scalar walk of core/traversal.h with the levers kLevers, as traceLanes walks a lane.
+template <unsigned kLevers>
+struct ScalarWalk {
+  template <bool kStats, class Samples, class Counters, class HitPolicy>
+  static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
+                    Counters& counters, HitPolicy& policy) {
+    traverse<kLevers, kStats>(d.grid(), samples, r, tnear, tfar, counters, policy);
   }
 };
-
-template <bool kStats>
-using CountersOf = std::conditional_t<kStats, TraversalCounters, NoCounters>;
-
-void addCounters(GeometryData*, const NoCounters&) {}
-void addCounters(GeometryData* d, const TraversalCounters& c) {
-  d->rays.fetch_add(c.rays, std::memory_order_relaxed);
-  d->cellsVisited.fetch_add(c.cellsVisited, std::memory_order_relaxed);
-  d->cellsPassed.fetch_add(c.cellsPassed, std::memory_order_relaxed);
-  d->triangleTests.fetch_add(c.triangleTests, std::memory_order_relaxed);
-  for (int l = 1; l < kMaxLevels; ++l) d->blocksVisited[l].fetch_add(c.blocksVisited[l], std::memory_order_relaxed);
-}
-
-template <class Samples>
-const Samples& samplesOf(const GeometryData* d) {
-  if constexpr (std::is_same_v<Samples, FloatSamples>)
-    return d->floatSamples;
-  else
-    return d->uint16Samples;
-}
-
-// Walks every active lane of a callback's packet, each through its own epilog.
-template <unsigned kLevers, bool kStats, class Samples, bool kOcclusion, class Args>
-void traceLanes(const Args* args, RTCRayN* ray) {
-  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
-  const unsigned N = args->N;
-  CountersOf<kStats> counters;
-  for (unsigned i = 0; i < N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const LaneRay lane = laneRay(ray, N, i);
-    const LaneEpilog<Args, kOcclusion> epilog{args, ray, N, i, lane};
-    traverse<kLevers, kStats>(d->grid(), samplesOf<Samples>(d), lane.geom, lane.tnear, lane.tfar, counters, epilog);
-  }
-  addCounters(d, counters);
-}
 
 template <unsigned kLevers, bool kStats, class Samples>
 void intersectN(const RTCIntersectFunctionNArguments* args) {
-  traceLanes<kLevers, kStats, Samples, false>(args, RTCRayHitN_RayN(args->rayhit, args->N));
+  traceLanes<ScalarWalk<kLevers>, kStats, Samples, false>(args, RTCRayHitN_RayN(args->rayhit, args->N));
 }
 
 template <unsigned kLevers, bool kStats, class Samples>
 void occludedN(const RTCOccludedFunctionNArguments* args) {
-  traceLanes<kLevers, kStats, Samples, true>(args, args->ray);
+  traceLanes<ScalarWalk<kLevers>, kStats, Samples, true>(args, args->ray);
 }
 
 // The box Embree culls with, widened by kBoxWiden (tolerances.h): Embree's default (non-robust) box test

@@ -64,7 +64,7 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
     ++seen[t + "/" + s + "/" + m + "/" + std::to_string(th)];
   }
   EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
-  for (const char* m : {"dda", "dda16", "dda-nocellbounds", "dda-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high",
+  for (const char* m : {"dda", "dda16", "dda-scalar-nocellbounds", "dda-scalar-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high",
                         "grid", "floor"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(threads.count(1));
@@ -198,15 +198,22 @@ TEST_F(BenchQuick, DdaStatisticsArePlausible) {
     EXPECT_LE(tests, 2 * visited + 1e-9);  // two triangles a cell at most
     if (method == "dda") EXPECT_LE(tests, 2 * passed + 1e-9);
     const json& blocks = s.at("blocks_visited_per_ray");
-    if (method == "dda-flat") {
-      EXPECT_TRUE(blocks.empty()) << "dda-flat builds no block levels";
+    if (method == "dda-scalar-flat") {
+      EXPECT_TRUE(blocks.empty()) << "dda-scalar-flat builds no block levels";
       continue;
     }
-    // Every ray that meets the box starts its walk with the test of one block: at the top level, or at
-    // the finest where it starts at or below its finest block's highest sample (finest first).
     ASSERT_FALSE(blocks.empty()) << method;
-    const double first = blocks.front(), top = blocks.back();
-    EXPECT_GE(blocks.size() == 1 ? first : first + top, 1 - 1e-9) << method;
+    if (method.rfind("dda-scalar", 0) == 0) {
+      // Every ray that meets the box starts the scalar walk with the test of one block: at the top level,
+      // or at the finest where it starts at or below its finest block's highest sample (finest first).
+      const double first = blocks.front(), top = blocks.back();
+      EXPECT_GE(blocks.size() == 1 ? first : first + top, 1 - 1e-9) << method;
+    } else {
+      // The wide walk tests at least its start node, at whatever level holds the segment.
+      double nodes = 0;
+      for (double b : blocks) nodes += double(b);
+      EXPECT_GE(nodes, 1 - 1e-9) << method;
+    }
   }
   EXPECT_GT(withStats, 0);
 }

@@ -158,8 +158,10 @@ TEST_F(EmbreeApi, WalkLeversGiveIdenticalHits) {
   const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
   const auto rays = mixedRays(hf, 12000);
   using detail::WalkConfig;
-  const WalkConfig shipped;
-  WalkConfig noCellBounds, noBlocks, neither, finest2, finest4, topStart, noTopLoop, noRisingExit;
+  WalkConfig shipped;  // the scalar walk's, whose levers these are
+  shipped.wideTree = false;
+  WalkConfig noCellBounds = shipped, noBlocks = shipped, neither = shipped, finest2 = shipped, finest4 = shipped,
+             topStart = shipped, noTopLoop = shipped, noRisingExit = shipped;
   noCellBounds.cellBounds = false;
   noBlocks.blockLevels = false;
   neither.cellBounds = neither.blockLevels = false;
@@ -222,9 +224,10 @@ TEST_F(EmbreeApi, PrefetchingRowsChangesNoHit) {
   const Heightfield quantized = quantizeHeightsLossy(floatField, &maxError);
   for (const Heightfield* hf : {&floatField, &quantized}) {
     ASSERT_GT(hf->sampleBytes(), size_t(8) << 20);
-    detail::WalkConfig without;
+    detail::WalkConfig scalar, without;
+    scalar.wideTree = without.wideTree = false;
     without.prefetchSamples = false;
-    DdaScene with(device_.get(), *hf, statsOn()), other(device_.get(), *hf, statsOn(), without);
+    DdaScene with(device_.get(), *hf, statsOn(), scalar), other(device_.get(), *hf, statsOn(), without);
     const auto rays = mixedRays(*hf, 6000);
     size_t differ = 0;
     for (Path p : kAllPaths) {
@@ -248,6 +251,7 @@ TEST_F(EmbreeApi, DefaultFinestBlocksFollowTheGridSize) {
     const auto rays = mixedRays(hf, 3000);
     auto work = [&](uint32_t finest) {
       detail::WalkConfig walk;
+      walk.wideTree = false;
       walk.finestBlockCells = finest;
       DdaScene s(device_.get(), hf, statsOn(), walk);
       trace(s.scene, rays, Path::Intersect1);
@@ -265,12 +269,18 @@ TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
   const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});
   for (uint32_t bad : {1u, 3u, 16u}) {
     detail::WalkConfig walk;
+    walk.wideTree = false;
     walk.finestBlockCells = bad;
     EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, walk), Error) << bad;
   }
   detail::WalkConfig twoOff;
+  twoOff.wideTree = false;
   twoOff.cellBounds = twoOff.lowStart = false;
   EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, twoOff), Error);
+  // The scalar walk's levers mean nothing to the wide walk: set there, they are an error, not ignored.
+  detail::WalkConfig wideWithLever;
+  wideWithLever.risingExit = false;
+  EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, wideWithLever), Error);
 }
 
 // Geometry masks, disabling and detaching behave as for any Embree geometry.

@@ -91,7 +91,7 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
         // Each timed pass follows an untimed one of the same method: the method before it in the round
         // has evicted this one's data (a 1000^2 dda's 4 MB after bvh's 164 MB), and a renderer tracing
         // many rays through one scene runs warm. Without it, dda ran 6 % (up to 11 %) slower on random
-        // rays than an identical copy timed after it (dda-noprefetch below 8 MiB; report of 09:33 UTC).
+        // rays than an identical copy timed after it (dda-scalar-noprefetch below 8 MiB; report of 09:33 UTC).
         for (size_t m = 0; m < built.size(); ++m) {
           traceRays(built[m]->scene(), sets[s], threads, &hits);
           mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits) * 1e-6);

@@ -7,32 +7,47 @@
 namespace hfe::bench {
 namespace {
 
-// The walk configuration with one lever changed.
+// The shipped walk configuration with one thing changed.
 template <class Change>
 detail::WalkConfig walkWith(Change change) {
   detail::WalkConfig c;
   change(c);
   return c;
 }
+// The scalar walk (dda-scalar) with one of its levers changed.
+template <class Change>
+detail::WalkConfig scalarWith(Change change) {
+  detail::WalkConfig c;
+  c.wideTree = false;
+  change(c);
+  return c;
+}
 
-// Every method, one row each. The DDA rows after dda16 and dda-normals each turn off (or fix) one lever of
-// the shipped walk: their ratio to dda is what that lever earns. Memory estimates: bytes a sample measured
-// on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
+// Every method, one row each. dda is the wide tree walked with the widest SIMD the CPU has; dda-sse2,
+// -avx2 and -avx512 force one (a CPU without it reports the method as an error, not a figure). dda-scalar
+// is the 2D DDA over the min-max hierarchy, and the rows after it each turn off (or fix) one of its
+// levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
+// samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
   using K = MethodKind;
+  using detail::Isa;
   static const std::vector<MethodSpec> table{
-      {"dda", K::Dda, {0.17, 0.17}},
-      {"dda16", K::Dda, {0.17, 0.17}, {}, false, true},
-      {"dda-normals", K::Dda, {8.17, 8.17}, {}, true},
-      {"dda-nocellbounds", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.cellBounds = false; })},
-      {"dda-flat", K::Dda, {0, 0}, walkWith([](auto& c) { c.blockLevels = false; })},
-      {"dda-finest2", K::Dda, {2.7, 2.7}, walkWith([](auto& c) { c.finestBlockCells = 2; })},
-      {"dda-finest4", K::Dda, {0.7, 0.7}, walkWith([](auto& c) { c.finestBlockCells = 4; })},
-      {"dda-finest8", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.finestBlockCells = 8; })},
-      {"dda-noprefetch", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.prefetchSamples = false; })},
-      {"dda-topstart", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.lowStart = false; })},
-      {"dda-notoploop", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.topLevelLoop = false; })},
-      {"dda-norisingexit", K::Dda, {0.17, 0.17}, walkWith([](auto& c) { c.risingExit = false; })},
+      {"dda", K::Dda, {0.27, 0.27}},
+      {"dda16", K::Dda, {0.27, 0.27}, {}, false, true},
+      {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
+      {"dda-sse2", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Sse2; })},
+      {"dda-avx2", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Avx2; })},
+      {"dda-avx512", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Avx512; })},
+      {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
+      {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
+      {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},
+      {"dda-scalar-finest2", K::Dda, {2.7, 2.7}, scalarWith([](auto& c) { c.finestBlockCells = 2; })},
+      {"dda-scalar-finest4", K::Dda, {0.7, 0.7}, scalarWith([](auto& c) { c.finestBlockCells = 4; })},
+      {"dda-scalar-finest8", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.finestBlockCells = 8; })},
+      {"dda-scalar-noprefetch", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.prefetchSamples = false; })},
+      {"dda-scalar-topstart", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.lowStart = false; })},
+      {"dda-scalar-notoploop", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.topLevelLoop = false; })},
+      {"dda-scalar-norisingexit", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.risingExit = false; })},
       {"bvh", K::Bvh, {163, 227}},
       {"bvh-compact", K::Bvh, {101, 101}, {}, false, false, RTC_SCENE_FLAG_COMPACT},
       {"bvh-robust", K::Bvh, {163, 227}, {}, false, false, RTC_SCENE_FLAG_ROBUST},

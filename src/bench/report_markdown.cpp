@@ -331,13 +331,13 @@ void writeDdaStatistics(std::ostream& md, const ReportConfig& config, const Repo
   md << "\n## DDA statistics per ray\n\nAveraged over the rays whose segment overlapped the field's box (box "
         "rays, as a fraction of the set). Triangle tests count each triangle, two per cell tested. The original "
         "report measured, on landsea-big, 9.75 cells visited and 1.01 entries into the two-triangle test per "
-        "box-hitting ray, with a flat DDA (no blocks) and cell bounds: compare its cells with dda-flat's "
+        "box-hitting ray, with a flat DDA (no blocks) and cell bounds: compare its cells with dda-scalar-flat's "
         "cells visited and its entries with cells passed, on the landsea-big scene rays (the scene's own "
         "camera over the 1000² sea stand-in; the original counted the 64² land's rays too). Blocks: those "
         "whose range the walk tested, per hierarchy level, finest first.\n\n"
      << "| terrain | rays | method | box rays | cells visited | cells passed | triangle tests | blocks |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  forEachRow(config, data, {"dda", "dda-nocellbounds", "dda-flat"}, [&](const Record& r) {
+  forEachRow(config, data, {"dda", "dda-scalar-nocellbounds", "dda-scalar-flat"}, [&](const Record& r) {
     if (!r.hasStats) return;
     md << "| " << r.terrain << " | " << r.raySet << " | " << r.method << " | " << fmt::format("{:.3f}", r.boxRays)
        << " | " << fmt::format("{:.2f}", r.cellsVisited) << " | " << fmt::format("{:.2f}", r.cellsPassed) << " | "

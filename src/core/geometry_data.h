@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/hierarchy.h"
+#include "core/wide_tree.h"
 
 #include <hfembree/hfembree.h>
 
@@ -20,7 +21,8 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> samples16;
   FloatSamples floatSamples{};
   Uint16Samples uint16Samples{};
-  Hierarchy hierarchy;
+  Hierarchy hierarchy;  // the scalar walk's blocks; for the wide walk, the cell axes alone
+  WideTree wide;        // the wide walk's nodes; empty for the scalar walk
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;

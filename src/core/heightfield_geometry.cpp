@@ -3,6 +3,7 @@
 #include "core/geometry_data.h"
 #include "core/traversal.h"
 #include "core/walk_config.h"
+#include "core/wide_walk.h"
 
 #include <string>
 
@@ -32,6 +33,26 @@ unsigned leversOf(const detail::WalkConfig& c, const Heightfield& hf) {
          (c.lowStart ? kLowStart : 0u) | (c.topLevelLoop ? kTopLevelLoop : 0u) | (c.risingExit ? kRisingExit : 0u);
 }
 
+// Whether any of the scalar walk's levers differs from the shipped scalar walk.
+bool usesScalarLevers(const detail::WalkConfig& c) {
+  const detail::WalkConfig d;
+  return c.cellBounds != d.cellBounds || c.blockLevels != d.blockLevels || c.finestBlockCells != d.finestBlockCells ||
+         c.prefetchSamples != d.prefetchSamples || c.lowStart != d.lowStart || c.topLevelLoop != d.topLevelLoop ||
+         c.risingExit != d.risingExit;
+}
+
+void setWideCallbacks(RTCGeometry g, detail::Isa isa, bool quantized, bool collectStats) {
+  using detail::Isa;
+  switch (isa == Isa::Best ? detail::bestIsa() : isa) {
+    case Isa::Avx512:
+      return detail::setWideWalkCallbacksAvx512(g, quantized, collectStats);
+    case Isa::Avx2:
+      return detail::setWideWalkCallbacksAvx2(g, quantized, collectStats);
+    default:
+      return detail::setWideWalkCallbacksSse2(g, quantized, collectStats);
+  }
+}
+
 GeometryData* dataOf(RTCGeometry geometry) {
   auto* d = static_cast<GeometryData*>(rtcGetGeometryUserData(geometry));
   if (!d) throw Error("not a heightfield geometry (no hfembree data)");
@@ -43,16 +64,25 @@ GeometryData* dataOf(RTCGeometry geometry) {
 RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options,
                                            const WalkConfig& config) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
+  if (config.wideTree && !config.clipOnly && usesScalarLevers(config))
+    throw Error(
+        "WalkConfig: cellBounds, blockLevels, finestBlockCells, prefetchSamples, lowStart, topLevelLoop and "
+        "risingExit are the scalar walk's levers (wideTree = false)");
+  if (config.wideTree && !detail::isaSupported(config.isa))
+    throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
   d->heights = HeightfieldAccess::heights(hf);
   d->samples16 = HeightfieldAccess::samples16(hf);
   d->floatSamples = {d->heights.get()};
   d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
-  d->hierarchy = buildHierarchy(hf, config.blockLevels, config.finestBlockCells);
+  // Each walk's data only: the wide tree, or the scalar walk's blocks (the axes are in both).
+  const bool wide = config.wideTree && !config.clipOnly;
+  d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
+  if (wide) d->wide = buildWideTree(hf);
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes =
-      sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + (d->normals ? d->normals->memoryBytes() : 0);
+      sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes + (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   if (!g) throw Error("rtcNewGeometry(USER) failed with Embree error " + std::to_string(rtcGetDeviceError(device)));
@@ -61,6 +91,8 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   setBoundsCallback(g);
   if (config.clipOnly) {
     setFloorCallbacks(g);
+  } else if (wide) {
+    setWideCallbacks(g, config.isa, hf.isQuantized(), options.collectStats);
   } else if (!setWalkCallbacks(g, hf.isQuantized(), options.collectStats, leversOf(config, hf))) {
     rtcReleaseGeometry(g);
     throw Error(
@@ -97,8 +129,8 @@ TraversalStats traversalStats(RTCGeometry geometry) {
   TraversalStats s;
   s.rays = d->rays.load(), s.cellsVisited = d->cellsVisited.load(), s.cellsPassed = d->cellsPassed.load();
   s.triangleTests = d->triangleTests.load();
-  s.blockLevels = d->grid().top;
-  for (int l = 1; l <= d->grid().top && l <= TraversalStats::kMaxBlockLevels; ++l)
+  s.blockLevels = d->wide.levels ? d->wide.levels : d->grid().top;
+  for (int l = 1; l <= s.blockLevels && l <= TraversalStats::kMaxBlockLevels; ++l)
     s.blocksVisited[l - 1] = d->blocksVisited[l].load();
   return s;
 }

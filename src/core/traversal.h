@@ -46,6 +46,46 @@ constexpr bool has(unsigned levers, Lever lever) { return (levers & lever) != 0;
 //   current end; true if the filters accepted it and it was recorded.
 // Without kAnyHit the walk goes on, below the accepted hit's t.
 
+// Cell (i, j)'s corners from its four heights, at the grid lines every walk and the reference mesh use.
+HFE_INLINE CellCorners cellCorners(const Axis& ax, const Axis& ay, uint32_t i, uint32_t j, float h00, float h10,
+                                   float h01, float h11) {
+  const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
+  return {{x0, y0, h00}, {x1, y0, h10}, {x0, y1, h01}, {x1, y1, h11}};
+}
+
+// What a cell's triangles did: no hit accepted, one accepted (the walk's end lowered to it), or one
+// accepted that ends the walk (any-hit).
+enum class CellOutcome { kNone, kAccepted, kStop };
+
+// A cell's two triangles (primIDs prim0 and prim0 + 1) against the ray over (tnear, tMax]: each hit goes
+// to policy.accept, the nearer first; an accepted one lowers tMax, or ends the walk for any-hit.
+template <class HitPolicy>
+HFE_INLINE CellOutcome offerCellHits(const RayGeom& r, const CellCorners& c, unsigned prim0, float tnear,
+                                     float& tMax, HitPolicy& policy) {
+  TriangleHit hits[2];
+  const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
+  if (!mask) return CellOutcome::kNone;
+  CellOutcome outcome = CellOutcome::kNone;
+  auto offer = [&](const TriangleHit& hit, unsigned primID) -> bool {
+    if (!policy.accept(hit, primID)) return false;
+    if constexpr (HitPolicy::kAnyHit) {
+      outcome = CellOutcome::kStop;
+      return true;
+    }
+    outcome = CellOutcome::kAccepted;
+    tMax = hit.t;
+    return false;
+  };
+  if (mask == 3u) {  // a ray through both triangles of one cell: the nearer one first
+    const unsigned first = hits[1].t < hits[0].t ? 1u : 0u;
+    if (!offer(hits[first], prim0 + first) && hits[1 - first].t <= tMax) offer(hits[1 - first], prim0 + 1 - first);
+    return outcome;
+  }
+  const unsigned k = mask == 2u ? 1u : 0u;
+  offer(hits[k], prim0 + k);
+  return outcome;
+}
+
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.
 inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, float tfar, float& t0, float& t1) {
   float lo = tnear, hi = tfar;
@@ -307,14 +347,6 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
                  ax.count + 1,
                  r.dir.z > 0.0f};
 
-  // Offers a candidate to the policy; true where its acceptance ends the walk. Otherwise an accepted hit
-  // becomes the walk's new end.
-  auto offer = [&](const TriangleHit& hit, unsigned primID, float& tMax) -> bool {
-    if (!policy.accept(hit, primID)) return false;
-    if constexpr (HitPolicy::kAnyHit) return true;
-    tMax = hit.t;
-    return false;
-  };
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float& tMax) -> bool {
     if constexpr (kStats) ++counters.cellsVisited;
     const size_t k00 = size_t(j) * w.nx + i;
@@ -326,19 +358,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
       if (z.lo > hi || z.hi < lo) return false;
     }
     if constexpr (kStats) ++counters.cellsPassed, counters.triangleTests += 2;
-    const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
-    const CellCorners c{{x0, y0, h00}, {x1, y0, h10}, {x0, y1, h01}, {x1, y1, h11}};
-    TriangleHit hits[2];
-    const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
-    if (!mask) return false;
-    const unsigned prim0 = 2u * (j * ax.count + i);
-    if (mask == 3u) {  // a ray through both triangles of one cell: the nearer one first
-      const unsigned first = hits[1].t < hits[0].t ? 1u : 0u;
-      if (offer(hits[first], prim0 + first, tMax)) return true;
-      return hits[1 - first].t <= tMax && offer(hits[1 - first], prim0 + 1 - first, tMax);
-    }
-    const unsigned k = mask == 2u ? 1u : 0u;
-    return offer(hits[k], prim0 + k, tMax);
+    return offerCellHits(r, cellCorners(ax, ay, i, j, h00, h10, h01, h11), 2u * (j * ax.count + i), tnear, tMax,
+                         policy) == CellOutcome::kStop;
   };
 
   // The rows of samples of the cells from (i, j) to where the ray is at t1, clamped to finest block (bi,

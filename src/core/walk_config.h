@@ -4,6 +4,8 @@
 // installed; the public API builds every geometry with the defaults.
 #pragma once
 
+#include "core/isa.h"
+
 #include <hfembree/hfembree.h>
 
 #include <cstdint>
@@ -11,32 +13,38 @@
 namespace hfe::detail {
 
 struct WalkConfig {
+  // The walk: the wide tree of 4x4 nodes walked with SIMD (core/wide_walk.inc), or the scalar 2D DDA over
+  // the min-max hierarchy (core/traversal.h; hf_bench's dda-scalar), to which every lever below belongs.
+  bool wideTree = true;
+  // The wide walk's instruction set: the widest this CPU has, or one forced (hf_bench's dda-sse2, -avx2,
+  // -avx512; the tests run each the machine has). Forcing one the CPU lacks is an hfe::Error.
+  Isa isa = Isa::Best;
   // Test each visited cell's height range (from its four corners) against the ray before its triangles
-  // (off: hf_bench's dda-nocellbounds).
+  // (off: hf_bench's dda-scalar-nocellbounds).
   bool cellBounds = true;
   // A min-max hierarchy (a maximum mipmap): blocks of finestBlockCells x finestBlockCells cells, then
   // every level twice as wide, up to a level of at most 32 blocks a side; each block keeps its height
-  // range (off: dda-flat).
+  // range (off: dda-scalar-flat).
   bool blockLevels = true;
   // Cells a side of the finest blocks: 0 lets the grid choose, 2 up to 128 cells a side (faster there, by
   // 2-19 % on hf_bench's rays over land64 and fBm 128^2, for 2.5 more bytes a sample: under 45 kB), 8 above
   // (0.17 bytes a sample for the whole hierarchy; 2 costs 2.7 and was slower from 512^2 up). 2, 4 or 8
-  // force one (dda-finest2, -finest4, -finest8).
+  // force one (dda-scalar-finest2, -finest4, -finest8).
   uint32_t finestBlockCells = 0;
   // Where the samples take more than 8 MiB, and so mostly miss the caches: on each descent, prefetch the
   // ranges of both rows of the children, and on entering a finest block the rows of samples the ray will
-  // cross in it; below 8 MiB it cost up to 3 % (off: dda-noprefetch).
+  // cross in it; below 8 MiB it cost up to 3 % (off: dda-scalar-noprefetch).
   bool prefetchSamples = true;
   // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
   // leaves the surface) starts its walk in that block rather than descending from the top level, where
-  // every level's test would pass (off: dda-topstart).
+  // every level's test would pass (off: dda-scalar-topstart).
   bool lowStart = true;
   // The top level of blocks walked by a loop of its own, a plain 2D DDA with no climbing or saved
-  // crossings, until the ray overlaps a block, reaches a corner or ends (off: dda-notoploop).
+  // crossings, until the ray overlaps a block, reaches a corner or ends (off: dda-scalar-notoploop).
   bool topLevelLoop = true;
   // A rising ray (dz > 0) that is above its finest block's highest sample where it enters a cell stays
   // above it for the rest of that block: the walk leaves the block there instead of visiting each cell to
-  // its edge (off: dda-norisingexit).
+  // its edge (off: dda-scalar-norisingexit).
   bool risingExit = true;
   // Callbacks that clip each ray to the heightfield's box and return without walking or hitting: the cost
   // of Embree's user-geometry path alone, the floor any user geometry pays (hf_bench's floor).

@@ -1,0 +1,132 @@
+// What the wide walk feeds its SIMD node test, computed with SSE2 (every x86-64 has it) and shared by
+// every ISA's walk: the t-span of each of a node's four columns (or rows) of children, and the height
+// ranges of a leaf's 4x4 cells from its 5x5 samples.
+#pragma once
+
+#include "core/base.h"
+#include "core/dda.h"
+#include "core/hierarchy.h"
+#include "core/tolerances.h"
+
+#include <emmintrin.h>
+
+#include <cstdint>
+#include <cstring>
+
+namespace hfe::detail {
+
+// Per ray, per axis: what the spans need beyond the node.
+struct WideAxis {
+  float o, invD;
+  bool moving;      // d != 0
+  float tPad;       // a crossing's rounding, widened as kCornerTie (tolerances.h) widens corner ties
+  float onLineTol;  // no motion: the ray lies on a line within this (kOnLine)
+};
+
+inline WideAxis wideAxis(const Axis& a, float o, float d, float tScale) {
+  return {o, d != 0.0f ? 1.0f / d : 0.0f, d != 0.0f, kCornerTie * tScale,
+          kOnLine * maxf(o < 0 ? -o : o, a.dx)};
+}
+
+// The t-spans [lo, hi] of the four columns of children of a node whose first cell line is `first` and
+// whose children span 2^shift cells, widened by the crossing's rounding. Each crossing is (line - o) *
+// (1/d) with the line x0 + k*dx computed as Axis::line computes it (and as the vertices are): the spans of
+// neighbouring children share their crossing bit for bit, so no t between them is left out. A ray with no
+// motion along the axis is in a column for all t if it lies within it, lines included, else for none.
+struct Spans {
+  __m128 lo, hi;
+};
+HFE_INLINE Spans axisSpans(const Axis& a, const WideAxis& w, uint32_t first, int shift) {
+  const int32_t s = int32_t(1) << shift;
+  const __m128i k0 = _mm_add_epi32(_mm_set1_epi32(int32_t(first)), _mm_setr_epi32(0, s, 2 * s, 3 * s));
+  const __m128i k1 = _mm_add_epi32(k0, _mm_set1_epi32(s));
+  const __m128 x0 = _mm_set1_ps(a.x0), dx = _mm_set1_ps(a.dx);
+  const __m128 l0 = _mm_add_ps(x0, _mm_mul_ps(_mm_cvtepi32_ps(k0), dx));
+  const __m128 l1 = _mm_add_ps(x0, _mm_mul_ps(_mm_cvtepi32_ps(k1), dx));
+  const __m128 o = _mm_set1_ps(w.o);
+  if (w.moving) {
+    const __m128 invD = _mm_set1_ps(w.invD), pad = _mm_set1_ps(w.tPad);
+    const __m128 t0 = _mm_mul_ps(_mm_sub_ps(l0, o), invD), t1 = _mm_mul_ps(_mm_sub_ps(l1, o), invD);
+    return {_mm_sub_ps(_mm_min_ps(t0, t1), pad), _mm_add_ps(_mm_max_ps(t0, t1), pad)};
+  }
+  const __m128 tol = _mm_set1_ps(w.onLineTol);
+  const __m128 inside =
+      _mm_and_ps(_mm_cmple_ps(_mm_sub_ps(l0, tol), o), _mm_cmple_ps(o, _mm_add_ps(l1, tol)));
+  const __m128 inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
+  return {_mm_or_ps(_mm_and_ps(inside, ninf), _mm_andnot_ps(inside, inf)),
+          _mm_or_ps(_mm_and_ps(inside, inf), _mm_andnot_ps(inside, ninf))};
+}
+
+// The part of the ray a node test asks about: t in [tStart, tEnd], and its heights z = oz + t*dz there,
+// widened by zPad (RayHeights, core/traversal.h).
+struct Segment {
+  float tStart, tEnd, oz, dz, zPad;
+};
+
+// Four consecutive samples from k, and the four from k + 1, as floats (16-bit decoded as Heightfield
+// decodes them: a product, then a sum).
+HFE_INLINE void sampleRow(const FloatSamples& s, size_t k, __m128& a, __m128& b) {
+  a = _mm_loadu_ps(s.p + k);
+  b = _mm_loadu_ps(s.p + k + 1);
+}
+HFE_INLINE __m128 decode4(const Uint16Samples& s, const uint16_t* p) {
+  int64_t bits;
+  std::memcpy(&bits, p, sizeof bits);
+  const __m128i q = _mm_unpacklo_epi16(_mm_cvtsi64_si128(bits), _mm_setzero_si128());
+  return _mm_add_ps(_mm_set1_ps(s.offset), _mm_mul_ps(_mm_set1_ps(s.scale), _mm_cvtepi32_ps(q)));
+}
+HFE_INLINE void sampleRow(const Uint16Samples& s, size_t k, __m128& a, __m128& b) {
+  a = decode4(s, s.p + k);
+  b = decode4(s, s.p + k + 1);
+}
+
+// The [min, max] of the 4x4 cells from cell (i0, j0), row r of cells in mins[r] and maxs[r], from the
+// 5x5 samples of their corners; nx samples a row. Cells past the grid's edge (a leaf at the far edge)
+// repeat the edge's samples: the walk masks them out.
+template <class Samples>
+HFE_INLINE void leafCellRanges(const Samples& s, const TraversalGrid& g, uint32_t i0, uint32_t j0, __m128 mins[4],
+                               __m128 maxs[4]) {
+  const uint32_t nx = g.x.count + 1;
+  __m128 rowMin[5], rowMax[5];
+  if (i0 + 4 <= g.x.count && j0 + 4 <= g.y.count) {
+    for (int r = 0; r < 5; ++r) {
+      __m128 a, b;
+      sampleRow(s, size_t(j0 + r) * nx + i0, a, b);
+      rowMin[r] = _mm_min_ps(a, b), rowMax[r] = _mm_max_ps(a, b);
+    }
+  } else {
+    for (int r = 0; r < 5; ++r) {
+      float row[5];
+      const size_t j = j0 + r <= g.y.count ? j0 + r : g.y.count;
+      for (int c = 0; c < 5; ++c) row[c] = s.at(j * nx + (i0 + c <= g.x.count ? i0 + c : g.x.count));
+      const __m128 a = _mm_loadu_ps(row), b = _mm_loadu_ps(row + 1);
+      rowMin[r] = _mm_min_ps(a, b), rowMax[r] = _mm_max_ps(a, b);
+    }
+  }
+  for (int r = 0; r < 4; ++r) {
+    mins[r] = _mm_min_ps(rowMin[r], rowMin[r + 1]);
+    maxs[r] = _mm_max_ps(rowMax[r], rowMax[r + 1]);
+  }
+}
+
+// The children of a node that exist: the first `cols` columns of its first `rows` rows, as lane bits
+// (lane 4r + c).
+HFE_INLINE uint32_t existingChildren(uint32_t cols, uint32_t rows) {
+  const uint32_t row = (1u << cols) - 1;
+  return (row * 0x1111u) & ((1u << (4 * rows)) - 1);
+}
+
+// The lanes of `mask` in order of t (ascending), into order[]; returns how many.
+HFE_INLINE int lanesByT(uint32_t mask, const float* t, uint8_t* order) {
+  int n = 0;
+  while (mask) {
+    const uint8_t lane = uint8_t(__builtin_ctz(mask));
+    mask &= mask - 1;
+    int k = n++;
+    while (k > 0 && t[order[k - 1]] > t[lane]) order[k] = order[k - 1], --k;
+    order[k] = lane;
+  }
+  return n;
+}
+
+}  // namespace hfe::detail

@@ -1,0 +1,58 @@
+// The wide min-max tree: an implicit tree of 4x4 nodes over the cells. A node of level l covers 4^l x 4^l
+// cells; its 16 children are the blocks of level l-1 (the cells themselves for l = 1). Child boxes are
+// never stored: a child's x and y bounds are grid lines from its indices. What is stored is each child's
+// height range, 16-bit relative to the node's own range, all 16 minima then all 16 maxima: one node is
+// one 64-byte line, read by one SIMD load. Level-1 nodes store nothing: their cells' ranges come from the
+// 5x5 samples themselves. The tree is complete up to one root, whose range is the heightfield's.
+//
+// Memory: level-2 nodes, one per 16x16 cells, dominate: 64 B / 256 cells = 0.25 B a sample, and all the
+// levels above add a fifteenth of that: 0.27 B a sample (float ranges would take twice as much, 0.53).
+#pragma once
+
+#include "core/base.h"
+
+#include <hfembree/hfembree.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+namespace hfe::detail {
+
+// 4^13 cells a side exceed any grid (uint32 samples a side of a heightfield fit in 2^32 cells; the walk's
+// lines need k < 2^25, which 13 levels cover).
+constexpr int kMaxWideLevels = 14;
+constexpr uint32_t kQuantMax = 65535;
+// A child's range from its node's [lo, hi]: min = lo + q * step, max = hi - r * step, step = hi*k - lo*k
+// with k = 1/65535 (so that no difference of two huge heights overflows). q = 0 gives lo and r = 0 gives
+// hi exactly; both are monotone in q and r, so the builder finds the largest q (and r) whose decoded value
+// still bounds the child's true range, with the very float operations the walk decodes with.
+constexpr float kInvQuantMax = 1.0f / 65535.0f;
+HFE_INLINE float quantStep(float lo, float hi) { return hi * kInvQuantMax - lo * kInvQuantMax; }
+
+struct alignas(64) WideNode {
+  uint16_t lo[16];  // child (c, r) at 4r + c: its minimum as q above the node's lo
+  uint16_t hi[16];  // its maximum as r below the node's hi
+};
+static_assert(sizeof(WideNode) == 64, "a node is one cache line");
+
+// The nodes of every level; the cell axes and the root's range are the geometry's TraversalGrid's
+// (core/hierarchy.h), which the walk clips with.
+struct WideTree {
+  int levels = 0;                              // the root's level (>= 1)
+  uint32_t nodesX[kMaxWideLevels] = {};        // nodes of level l a side
+  uint32_t nodesY[kMaxWideLevels] = {};
+  const WideNode* nodes[kMaxWideLevels] = {};  // level l >= 2, row-major
+  std::shared_ptr<WideNode[]> storage;         // every level's nodes
+  size_t bytes = 0;
+
+  // Node (i, j) of level l >= 2.
+  HFE_INLINE const WideNode& node(int l, uint32_t i, uint32_t j) const {
+    return nodes[l][size_t(j) * nodesX[l] + i];
+  }
+};
+
+// The tree over a heightfield's samples (float or 16-bit, decoded as the walk decodes them).
+WideTree buildWideTree(const Heightfield& hf);
+
+}  // namespace hfe::detail

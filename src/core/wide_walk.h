@@ -1,0 +1,13 @@
+// The wide walk's callbacks, one setter per instruction set it is compiled for (core/wide_walk_<isa>.cpp,
+// each walk core/wide_walk.inc built for its set).
+#pragma once
+
+#include <embree3/rtcore.h>
+
+namespace hfe::detail {
+
+void setWideWalkCallbacksSse2(RTCGeometry geometry, bool quantized, bool collectStats);
+void setWideWalkCallbacksAvx2(RTCGeometry geometry, bool quantized, bool collectStats);
+void setWideWalkCallbacksAvx512(RTCGeometry geometry, bool quantized, bool collectStats);
+
+}  // namespace hfe::detail

@@ -1,0 +1,145 @@
+// The wide walk, written once and compiled once per instruction set: each core/wide_walk_<isa>.cpp
+// includes this file inside its own namespace, after defining `Lanes`, its SIMD test of a node's 16
+// children:
+//   uint32_t Lanes::nodeTest(const WideNode&, float lo, float hi, const Spans& xs, const Spans& ys,
+//                            const Segment&, float te[16], float cmin[16], float cmax[16]);
+//   uint32_t Lanes::cellTest(const __m128 mins[4], const __m128 maxs[4], const Spans& xs, const Spans& ys,
+//                            const Segment&, float te[16]);
+// bit 4r + c set where child (c, r)'s box meets the segment at heights within the child's range; te its
+// entry t; for a node, the children's decoded ranges too.
+//
+// The walk: clip the ray to the box; start at the smallest node that holds the clipped segment (the XOR of
+// its end cells' indices gives the level, Mitsuba 0.6's fast start); then a stack of nodes, nearest on top.
+// A node's hit children are pushed farthest first, so they pop in order of entry t. Children are disjoint
+// in x and y, so the walk is front to back: it stops at the first accepted hit for occlusion, and otherwise
+// skips every node that starts beyond the nearest hit so far. A leaf (level 1) tests its hit cells' two
+// triangles each, nearest first, with the scalar walk's watertight cell test.
+// No Embree types here; no #pragma once: included once per ISA.
+
+// The stack: at most 15 siblings left per level besides the one being walked, and the start node.
+constexpr int kWideStack = 16 * kMaxWideLevels;
+
+struct WideEntry {
+  float t, lo, hi;  // entry t; the node's decoded range
+  uint32_t i, j;
+  int level;
+};
+
+// The cells [lo, hi] along an axis that the segment [t0, t1] can touch: its end points, widened by their
+// rounding and by kOnLine of a cell for a ray on a line.
+HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1, float tScale, uint32_t& lo,
+                             uint32_t& hi) {
+  const float pa = o + t0 * d, pb = o + t1 * d;
+  const float tol = kRangePad * (std::fabs(o) + std::fabs(d) * tScale) + kOnLine * a.dx;
+  lo = cellIndex(a, minf(pa, pb) - tol, 0, a.count - 1);
+  hi = cellIndex(a, maxf(pa, pb) + tol, 0, a.count - 1);
+}
+
+template <bool kStats, class Samples, class Counters, class HitPolicy>
+void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r,
+                  float tnear, float tfar, Counters& counters, HitPolicy& policy) {
+  float tEnter, tExit;
+  if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
+  if constexpr (kStats) ++counters.rays;
+  const Axis &ax = g.x, &ay = g.y;
+  const float tScale = maxf(std::fabs(tEnter), std::fabs(tExit));
+  const WideAxis wx = wideAxis(ax, r.org.x, r.dir.x, tScale), wy = wideAxis(ay, r.org.y, r.dir.y, tScale);
+  Segment seg{tEnter, minf(tfar, tExit), r.org.z, r.dir.z,
+              kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * tScale)};
+  const uint32_t nx = ax.count + 1;
+
+  // The start: the smallest node that holds every cell the segment can touch, and its range, decoded
+  // from the root down as the walk would have.
+  uint32_t ilo, ihi, jlo, jhi;
+  segmentCells(ax, r.org.x, r.dir.x, tEnter, tExit, tScale, ilo, ihi);
+  segmentCells(ay, r.org.y, r.dir.y, tEnter, tExit, tScale, jlo, jhi);
+  const uint32_t differ = (ilo ^ ihi) | (jlo ^ jhi);
+  int level = 1;
+  while (level < tree.levels && (differ >> (2 * level)) != 0) ++level;
+  float lo = g.zmin, hi = g.zmax;
+  for (int l = tree.levels; l > level; --l) {
+    const WideNode& n = tree.node(l, ilo >> (2 * l), jlo >> (2 * l));
+    const unsigned s = ((ilo >> (2 * l - 2)) & 3u) | (((jlo >> (2 * l - 2)) & 3u) << 2);
+    const float step = quantStep(lo, hi);
+    const float childLo = lo + float(n.lo[s]) * step, childHi = hi - float(n.hi[s]) * step;
+    lo = childLo, hi = childHi;
+  }
+
+  bool found = false;  // a hit accepted: seg.tEnd is its t
+  WideEntry stack[kWideStack];
+  int top = 0;
+  stack[top++] = {tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level};
+  alignas(64) float te[16], cmin[16], cmax[16];
+  uint8_t order[16];
+  while (top > 0) {
+    const WideEntry e = stack[--top];
+    if (e.t > seg.tEnd) continue;  // beyond the nearest hit so far
+    if constexpr (kStats) ++counters.blocksVisited[e.level];
+    const int childShift = 2 * (e.level - 1);
+    const uint32_t i0 = e.i << (2 * e.level), j0 = e.j << (2 * e.level);
+    const Spans xs = axisSpans(ax, wx, i0, childShift), ys = axisSpans(ay, wy, j0, childShift);
+    const uint32_t exists =
+        existingChildren(std::min(4u, ((ax.count - i0 - 1) >> childShift) + 1), std::min(4u, ((ay.count - j0 - 1) >> childShift) + 1));
+    if (e.level == 1) {
+      __m128 mins[4], maxs[4];
+      leafCellRanges(samples, g, i0, j0, mins, maxs);
+      const uint32_t hit = Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists;
+      const int n = lanesByT(hit, te, order);
+      if constexpr (kStats) counters.cellsVisited += unsigned(n), counters.cellsPassed += unsigned(n);
+      for (int k = 0; k < n; ++k) {
+        if (te[order[k]] > seg.tEnd) break;
+        const uint32_t i = i0 + (order[k] & 3u), j = j0 + (order[k] >> 2);
+        if constexpr (kStats) counters.triangleTests += 2;
+        const size_t k00 = size_t(j) * nx + i;
+        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
+                                          samples.at(k00 + nx + 1));
+        // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
+        // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
+        // order (of te, ties by lane: the lower row or column) keeps it.
+        float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
+        const CellOutcome outcome = offerCellHits(r, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
+        if (outcome == CellOutcome::kStop) return;
+        if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
+      }
+      continue;
+    }
+    const uint32_t hit = Lanes::nodeTest(tree.node(e.level, e.i, e.j), e.lo, e.hi, xs, ys, seg, te, cmin, cmax) & exists;
+    const int n = lanesByT(hit, te, order);
+    for (int k = n - 1; k >= 0; --k) {
+      const unsigned c = order[k];
+      stack[top++] = {te[c], cmin[c], cmax[c], 4 * e.i + (c & 3u), 4 * e.j + (c >> 2), e.level - 1};
+    }
+  }
+}
+
+// The wide walk as traceLanes (core/lane_tracing.h) walks a lane.
+struct WideWalk {
+  template <bool kStats, class Samples, class Counters, class HitPolicy>
+  static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
+                    Counters& counters, HitPolicy& policy) {
+    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, counters, policy);
+  }
+};
+
+template <bool kStats, class Samples>
+void intersectN(const RTCIntersectFunctionNArguments* args) {
+  traceLanes<WideWalk, kStats, Samples, false>(args, RTCRayHitN_RayN(args->rayhit, args->N));
+}
+
+template <bool kStats, class Samples>
+void occludedN(const RTCOccludedFunctionNArguments* args) {
+  traceLanes<WideWalk, kStats, Samples, true>(args, args->ray);
+}
+
+template <class Samples>
+void setCallbacksOf(RTCGeometry g, bool collectStats) {
+  rtcSetGeometryIntersectFunction(g, collectStats ? intersectN<true, Samples> : intersectN<false, Samples>);
+  rtcSetGeometryOccludedFunction(g, collectStats ? occludedN<true, Samples> : occludedN<false, Samples>);
+}
+
+inline void setCallbacks(RTCGeometry g, bool quantized, bool collectStats) {
+  if (quantized)
+    setCallbacksOf<Uint16Samples>(g, collectStats);
+  else
+    setCallbacksOf<FloatSamples>(g, collectStats);
+}
