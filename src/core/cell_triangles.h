@@ -4,16 +4,21 @@
 // Ng = cross(e2, e1)), double-sided, tnear < t <= tfar: U = dot(cross(v0-o, d), e2), V = dot(.., e1)
 // (sign-corrected by the denominator's), inside if U >= 0, V >= 0 and U + V <= |den|. That last test
 // is not the same arithmetic on the two sides of a shared edge, so a ray can slip between two triangles.
+// Giving each grid edge one rounded value (used with opposite signs by its two triangles) closes the
+// edges but not the vertices: the six spokes around a vertex are rounded independently, and a ray within
+// rounding of the vertex can find every one of its six triangles' tests failing.
 //
-// Here every edge a->b of the grid, oriented +x, +y or along the cell diagonal, is given one value,
-// w = dot(cross(d, a-o), b-a), anchored at its lower vertex a whatever triangle asks; a triangle uses w or
-// -w (exact) by its orientation. The two triangles of a cell, and the cells on either side of a grid line,
-// then see the same number for a shared edge with opposite signs: a ray that crosses an edge is inside
-// one of them or on the edge of both, never outside both. For the edges at p00 these are exactly
-// Moeller-Trumbore's U and V (cross(d, c) = -cross(c, d) and b-a = -(a-b) exactly; the core is compiled
-// with -ffp-contract=off), so t, u, v and Ng are Embree's own arithmetic on the same float vertices and
-// agree with the reference mesh to a few ulps; only the final division differs (Embree refines its
-// reciprocal), and it happens only for an accepted triangle.
+// So inside/outside is decided as Woop, Benthin and Wald's "Watertight Ray/Triangle Intersection" (JCGT
+// 2013) does: each vertex is projected once along the ray, into a sheared frame where the ray is the
+// point (0, 0), and each edge's value is the exact sign of the 2D orientation of (0, 0) against the edge's
+// two projected vertices. A vertex's projection is a function of that vertex and the ray alone, so every
+// triangle around it sees the same 2D point; the decisions are then exact for one planar mesh of
+// projected points, which has no gap at an edge or a vertex. The projection's rounding moves a vertex by
+// a few ulps of its coordinates, the same for all its triangles.
+//
+// For a triangle so accepted, t, u, v and Ng are Embree's Moeller-Trumbore arithmetic on the same float
+// vertices (the core is compiled with -ffp-contract=off), and agree with the reference mesh to a few ulps;
+// only the final division differs (Embree refines its reciprocal).
 #pragma once
 
 #include <cmath>
@@ -34,18 +39,55 @@ struct CellCorners {
   V3 p00, p10, p01, p11;
 };
 
-// Both signs allowed: the triangle test is double-sided. All three zero (a ray in the triangle's plane)
-// is left to the denominator, which is then zero too.
-HFE_INLINE bool sameSign(float a, float b, float c) {
-  return (a >= 0.0f && b >= 0.0f && c >= 0.0f) || (a <= 0.0f && b <= 0.0f && c <= 0.0f);
+// The ray as the cell test takes it, made once per ray by cellRay: origin, direction, and the two rows of
+// the projection along the direction. With kz the axis of the direction's largest component and kx, ky
+// the other two, px = e_kx - (d_kx / d_kz) e_kz and py = e_ky - (d_ky / d_kz) e_kz: a point's projection
+// (dot(px, p - o), dot(py, p - o)) is Woop et al.'s sheared frame, and the ray maps to (0, 0). |d_kz| is
+// the largest component, so the shears are at most 1 in size and the frame stays well conditioned.
+struct CellRay {
+  V3 org, dir;
+  V3 px, py;
+};
+
+HFE_INLINE CellRay cellRay(const RayGeom& r) {
+  const V3 d = r.dir;
+  const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+  if (az >= ax && az >= ay) return {r.org, d, {1, 0, -d.x / d.z}, {0, 1, -d.y / d.z}};
+  if (ay >= ax) return {r.org, d, {0, -d.z / d.y, 1}, {1, -d.x / d.y, 0}};
+  return {r.org, d, {-d.y / d.x, 1, 0}, {-d.z / d.x, 0, 1}};
 }
 
-// Embree's t and Ng for a ray known to pass through triangle (v0, v1, v2), whose Moeller-Trumbore U and V
-// (before the sign correction) are given; false if the ray is in its plane, or t is outside (tnear, tfar]
-// or not finite.
-HFE_INLINE bool triangleHit(const RayGeom& ray, V3 v0, V3 v1, V3 v2, float U, float V, float tnear, float tfar,
-                            TriangleHit& hit) {
-  const V3 Ng = cross(v2 - v0, v0 - v1);
+// A vertex projected along the ray, in double for the edge functions (the conversion is exact). The
+// zero and unit terms of the dot products are exact, so a coordinate is a_kx - S a_kz with a = p - o
+// rounded, the product rounded and the difference rounded: within gamma(3) (|a_kx| + |S a_kz|) of the
+// exact projection of p. That error does not open a gap: it is a function of the vertex and the ray
+// alone, so it moves the vertex for all its triangles alike.
+struct Projected {
+  double x, y;
+};
+HFE_INLINE Projected project(const CellRay& ray, V3 p) {
+  const V3 a = p - ray.org;
+  return {dot(ray.px, a), dot(ray.py, a)};
+}
+
+// The orientation of the ray's point (0, 0) against the projected edge a->b, with its exact sign: the
+// two products of floats are exact in double (24 + 24 significant bits, exponents far inside double's
+// range), so the one rounding is the difference's, which keeps the sign and is 0 only where the products
+// are equal. The float products of Woop et al. keep the sign or round to 0, and need this as a fallback
+// for 0; in double it is as cheap and has no branch. Exactly antisymmetric: edge(b, a) = -edge(a, b).
+HFE_INLINE double edge(Projected a, Projected b) { return a.x * b.y - a.y * b.x; }
+
+// Both signs allowed: the triangle test is double-sided. All three zero (a ray in the triangle's plane,
+// or a degenerate projection) is left to the denominator.
+HFE_INLINE bool sameSign(double a, double b, double c) {
+  return (a >= 0.0 && b >= 0.0 && c >= 0.0) || (a <= 0.0 && b <= 0.0 && c <= 0.0);
+}
+
+// Embree's t, u, v and Ng for a ray known to pass through triangle (v0, v1, v2); false if the ray is in
+// its plane, or t is outside (tnear, tfar] or not finite.
+HFE_INLINE bool triangleHit(const CellRay& ray, V3 v0, V3 v1, V3 v2, float tnear, float tfar, TriangleHit& hit) {
+  const V3 e1 = v0 - v1, e2 = v2 - v0;
+  const V3 Ng = cross(e2, e1);
   const float den = dot(Ng, ray.dir);
   const float absDen = std::fabs(den);
   const float sgn = den < 0.0f ? -1.0f : 1.0f;
@@ -55,28 +97,27 @@ HFE_INLINE bool triangleHit(const RayGeom& ray, V3 v0, V3 v1, V3 v2, float U, fl
   const float t = T * inv;
   // A denominator that underflows would put the hit at infinity: no hit a float t can report.
   if (!(t < kInf)) return false;
-  // The edge values decided inside; a third edge rounded the other way can leave u or v a hair below 0.
+  const V3 R = cross(v0 - ray.org, ray.dir);
+  const float U = dot(R, e2), V = dot(R, e1);
+  // The projected edges decided inside; Moeller-Trumbore's own rounding can leave u or v a hair below 0.
   hit = {t, maxf(U * sgn * inv, 0.0f), maxf(V * sgn * inv, 0.0f), Ng};
   return true;
 }
 
 // The hits of both triangles of a cell within (tnear, tfar]: bit k of the result is set if triangle k
 // was hit, with its hit in hits[k].
-HFE_INLINE unsigned intersectCell(const RayGeom& ray, const CellCorners& c, float tnear, float tfar,
+HFE_INLINE unsigned intersectCell(const CellRay& ray, const CellCorners& c, float tnear, float tfar,
                                   TriangleHit hits[2]) {
-  const V3 d = ray.dir;
-  const V3 r00 = cross(d, c.p00 - ray.org), r10 = cross(d, c.p10 - ray.org), r01 = cross(d, c.p01 - ray.org);
-  const float bottom = dot(r00, c.p10 - c.p00), left = dot(r00, c.p01 - c.p00);
-  const float diagonal = dot(r00, c.p11 - c.p00);
-  const float right = dot(r10, c.p11 - c.p10), top = dot(r01, c.p11 - c.p01);
+  const Projected q00 = project(ray, c.p00), q10 = project(ray, c.p10), q01 = project(ray, c.p01),
+                  q11 = project(ray, c.p11);
+  // Each grid edge anchored at its lower vertex, as the neighbouring cell computes it too.
+  const double bottom = edge(q00, q10), left = edge(q00, q01), diagonal = edge(q00, q11);
+  const double right = edge(q10, q11), top = edge(q01, q11);
   unsigned mask = 0;
-  // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00. U = -diagonal, V = bottom.
-  if (sameSign(bottom, right, -diagonal) &&
-      triangleHit(ray, c.p00, c.p10, c.p11, -diagonal, bottom, tnear, tfar, hits[0]))
-    mask |= 1u;
-  // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00. U = -left, V = diagonal.
-  if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, -left, diagonal, tnear, tfar, hits[1]))
-    mask |= 2u;
+  // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00.
+  if (sameSign(bottom, right, -diagonal) && triangleHit(ray, c.p00, c.p10, c.p11, tnear, tfar, hits[0])) mask |= 1u;
+  // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00.
+  if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
   return mask;
 }
 

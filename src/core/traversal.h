@@ -307,6 +307,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
                  ax.count + 1,
                  r.dir.z > 0.0f};
 
+  const CellRay cellTestRay = cellRay(r);  // the cell test's frame, made once per ray
   // Offers a candidate to the policy; true where its acceptance ends the walk. Otherwise an accepted hit
   // becomes the walk's new end.
   auto offer = [&](const TriangleHit& hit, unsigned primID, float& tMax) -> bool {
@@ -329,7 +330,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
     const float x0 = ax.line(i), x1 = ax.line(i + 1), y0 = ay.line(j), y1 = ay.line(j + 1);
     const CellCorners c{{x0, y0, h00}, {x1, y0, h10}, {x0, y1, h01}, {x1, y1, h11}};
     TriangleHit hits[2];
-    const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
+    const unsigned mask = intersectCell(cellTestRay, c, tnear, tMax, hits);
     if (!mask) return false;
     const unsigned prim0 = 2u * (j * ax.count + i);
     if (mask == 3u) {  // a ray through both triangles of one cell: the nearer one first
