@@ -11,11 +11,14 @@
 #include <gtest/gtest.h>
 #include <hfembree/hfembree.h>
 
+#include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -120,13 +123,22 @@ Vec3 floatLerp(const Vec3& a, const Vec3& b, float s) {
 
 bool overGrid(const Heightfield& hf, double x, double y) { return !std::isnan(surfaceHeight(hf, x, y)); }
 
-// Rays at interior vertices, at points of cell sides (both kinds) and of pbrt's diagonals v(i,j)-v(i+1,j+1):
-// the target in float as the geometries see it, the origin above the highest sample, dir = target - origin
-// in float, 10 to 90 degrees above the horizon (60 % random azimuth, 20 % grid plane, 10 % diagonal plane,
-// 10 % vertical). tfar puts the segment's
-// end below the lowest sample, or else just below the surface past the target; rays whose ends would not
-// both lie over the grid are drawn again.
-std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed) {
+// Which targets the rays aim at, and how steeply (degrees above the horizon).
+struct Aim {
+  bool verticesOnly = false;
+  double minElevation = 10, maxElevation = 90;
+  // dir the unit vector from the origin to the target, rounded: the ray then passes within rounding of
+  // the target, not through it, as most rays do (target - origin in float puts org + dir on a vertex
+  // exactly, so its edges' values there are exactly 0).
+  bool unitDirection = false;
+};
+
+// Rays at interior vertices, at points of cell sides (both kinds) and of pbrt's diagonals v(i,j)-v(i+1,j+1)
+// (or at vertices only): the target in float as the geometries see it, the origin above the highest sample,
+// dir = target - origin in float (or its unit vector), aim's elevation range above the horizon (60 % random azimuth, 20 % grid
+// plane, 10 % diagonal plane, 10 % vertical). tfar puts the segment's end below the lowest sample, or else
+// just below the surface past the target; rays whose ends would not both lie over the grid are drawn again.
+std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed, const Aim& aim = {}) {
   util::SplitMix64 rng(seed);
   const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
   const auto index = [&](uint32_t lo, uint32_t hi) { return lo + uint32_t(rng.next() % (uint64_t(hi) - lo + 1)); };
@@ -134,7 +146,7 @@ std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed)
   const double zmin = hf.minHeight(), zmax = hf.maxHeight(), relief = zmax - zmin;
   std::vector<AimedRay> rays;
   while (int(rays.size()) < count) {
-    const Target kind = Target(rays.size() % kTargets);
+    const Target kind = aim.verticesOnly ? kVertex : Target(rays.size() % kTargets);
     const uint32_t i = index(1, hf.nx() - 3), j = index(1, hf.ny() - 3);
     const float s = float(uniform(0, 1));
     Vec3 target;
@@ -163,12 +175,19 @@ std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed)
       const double sign = index(0, 1) ? 1 : -1, len = std::hypot(p.dx, p.dy);
       ux = sign * p.dx / len, uy = sign * p.dy / len;
     }
-    const double reach = approach == kVertical ? 0 : drop / std::tan(uniform(10, 90) * M_PI / 180);
+    const double reach = approach == kVertical ? 0 : drop / std::tan(uniform(aim.minElevation, aim.maxElevation) * M_PI / 180);
     Ray ray;
     // Along a grid line the origin keeps the target's coordinate on that line exactly (ux or uy is 0).
     ray.org = {ux == 0 ? target.x : float(target.x - reach * ux), uy == 0 ? target.y : float(target.y - reach * uy),
                top};
     ray.dir = {target.x - ray.org.x, target.y - ray.org.y, target.z - ray.org.z};
+    // The target's t: 1, or its distance for a unit direction.
+    double tTarget = 1;
+    if (aim.unitDirection) {
+      const DVec toTarget = toDouble(target) - toDouble(ray.org);
+      tTarget = util::length(toTarget);
+      ray.dir = toFloat((1 / tTarget) * toTarget);
+    }
     if (!overGrid(hf, ray.org.x, ray.org.y)) continue;
 
     // The end: below the lowest sample if that is still over the grid, else just past the target.
@@ -181,8 +200,8 @@ std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed)
     if (!endBelow(tEnd)) {
       tEnd = 0;
       for (double t : {1.1, 1.02, 1.005})
-        if (endBelow(t)) {
-          tEnd = t;
+        if (endBelow(t * tTarget)) {
+          tEnd = t * tTarget;
           break;
         }
       if (tEnd == 0) continue;
@@ -264,28 +283,85 @@ std::unique_ptr<Heightfield> fbmField(uint32_t n, uint64_t seed) {
       fbmHeightfield(n, n, seed, 0.08f, 0, Placement{-0.37f, 1.13f, 0.0021f, 0.0019f}));
 }
 
-class Watertight : public DeviceTest {};
+// Heights computed in float, not rounded from smooth doubles, on the unit square with a spacing of 1/512:
+// the terrain on which steep rays slipped through grid vertices (issue 18).
+std::unique_ptr<Heightfield> floatSineField() {
+  constexpr uint32_t n = 513;
+  std::vector<float> z(size_t(n) * n);
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i)
+      z[size_t(j) * n + i] =
+          0.05f * std::sin(0.37f * float(i)) * std::cos(0.23f * float(j)) + 0.01f * float((7 * i + 13 * j) % 5);
+  return std::make_unique<Heightfield>(n, n, z.data(), Placement{0, 0, 1.0f / 512, 1.0f / 512});
+}
 
-TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
-  const auto hf = fbmField(513, 21);
-  const std::vector<AimedRay> rays = aimedRays(*hf, kWatertightRays, 5);
-  const Scenes scenes(device_.get(), *hf);
-  std::cout << "[watertight] misses by target, each as azimuth/grid-plane/diagonal-plane/vertical approaches\n";
+// The rays through the DDA geometry, default and robust, by both single-ray paths: none may slip through
+// or report an impossible hit. Then Embree's own triangle test, for comparison (not watertight in its
+// default mode).
+void expectAllHit(const std::string& set, const Heightfield& hf, const Scenes& scenes,
+                  const std::vector<AimedRay>& rays) {
+  std::cout << "[watertight] " << set << ": misses by target, each as azimuth/grid-plane/diagonal-plane/vertical\n";
   for (const bool robust : {false, true})
     for (const Path path : {Path::Intersect1, Path::Occluded1}) {
-      const std::string name = std::string("dda.") + (robust ? "robust." : "") + pathName(path);
-      const Slips s = countSlips(*hf, scenes.dda(robust), rays, path);
+      const std::string name = set + ".dda." + (robust ? "robust." : "") + pathName(path);
+      const Slips s = countSlips(hf, scenes.dda(robust), rays, path);
       print(name, s, rays.size());
       std::string ex;
       for (const std::string& e : s.examples) ex += e + "\n";
       EXPECT_EQ(s.total(), 0u) << name << ": rays slipped through the DDA geometry\n" << ex;
       EXPECT_EQ(s.impossible, 0u) << name << "\n" << ex;
     }
-  // Embree's own triangle test, for comparison (not watertight in its default mode).
   for (const bool robust : {false, true})
     for (const Path path : {Path::Intersect1, Path::Occluded1}) {
-      const std::string name = std::string("mesh.") + (robust ? "robust." : "") + pathName(path);
-      print(name, countSlips(*hf, scenes.mesh(robust), rays, path), rays.size());
+      const std::string name = set + ".mesh." + (robust ? "robust." : "") + pathName(path);
+      print(name, countSlips(hf, scenes.mesh(robust), rays, path), rays.size());
+    }
+}
+
+class Watertight : public DeviceTest {};
+
+TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
+  const auto hf = fbmField(513, 21);
+  const Scenes scenes(device_.get(), *hf);
+  expectAllHit("fbm", *hf, scenes, aimedRays(*hf, kWatertightRays, 5));
+}
+
+// Steep rays (0.5 to 1.5 radians above the horizon) at vertices, where six triangles meet: a test that
+// rounds the edge values around a vertex independently of each other lets some pass between all six.
+TEST_F(Watertight, SteepRaysAtVerticesAllHit) {
+  const auto hf = floatSineField();
+  const Scenes scenes(device_.get(), *hf);
+  expectAllHit("steep-vertex", *hf, scenes,
+               aimedRays(*hf, kWatertightRays, 18, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true}));
+}
+
+// The ray of issue 18 that slipped through vertex (223, 155): Embree's mesh hits triangle 159167 (cell
+// (223, 155), k=1) at t = 0.107638568.
+TEST_F(Watertight, SteepRayAtVertex223x155Hits) {
+  const auto hf = floatSineField();
+  Ray r;
+  r.org = {0x1.c9f044p-2f, 0x1.392744p-2f, 0x1.999998p-4f};
+  r.dir = {-0x1.bba71cp-4f, -0x1.d4bc78p-6f, -0x1.fcc6e8p-1f};
+  r.tnear = 0;
+  r.tfar = 0x1.49c17cp-3f;
+  // The oracle: the segment starts above the surface and ends below it, over the grid.
+  const DRay d{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
+  const DVec end = d.org + d.tfar * d.dir;
+  ASSERT_GT(d.org.z, surfaceHeight(*hf, d.org.x, d.org.y));
+  ASSERT_LT(end.z, surfaceHeight(*hf, end.x, end.y));
+  const Scenes scenes(device_.get(), *hf);
+  const std::array<uint32_t, 2> vertex{223, 155};
+  for (const bool robust : {false, true})
+    for (const Path path : {Path::Intersect1, Path::Occluded1}) {
+      const std::string name = std::string(robust ? "robust " : "") + pathName(path);
+      const TraceResult h = trace(scenes.dda(robust), {r}, path)[0];
+      ASSERT_TRUE(h.hit) << name << ": " << describe(r) << "; " << bruteForceAlong(*hf, r);
+      if (isOcclusion(path)) continue;
+      EXPECT_NEAR(h.t, 0.107638568, 1e-6) << name;
+      EXPECT_FALSE(impossibleHit(*hf, r, h)) << name << ": t " << hex(h.t) << " primID " << h.primID;
+      const auto corners = gridCorners(*hf, h.primID);
+      EXPECT_NE(std::find(corners.begin(), corners.end(), vertex), corners.end())
+          << name << ": primID " << h.primID << " does not touch vertex (223, 155)";
     }
 }
 
