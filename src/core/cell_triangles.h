@@ -39,35 +39,38 @@ struct CellCorners {
   V3 p00, p10, p01, p11;
 };
 
-// The ray as the cell test takes it, made once per ray by cellRay: origin, direction, and the two rows of
-// the projection along the direction. With kz the axis of the direction's largest component and kx, ky
-// the other two, px = e_kx - (d_kx / d_kz) e_kz and py = e_ky - (d_ky / d_kz) e_kz: a point's projection
-// (dot(px, p - o), dot(py, p - o)) is Woop et al.'s sheared frame, and the ray maps to (0, 0). |d_kz| is
-// the largest component, so the shears are at most 1 in size and the frame stays well conditioned.
+// The ray as the cell test takes it, made once per ray by cellRay: origin, direction, and Woop et al.'s
+// sheared frame. kz is the axis of the direction's largest component, kx and ky the other two (in cyclic
+// order); a point p, with a = p - o, projects to (a_kx - sx a_kz, a_ky - sy a_kz), sx = d_kx / d_kz,
+// sy = d_ky / d_kz, and the ray to (0, 0). |d_kz| is the largest component, so |sx|, |sy| <= 1 and the
+// frame stays well conditioned.
 struct CellRay {
   V3 org, dir;
-  V3 px, py;
+  int kz;
+  float sx, sy;
 };
 
 HFE_INLINE CellRay cellRay(const RayGeom& r) {
   const V3 d = r.dir;
   const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
-  if (az >= ax && az >= ay) return {r.org, d, {1, 0, -d.x / d.z}, {0, 1, -d.y / d.z}};
-  if (ay >= ax) return {r.org, d, {0, -d.z / d.y, 1}, {1, -d.x / d.y, 0}};
-  return {r.org, d, {-d.y / d.x, 1, 0}, {-d.z / d.x, 0, 1}};
+  if (az >= ax && az >= ay) return {r.org, d, 2, d.x / d.z, d.y / d.z};
+  if (ay >= ax) return {r.org, d, 1, d.z / d.y, d.x / d.y};
+  return {r.org, d, 0, d.y / d.x, d.z / d.x};
 }
 
-// A vertex projected along the ray, in double for the edge functions (the conversion is exact). The
-// zero and unit terms of the dot products are exact, so a coordinate is a_kx - S a_kz with a = p - o
-// rounded, the product rounded and the difference rounded: within gamma(3) (|a_kx| + |S a_kz|) of the
+// A vertex projected along the ray, in double for the edge functions (the conversion is exact). a = p - o
+// rounded, the product rounded and the difference rounded: within gamma(3) (|a_kx| + |sx a_kz|) of the
 // exact projection of p. That error does not open a gap: it is a function of the vertex and the ray
 // alone, so it moves the vertex for all its triangles alike.
 struct Projected {
   double x, y;
 };
+template <int kz>
 HFE_INLINE Projected project(const CellRay& ray, V3 p) {
   const V3 a = p - ray.org;
-  return {dot(ray.px, a), dot(ray.py, a)};
+  if constexpr (kz == 2) return {a.x - ray.sx * a.z, a.y - ray.sy * a.z};
+  if constexpr (kz == 1) return {a.z - ray.sx * a.y, a.x - ray.sy * a.y};
+  return {a.y - ray.sx * a.x, a.z - ray.sy * a.x};
 }
 
 // The orientation of the ray's point (0, 0) against the projected edge a->b, with its exact sign: the
@@ -104,12 +107,12 @@ HFE_INLINE bool triangleHit(const CellRay& ray, V3 v0, V3 v1, V3 v2, float tnear
   return true;
 }
 
-// The hits of both triangles of a cell within (tnear, tfar]: bit k of the result is set if triangle k
-// was hit, with its hit in hits[k].
-HFE_INLINE unsigned intersectCell(const CellRay& ray, const CellCorners& c, float tnear, float tfar,
-                                  TriangleHit hits[2]) {
-  const Projected q00 = project(ray, c.p00), q10 = project(ray, c.p10), q01 = project(ray, c.p01),
-                  q11 = project(ray, c.p11);
+// The hits of both triangles of a cell within (tnear, tfar], the projection along axis kz.
+template <int kz>
+HFE_INLINE unsigned intersectCellAlong(const CellRay& ray, const CellCorners& c, float tnear, float tfar,
+                                       TriangleHit hits[2]) {
+  const Projected q00 = project<kz>(ray, c.p00), q10 = project<kz>(ray, c.p10), q01 = project<kz>(ray, c.p01),
+                  q11 = project<kz>(ray, c.p11);
   // Each grid edge anchored at its lower vertex, as the neighbouring cell computes it too.
   const double bottom = edge(q00, q10), left = edge(q00, q01), diagonal = edge(q00, q11);
   const double right = edge(q10, q11), top = edge(q01, q11);
@@ -119,6 +122,15 @@ HFE_INLINE unsigned intersectCell(const CellRay& ray, const CellCorners& c, floa
   // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00.
   if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
   return mask;
+}
+
+// The hits of both triangles of a cell within (tnear, tfar]: bit k of the result is set if triangle k
+// was hit, with its hit in hits[k]. One branch on the ray's axis, the same for every cell of the ray.
+HFE_INLINE unsigned intersectCell(const CellRay& ray, const CellCorners& c, float tnear, float tfar,
+                                  TriangleHit hits[2]) {
+  if (ray.kz == 2) return intersectCellAlong<2>(ray, c, tnear, tfar, hits);
+  if (ray.kz == 1) return intersectCellAlong<1>(ray, c, tnear, tfar, hits);
+  return intersectCellAlong<0>(ray, c, tnear, tfar, hits);
 }
 
 }  // namespace hfe::detail
