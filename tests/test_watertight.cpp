@@ -175,7 +175,8 @@ std::vector<AimedRay> aimedRays(const Heightfield& hf, int count, uint64_t seed,
       const double sign = index(0, 1) ? 1 : -1, len = std::hypot(p.dx, p.dy);
       ux = sign * p.dx / len, uy = sign * p.dy / len;
     }
-    const double reach = approach == kVertical ? 0 : drop / std::tan(uniform(aim.minElevation, aim.maxElevation) * M_PI / 180);
+    const double reach =
+        approach == kVertical ? 0 : drop / std::tan(uniform(aim.minElevation, aim.maxElevation) * M_PI / 180);
     Ray ray;
     // Along a grid line the origin keeps the target's coordinate on that line exactly (ux or uy is 0).
     ray.org = {ux == 0 ? target.x : float(target.x - reach * ux), uy == 0 ? target.y : float(target.y - reach * uy),

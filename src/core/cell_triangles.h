@@ -14,7 +14,7 @@
 // two projected vertices. A vertex's projection is a function of that vertex and the ray alone, so every
 // triangle around it sees the same 2D point; the decisions are then exact for one planar mesh of
 // projected points, which has no gap at an edge or a vertex. The projection's rounding moves a vertex by
-// a few ulps of its coordinates, the same for all its triangles.
+// a few ulps of |p - o|, the same for all its triangles.
 //
 // For a triangle so accepted, t, u, v and Ng are Embree's Moeller-Trumbore arithmetic on the same float
 // vertices (the core is compiled with -ffp-contract=off), and agree with the reference mesh to a few ulps;
@@ -43,7 +43,8 @@ struct CellCorners {
 // sheared frame. kz is the axis of the direction's largest component, kx and ky the other two (in cyclic
 // order); a point p, with a = p - o, projects to (a_kx - sx a_kz, a_ky - sy a_kz), sx = d_kx / d_kz,
 // sy = d_ky / d_kz, and the ray to (0, 0). |d_kz| is the largest component, so |sx|, |sy| <= 1 and the
-// frame stays well conditioned.
+// frame stays well conditioned. Watertightness rests on one projection per vertex: every cell of a ray is
+// tested with the same CellRay, and a vertex has the same floats in every cell that has it.
 struct CellRay {
   V3 org, dir;
   int kz;
