@@ -60,7 +60,7 @@ enum class CellOutcome { kNone, kAccepted, kStop };
 // A cell's two triangles (primIDs prim0 and prim0 + 1) against the ray over (tnear, tMax]: each hit goes
 // to policy.accept, the nearer first; an accepted one lowers tMax, or ends the walk for any-hit.
 template <class HitPolicy>
-HFE_INLINE CellOutcome offerCellHits(const RayGeom& r, const CellCorners& c, unsigned prim0, float tnear,
+HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, unsigned prim0, float tnear,
                                      float& tMax, HitPolicy& policy) {
   TriangleHit hits[2];
   const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
@@ -347,6 +347,7 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
                  ax.count + 1,
                  r.dir.z > 0.0f};
 
+  const CellRay cellTestRay = cellRay(r);  // the cell test's frame, made once per ray
   auto visitCell = [&](uint32_t i, uint32_t j, float t0, float t1, float& tMax) -> bool {
     if constexpr (kStats) ++counters.cellsVisited;
     const size_t k00 = size_t(j) * w.nx + i;
@@ -358,8 +359,8 @@ void traverse(const TraversalGrid& g, const Samples& samples, const RayGeom& r, 
       if (z.lo > hi || z.hi < lo) return false;
     }
     if constexpr (kStats) ++counters.cellsPassed, counters.triangleTests += 2;
-    return offerCellHits(r, cellCorners(ax, ay, i, j, h00, h10, h01, h11), 2u * (j * ax.count + i), tnear, tMax,
-                         policy) == CellOutcome::kStop;
+    return offerCellHits(cellTestRay, cellCorners(ax, ay, i, j, h00, h10, h01, h11), 2u * (j * ax.count + i), tnear,
+                         tMax, policy) == CellOutcome::kStop;
   };
 
   // The rows of samples of the cells from (i, j) to where the ray is at t1, clamped to finest block (bi,

@@ -47,6 +47,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   Segment seg{tEnter, minf(tfar, tExit), r.org.z, r.dir.z,
               kRangePad * (std::fabs(r.org.z) + std::fabs(r.dir.z) * tScale)};
   const uint32_t nx = ax.count + 1;
+  const CellRay cellTestRay = cellRay(r);  // one frame for every cell: what keeps vertices watertight
 
   // The start: the smallest node that holds every cell the segment can touch, and its range, decoded
   // from the root down as the walk would have.
@@ -97,7 +98,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
         // order (of te, ties by lane: the lower row or column) keeps it.
         float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
-        const CellOutcome outcome = offerCellHits(r, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
+        const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
         if (outcome == CellOutcome::kStop) return;
         if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
       }
