@@ -6,6 +6,8 @@
 
 // The walk's small helpers must inline into its loop; GCC's heuristics leave some of them out of line.
 #define HFE_INLINE inline __attribute__((always_inline))
+// The same for a lambda, after its parameter list.
+#define HFE_LAMBDA_INLINE __attribute__((always_inline))
 
 namespace hfe::detail {
 

@@ -116,17 +116,17 @@ HFE_INLINE uint32_t existingChildren(uint32_t cols, uint32_t rows) {
   return (row * 0x1111u) & ((1u << (4 * rows)) - 1);
 }
 
-// The lanes of `mask` in order of t (ascending), into order[]; returns how many.
-HFE_INLINE int lanesByT(uint32_t mask, const float* t, uint8_t* order) {
-  int n = 0;
-  while (mask) {
-    const uint8_t lane = uint8_t(__builtin_ctz(mask));
-    mask &= mask - 1;
-    int k = n++;
-    while (k > 0 && t[order[k - 1]] > t[lane]) order[k] = order[k - 1], --k;
-    order[k] = lane;
-  }
-  return n;
+// The order the walk takes a node's hit children in: the cells a line crosses in a grid form a staircase,
+// each step one column or one row further in the direction of its motion, so visiting lanes in order of
+// key (c', r') = (c or 3 - c, r or 3 - r) by the signs of dx, dy is front to back, with no sort. Lane
+// 4r + c has key lane ^ flip; flipLanes(mask, flip) moves each lane's bit to its key's place.
+HFE_INLINE unsigned laneFlip(float dx, float dy) { return (dx < 0.0f ? 3u : 0u) | (dy < 0.0f ? 12u : 0u); }
+HFE_INLINE uint32_t flipLanes(uint32_t m, unsigned flip) {
+  if (flip & 1u) m = ((m & 0x5555u) << 1) | ((m >> 1) & 0x5555u);
+  if (flip & 2u) m = ((m & 0x3333u) << 2) | ((m >> 2) & 0x3333u);
+  if (flip & 4u) m = ((m & 0x0F0Fu) << 4) | ((m >> 4) & 0x0F0Fu);
+  if (flip & 8u) m = ((m & 0x00FFu) << 8) | ((m >> 8) & 0x00FFu);
+  return m;
 }
 
 }  // namespace hfe::detail

@@ -10,7 +10,8 @@
 //
 // The walk: clip the ray to the box; start at the smallest node that holds the clipped segment (the XOR of
 // its end cells' indices gives the level, Mitsuba 0.6's fast start); then a stack of nodes, nearest on top.
-// A node's hit children are pushed farthest first, so they pop in order of entry t. Children are disjoint
+// A node's hit children are taken in the order the ray crosses them (by the direction's signs,
+// flipLanes), the nearest at once and the others pushed farthest first. Children are disjoint
 // in x and y, so the walk is front to back: it stops at the first accepted hit for occlusion, and otherwise
 // skips every node that starts beyond the nearest hit so far. A leaf (level 1) tests its hit cells' two
 // triangles each, nearest first, with the scalar walk's watertight cell test.
@@ -69,47 +70,69 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   bool found = false;  // a hit accepted: seg.tEnd is its t
   WideEntry stack[kWideStack];
   int top = 0;
-  stack[top++] = {tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level};
   alignas(64) float te[16], cmin[16], cmax[16];
-  uint8_t order[16];
-  while (top > 0) {
-    const WideEntry e = stack[--top];
-    if (e.t > seg.tEnd) continue;  // beyond the nearest hit so far
+  const unsigned flip = laneFlip(r.dir.x, r.dir.y);
+  // The node to test next: a node's nearest hit child goes straight on, the others on the stack.
+  WideEntry e{tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level};
+  auto popNext = [&]() HFE_LAMBDA_INLINE {
+    do {
+      if (top == 0) return false;
+      e = stack[--top];
+    } while (e.t > seg.tEnd);  // beyond the nearest hit so far
+    return true;
+  };
+  for (;;) {
     if constexpr (kStats) ++counters.blocksVisited[e.level];
     const int childShift = 2 * (e.level - 1);
-    const uint32_t i0 = e.i << (2 * e.level), j0 = e.j << (2 * e.level);
+    const uint32_t i0 = e.i << (2 * e.level), j0 = e.j << (2 * e.level), span = 4u << childShift;
     const Spans xs = axisSpans(ax, wx, i0, childShift), ys = axisSpans(ay, wy, j0, childShift);
-    const uint32_t exists =
-        existingChildren(std::min(4u, ((ax.count - i0 - 1) >> childShift) + 1), std::min(4u, ((ay.count - j0 - 1) >> childShift) + 1));
+    const uint32_t exists = i0 + span <= ax.count && j0 + span <= ay.count
+                                ? 0xFFFFu
+                                : existingChildren(std::min(4u, ((ax.count - i0 - 1) >> childShift) + 1),
+                                                   std::min(4u, ((ay.count - j0 - 1) >> childShift) + 1));
     if (e.level == 1) {
       __m128 mins[4], maxs[4];
       leafCellRanges(samples, g, i0, j0, mins, maxs);
-      const uint32_t hit = Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists;
-      const int n = lanesByT(hit, te, order);
-      if constexpr (kStats) counters.cellsVisited += unsigned(n), counters.cellsPassed += unsigned(n);
-      for (int k = 0; k < n; ++k) {
-        if (te[order[k]] > seg.tEnd) break;
-        const uint32_t i = i0 + (order[k] & 3u), j = j0 + (order[k] >> 2);
+      uint32_t keys = flipLanes(Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists, flip);
+      if constexpr (kStats) {
+        const unsigned n = unsigned(__builtin_popcount(keys));
+        counters.cellsVisited += n, counters.cellsPassed += n;
+      }
+      for (; keys; keys &= keys - 1) {
+        const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
+        if (te[lane] > seg.tEnd) continue;
+        const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
         if constexpr (kStats) counters.triangleTests += 2;
         const size_t k00 = size_t(j) * nx + i;
         const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
                                           samples.at(k00 + nx + 1));
         // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
         // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
-        // order (of te, ties by lane: the lower row or column) keeps it.
+        // order keeps it.
         float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
         const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
         if (outcome == CellOutcome::kStop) return;
         if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
       }
+      if (!popNext()) return;
       continue;
     }
-    const uint32_t hit = Lanes::nodeTest(tree.node(e.level, e.i, e.j), e.lo, e.hi, xs, ys, seg, te, cmin, cmax) & exists;
-    const int n = lanesByT(hit, te, order);
-    for (int k = n - 1; k >= 0; --k) {
-      const unsigned c = order[k];
-      stack[top++] = {te[c], cmin[c], cmax[c], 4 * e.i + (c & 3u), 4 * e.j + (c >> 2), e.level - 1};
+    const uint32_t hit =
+        Lanes::nodeTest(tree.node(e.level, e.i, e.j), e.lo, e.hi, xs, ys, seg, te, cmin, cmax) & exists;
+    uint32_t keys = flipLanes(hit, flip);
+    if (keys == 0) {
+      if (!popNext()) return;
+      continue;
     }
+    const uint32_t ci = 4 * e.i, cj = 4 * e.j;
+    const int childLevel = e.level - 1;
+    const unsigned nearest = unsigned(__builtin_ctz(keys));
+    for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
+      const unsigned c = unsigned(31 - __builtin_clz(keys)) ^ flip;
+      stack[top++] = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
+    }
+    const unsigned c = nearest ^ flip;
+    e = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
   }
 }
 
