@@ -38,7 +38,7 @@ int64_t physicalMemory() {
 }
 
 struct Options {
-  bool quick = false, targets = false;
+  bool quick = false, targets = false, big = false;
   std::string jsonPath, csvPath, reportDir, sharedOption, methods, raySets, viewer;
   std::vector<std::string> terrainFiles, fbmSizes, scenes, includeDirs;
   std::vector<int> threads;
@@ -69,11 +69,19 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
       app.add_flag("--quick", o->quick, "a small run (under a minute): fBm 128^2 and land.pbrt, 4096 rays per set"));
   chooses(app.add_option("--report", o->reportDir,
                          "the full error-against-run-time report: DIR/report.md and its PNG plots"));
-  app.add_flag("--targets", o->targets,
-               "issue 8's traversal targets: fbm 1000^2 and 4096^2, puget1k, land64 and kauai-srtm; camera, "
-               "topdown, grazing, random and shadow rays; dda, bvh, grid and floor; prints dda/bvh and dda/grid "
-               "against the targets; then times viewer_offline on landsea-big with dda and bvh, --repeats rounds "
-               "(issue 8's tracer target). --report has the same sections");
+  CLI::Option* targets =
+      app.add_flag("--targets", o->targets,
+                   "issue 18's targets, 1 thread and all threads: dda, dda16, dda-scalar, bvh, grid and floor on fbm "
+                   "1000^2 and 4096^2, puget1k, land64 and kauai-srtm, camera, topdown, grazing, random and shadow "
+                   "rays (dda/bvh at least 2, 1.5 on grazing rays, on the large terrains; at least 1 on land64 and "
+                   "kauai-srtm; dda at least grid everywhere); dda's ns/ray at most bvh's over fBm 64^2 to 4096^2, "
+                   "camera and random rays; bytes a sample of the whole geometry at most 4.5 for dda and 2.5 for "
+                   "dda16 above 128 cells a side; then viewer_offline on landsea-big with dda and bvh, --repeats "
+                   "rounds, its render phase at least 1.5x faster with dda. --report has the same sections");
+  app.add_flag("--big", o->big,
+               "--targets: also fBm 16385^2, its camera rays with dda within 1.5x of fbm1000's throughput (1 GiB of "
+               "heights; generating them takes about 4 GiB and two minutes)")
+      ->needs(targets);
   app.add_option("--viewer", o->viewer,
                  "the viewer_offline that --targets and --report time on landsea-big (default: the build's, else "
                  "the one beside hf_bench)");
@@ -215,15 +223,16 @@ int main(int argc, char** argv) {
                         config,      viewer, o.sweepMax, o.referenceSpp, o.maxSpp};
         writeReport(rc, device, monitor);
       } else {
-        const std::vector<Record> records = runBenchmark(config, device, monitor);
+        const std::vector<Record> records =
+            o.targets ? runTargets(config, o.big, device, monitor) : runBenchmark(config, device, monitor);
         std::cout << "# " << machine.cpuModel << ", " << machine.cores << " cores, " << machine.compiler << ", Embree "
                   << machine.embreeVersion << ", " << machine.date << ", load average " << machine.loadAverage << "\n";
         nlohmann::ordered_json extra = nlohmann::ordered_json::object();
         if (o.targets) {
-          const std::vector<TargetRow> rows = targetRows(records);
-          writeTargetsTable(std::cout, rows);
+          const Targets targets = evaluateTargets(records);
+          writeTargetsTable(std::cout, targets);
           for (const std::string& m : missing) std::cout << "not measured: " << m << "\n";
-          extra["targets"] = targetsJson(rows);
+          extra["targets"] = targetsJson(targets);
           TracerTargetConfig tracerConfig;
           tracerConfig.viewer = viewer;
           tracerConfig.shared = shared;

@@ -20,7 +20,7 @@ void writeReport(const ReportConfig& config, RTCDevice device, util::MemoryMonit
   // The numbers, for programs.
   const std::vector<Record> all = data.allRecords();
   writeJson((config.dir / "report.json").string(), config.machine, config.command, all,
-            {{"targets", targetsJson(targetRows(data.records))}, {"tracer_target", tracerTargetJson(data.tracer)}});
+            {{"targets", targetsJson(evaluateTargets(all))}, {"tracer_target", tracerTargetJson(data.tracer)}});
   writeCsv((config.dir / "report.csv").string(), all);
 
   plotReport(config, data);

@@ -145,8 +145,9 @@ void writeLargeThroughputCheck(std::ostream& md, const ReportData& data) {
        << " [" << fmt::format("{:.2f}", large->mraysMin) << ", " << fmt::format("{:.2f}", large->mraysMax)
        << "] at 16385²: 1000² is " << fmt::format("{:.2f}", ratio) << "× as fast (from "
        << fmt::format("{:.2f}", small->mraysMin / large->mraysMax) << " to "
-       << fmt::format("{:.2f}", small->mraysMax / large->mraysMin)
-       << "× over the repeats' ranges); target at most 1.5×: " << (ratio <= 1.5 ? "met" : "**missed**") << ".\n";
+       << fmt::format("{:.2f}", small->mraysMax / large->mraysMin) << "× over the repeats' ranges); target at most "
+       << fmt::format("{:.1f}", LargeTargetRow::kTargetRatio)
+       << "×: " << (ratio <= LargeTargetRow::kTargetRatio ? "met" : "**missed**") << ".\n";
   }
 }
 
@@ -365,7 +366,7 @@ void writeReportMarkdown(std::ostream& md, const ReportConfig& config, const Rep
                          const std::string& endLoadAverage, double wallSeconds) {
   writeIntro(md, config, data, endLoadAverage, wallSeconds);
   writeHeadline(md, config, data.records);
-  writeTargetsMarkdown(md, targetRows(data.records));
+  writeTargetsMarkdown(md, evaluateTargets(data.allRecords()));
   writeTracerTargetMarkdown(md, data.tracer);
   writeSixteenBit(md, config, data);
   md << "\n## Geometric error against time per ray\n\n![geometric error against ns per "
