@@ -33,7 +33,7 @@ struct ReportData {
   std::vector<Record> sweep;              // the size sweep, reused main-run rows included
   std::vector<std::string> notFit;        // sweep sizes and methods that did not fit, failed or were not run
   uint32_t sweepMax = 0;                  // the sweep's largest side, as asked
-  TracerTargetResult tracer;              // issue 8's target 4, beside the traversal targets
+  TracerTargetResult tracer;              // issue 18's target 5, beside the traversal targets
   RenderErrorResult render;
   double mainSeconds = 0, sweepSeconds = 0, renderSeconds = 0;
 

@@ -207,9 +207,9 @@ void writeTracerTargetTable(std::ostream& out, const TracerTargetResult& r) {
 
 void writeTracerTargetMarkdown(std::ostream& md, const TracerTargetResult& r) {
   md << "### Tracer target\n\n"
-     << "Issue 8's target 4: landsea-big traced by viewer_offline on " << r.threads
+     << "Issue 18's target 5: landsea-big traced by viewer_offline on " << r.threads
      << " threads, its render phase with dda at least " << fmt::format("{:.1f}", TracerTargetResult::kTargetRatio)
-     << "× faster than with bvh, and the whole dda command within "
+     << "× faster than with bvh; and issue 8's, the whole dda command within "
      << fmt::format("{:.2f}", TracerTargetResult::kTargetWall) << " s of wall time. dda and bvh each run " << r.rounds
      << (r.rounds == 1 ? " time" : " times") << ", alternating, as `" << r.command
      << "`; medians in seconds, the ratio the median of the per-round ratios. Start-up is the wall time minus "

@@ -1,4 +1,4 @@
-// hf_bench --targets, issue 8's target 4: the tracer itself. viewer_offline is run as a child process on
+// hf_bench --targets, issue 18's target 5 (issue 8's target 4): the tracer itself. viewer_offline is run as a child process on
 // landsea-big with dda and bvh, so that start-up (shared libraries), parsing 1M heights from text, the
 // build and the image write all count, as they do for a user.
 #pragma once
