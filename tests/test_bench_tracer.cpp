@@ -1,4 +1,4 @@
-// hf_bench's tracer target (issue 8's target 4): viewer_offline's time line parsed strictly, one real round
+// hf_bench's tracer target (issue 18's target 5, issue 8's 4): viewer_offline's time line parsed strictly, one real round
 // on landsea-big (its figures consistent with each other, never judged for speed), and the ways it is not
 // measured or fails: no scene, no viewer, a child that exits non-zero, prints no time line or hangs.
 #include <gtest/gtest.h>

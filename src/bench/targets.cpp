@@ -459,7 +459,7 @@ nlohmann::ordered_json targetsJson(const Targets& targets) {
   }
   json large = json::array();
   for (const LargeTargetRow& r : targets.large) {
-    json j{{"threads", orNull(r.threads > 0, r.threads)}, {"target_ratio", LargeTargetRow::kTargetRatio}};
+    json j{{"threads", r.threads > 0 ? json(r.threads) : json()}, {"target_ratio", LargeTargetRow::kTargetRatio}};
     if (!r.missing.empty())
       j["error"] = r.missing;
     else
