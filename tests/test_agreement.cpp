@@ -248,7 +248,7 @@ TEST_F(Agreement, FilterInTheIntersectContext) {
 TEST_F(Agreement, ScalarWalkAgrees) {
   const Heightfield hf = fbmField(600, 23, 80);
   SceneSetup setup;
-  setup.walk.wideTree = false;
+  setup.walk.walk = detail::WalkConfig::Walk::Scalar;
   checkTerrain("scalar", device_.get(), hf, 12000, 940, setup);
 }
 
@@ -256,22 +256,25 @@ TEST_F(Agreement, ScalarWalkAgrees) {
 TEST_F(Agreement, EveryWideIsaAgrees) {
   const Heightfield hf = fbmField(300, 25, 40);
   const Heightfield quantized = quantizeHeightsLossy(fbmField(170, 26, 40));
+  const Heightfield small = fbmField(40, 27, 10);  // the scalar walk's by default
   for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
     if (!detail::isaSupported(isa)) {
       std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
       continue;
     }
     SceneSetup setup;
+    setup.walk.walk = detail::WalkConfig::Walk::Wide;
     setup.walk.isa = isa;
     checkTerrain(std::string("wide-") + detail::isaName(isa), device_.get(), hf, 8000, 960, setup);
     checkTerrain(std::string("wide16-") + detail::isaName(isa), device_.get(), quantized, 6000, 970, setup);
+    checkTerrain(std::string("wide-small-") + detail::isaName(isa), device_.get(), small, 4000, 980, setup);
   }
 }
 
 TEST_F(Agreement, BlockLevelsOffAgrees) {
   const Heightfield hf = fbmField(600, 22, 80);
   SceneSetup setup;
-  setup.walk.wideTree = false;
+  setup.walk.walk = detail::WalkConfig::Walk::Scalar;
   setup.walk.blockLevels = false;
   checkTerrain("noblocks", device_.get(), hf, 8000, 950, setup);
 }
@@ -279,7 +282,7 @@ TEST_F(Agreement, BlockLevelsOffAgrees) {
 TEST_F(Agreement, CellBoundsOffAgrees) {
   const Heightfield hf = fbmField(200, 19, 15);
   SceneSetup setup;
-  setup.walk.wideTree = false;
+  setup.walk.walk = detail::WalkConfig::Walk::Scalar;
   setup.walk.cellBounds = false;
   checkTerrain("nocellbounds", device_.get(), hf, 8000, 900, setup);
 }
@@ -291,7 +294,7 @@ TEST_F(Agreement, OtherHierarchyShapesAgree) {
     const Heightfield hf = fbmField(n, 24, 30);
     for (uint32_t finest : {2u, 4u, 8u}) {
       SceneSetup setup;
-      setup.walk.wideTree = false;
+      setup.walk.walk = detail::WalkConfig::Walk::Scalar;
       setup.walk.finestBlockCells = finest;
       checkTerrain("finest" + std::to_string(finest) + " at " + std::to_string(n), device_.get(), hf, 6000,
                    1100 + finest + n, setup);

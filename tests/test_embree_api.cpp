@@ -159,7 +159,7 @@ TEST_F(EmbreeApi, WalkLeversGiveIdenticalHits) {
   const auto rays = mixedRays(hf, 12000);
   using detail::WalkConfig;
   WalkConfig shipped;  // the scalar walk's, whose levers these are
-  shipped.wideTree = false;
+  shipped.walk = detail::WalkConfig::Walk::Scalar;
   WalkConfig noCellBounds = shipped, noBlocks = shipped, neither = shipped, finest2 = shipped, finest4 = shipped,
              topStart = shipped, noTopLoop = shipped, noRisingExit = shipped;
   noCellBounds.cellBounds = false;
@@ -225,7 +225,7 @@ TEST_F(EmbreeApi, PrefetchingRowsChangesNoHit) {
   for (const Heightfield* hf : {&floatField, &quantized}) {
     ASSERT_GT(hf->sampleBytes(), size_t(8) << 20);
     detail::WalkConfig scalar, without;
-    scalar.wideTree = without.wideTree = false;
+    scalar.walk = without.walk = detail::WalkConfig::Walk::Scalar;
     without.prefetchSamples = false;
     DdaScene with(device_.get(), *hf, statsOn(), scalar), other(device_.get(), *hf, statsOn(), without);
     const auto rays = mixedRays(*hf, 6000);
@@ -251,7 +251,7 @@ TEST_F(EmbreeApi, DefaultFinestBlocksFollowTheGridSize) {
     const auto rays = mixedRays(hf, 3000);
     auto work = [&](uint32_t finest) {
       detail::WalkConfig walk;
-      walk.wideTree = false;
+      walk.walk = detail::WalkConfig::Walk::Scalar;
       walk.finestBlockCells = finest;
       DdaScene s(device_.get(), hf, statsOn(), walk);
       trace(s.scene, rays, Path::Intersect1);
@@ -269,18 +269,47 @@ TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
   const Heightfield hf(16, 16, h.data(), Placement{0, 0, 1, 1});
   for (uint32_t bad : {1u, 3u, 16u}) {
     detail::WalkConfig walk;
-    walk.wideTree = false;
+    walk.walk = detail::WalkConfig::Walk::Scalar;
     walk.finestBlockCells = bad;
     EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, walk), Error) << bad;
   }
   detail::WalkConfig twoOff;
-  twoOff.wideTree = false;
+  twoOff.walk = detail::WalkConfig::Walk::Scalar;
   twoOff.cellBounds = twoOff.lowStart = false;
   EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, twoOff), Error);
   // The scalar walk's levers mean nothing to the wide walk: set there, they are an error, not ignored.
   detail::WalkConfig wideWithLever;
+  wideWithLever.walk = detail::WalkConfig::Walk::Wide;
   wideWithLever.risingExit = false;
   EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, wideWithLever), Error);
+  // Nor is an instruction set anything to the scalar walk.
+  detail::WalkConfig scalarWithIsa;
+  scalarWithIsa.walk = detail::WalkConfig::Walk::Scalar;
+  scalarWithIsa.isa = detail::Isa::Sse2;
+  EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, scalarWithIsa), Error);
+}
+
+// By default the grid picks the walk: the scalar one up to kScalarGridCells cells a side, the wide one
+// above; each default does exactly the work of the walk forced.
+TEST_F(EmbreeApi, DefaultWalkFollowsTheGridSize) {
+  using Walk = detail::WalkConfig::Walk;
+  const uint32_t small = detail::kScalarGridCells + 1, large = small + 1;  // samples a side
+  for (const auto& [n, expected, other] : {std::tuple{small, Walk::Scalar, Walk::Wide},
+                                           std::tuple{large, Walk::Wide, Walk::Scalar}}) {
+    const auto h = terrainHeights(n, 38);
+    const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+    const auto rays = mixedRays(hf, 3000);
+    auto work = [&](Walk walk) {
+      detail::WalkConfig config;
+      config.walk = walk;
+      DdaScene s(device_.get(), hf, statsOn(), config);
+      trace(s.scene, rays, Path::Intersect1);
+      const TraversalStats st = traversalStats(s.geometry);
+      return std::tuple{st.blockLevels, st.cellsVisited, st.blocksVisited[0]};
+    };
+    EXPECT_EQ(work(Walk::ByGrid), work(expected)) << n << " samples a side";
+    EXPECT_NE(work(Walk::ByGrid), work(other)) << n << " samples a side";
+  }
 }
 
 // Geometry masks, disabling and detaching behave as for any Embree geometry.

@@ -111,8 +111,14 @@ std::vector<Ray> stabilityRays(const Heightfield& hf, int n, uint64_t seed) {
 
 class Stability : public DeviceTest {
  protected:
+  // Each case through both walks, whatever the grid would pick.
   void check(const std::string& name, const Heightfield& hf, int n = 2400) {
+    checkWalk(name + ".wide", hf, n, detail::WalkConfig::Walk::Wide);
+    checkWalk(name + ".scalar", hf, n, detail::WalkConfig::Walk::Scalar);
+  }
+  void checkWalk(const std::string& name, const Heightfield& hf, int n, detail::WalkConfig::Walk walk) {
     SceneSetup setup;
+    setup.walk.walk = walk;
     setup.heightfields = {&hf};
     const ScenePair scenes(device_.get(), setup);
     const auto rays = stabilityRays(hf, n, 77);

@@ -14,19 +14,27 @@ detail::WalkConfig walkWith(Change change) {
   change(c);
   return c;
 }
-// The scalar walk (dda-scalar) with one of its levers changed.
+// The wide walk on every grid, for an instruction set.
+detail::WalkConfig wideWith(detail::Isa isa) {
+  detail::WalkConfig c;
+  c.walk = detail::WalkConfig::Walk::Wide;
+  c.isa = isa;
+  return c;
+}
+// The scalar walk (dda-scalar) on every grid, with one of its levers changed.
 template <class Change>
 detail::WalkConfig scalarWith(Change change) {
   detail::WalkConfig c;
-  c.wideTree = false;
+  c.walk = detail::WalkConfig::Walk::Scalar;
   change(c);
   return c;
 }
 
-// Every method, one row each. dda is the wide tree walked with the widest SIMD the CPU has; dda-sse2,
-// -avx2 and -avx512 force one (a CPU without it reports the method as an error, not a figure). dda-scalar
-// is the 2D DDA over the min-max hierarchy, and the rows after it each turn off (or fix) one of its
-// levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
+// Every method, one row each. dda is the shipped walk: the wide tree with the widest SIMD the CPU has
+// above 64 cells a side, the scalar 2D DDA up to that (core/walk_config.h). dda-wide and dda-scalar force
+// one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
+// it reports the method as an error, not a figure). The rows after dda-scalar each turn off (or fix) one
+// of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
   using K = MethodKind;
@@ -35,9 +43,10 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda", K::Dda, {0.27, 0.27}},
       {"dda16", K::Dda, {0.27, 0.27}, {}, false, true},
       {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
-      {"dda-sse2", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Sse2; })},
-      {"dda-avx2", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Avx2; })},
-      {"dda-avx512", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.isa = Isa::Avx512; })},
+      {"dda-wide", K::Dda, {0.27, 0.27}, wideWith(Isa::Best)},
+      {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
+      {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
+      {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
       {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
       {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
       {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},

@@ -5,6 +5,7 @@
 #include "core/walk_config.h"
 #include "core/wide_walk.h"
 
+#include <algorithm>
 #include <string>
 
 namespace hfe {
@@ -64,11 +65,19 @@ GeometryData* dataOf(RTCGeometry geometry) {
 RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& hf, const GeometryOptions& options,
                                            const WalkConfig& config) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
-  if (config.wideTree && !config.clipOnly && usesScalarLevers(config))
+  using Walk = detail::WalkConfig::Walk;
+  const bool wide = !config.clipOnly && (config.walk == Walk::Wide ||
+                                         (config.walk == Walk::ByGrid &&
+                                          std::max(hf.nx(), hf.ny()) - 1 > detail::kScalarGridCells));
+  if (wide && usesScalarLevers(config))
     throw Error(
         "WalkConfig: cellBounds, blockLevels, finestBlockCells, prefetchSamples, lowStart, topLevelLoop and "
-        "risingExit are the scalar walk's levers (wideTree = false)");
-  if (config.wideTree && !detail::isaSupported(config.isa))
+        "risingExit are the scalar walk's levers; this grid takes the wide walk (walk = Walk::Scalar forces "
+        "the scalar one)");
+  if (!wide && config.isa != detail::Isa::Best && !config.clipOnly)
+    throw Error("WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
+                "Walk::Wide forces the wide one)");
+  if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
   d->heights = HeightfieldAccess::heights(hf);
@@ -76,7 +85,6 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->floatSamples = {d->heights.get()};
   d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
   // Each walk's data only: the wide tree, or the scalar walk's blocks (the axes are in both).
-  const bool wide = config.wideTree && !config.clipOnly;
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
   if (wide) d->wide = buildWideTree(hf);
   d->bounds = hf.bounds();

@@ -12,12 +12,21 @@
 
 namespace hfe::detail {
 
+// Grids of at most this many cells a side take the scalar walk by default. Measured (hf_bench, 1 thread,
+// AVX-512, wide over scalar): fBm 64^2 camera 0.98, topdown 0.93, grazing 0.98, random 1.07, shadow 0.90;
+// 128^2 1.04, 0.99, 1.03, 1.13, 0.97; 256^2 1.17, 1.05, 1.08, 1.18, 0.99; 1000^2 1.28, 1.22, 1.28, 1.37, 0.91.
+constexpr uint32_t kScalarGridCells = 64;
+
 struct WalkConfig {
-  // The walk: the wide tree of 4x4 nodes walked with SIMD (core/wide_walk.inc), or the scalar 2D DDA over
-  // the min-max hierarchy (core/traversal.h; hf_bench's dda-scalar), to which every lever below belongs.
-  bool wideTree = true;
+  // The walk: the wide tree of 4x4 nodes walked with SIMD (core/wide_walk.inc) or the scalar 2D DDA over
+  // the min-max hierarchy (core/traversal.h), to which every lever below belongs. By default the grid
+  // chooses: the wide walk above kScalarGridCells cells a side, the scalar one up to it, where it measured
+  // faster on most ray sets; Wide and Scalar force one (hf_bench's dda-wide, dda-scalar).
+  enum class Walk { ByGrid, Wide, Scalar };
+  Walk walk = Walk::ByGrid;
   // The wide walk's instruction set: the widest this CPU has, or one forced (hf_bench's dda-sse2, -avx2,
-  // -avx512; the tests run each the machine has). Forcing one the CPU lacks is an hfe::Error.
+  // -avx512; the tests run each the machine has). Forcing one the CPU lacks, or one for the scalar walk,
+  // is an hfe::Error.
   Isa isa = Isa::Best;
   // Test each visited cell's height range (from its four corners) against the ray before its triangles
   // (off: hf_bench's dda-scalar-nocellbounds).
