@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <tuple>
@@ -332,6 +333,54 @@ TEST_F(EmbreeApi, MaskDisableAndDetach) {
   releaseHeightfieldGeometry(g);
   EXPECT_EQ(countHits(scene, ~0u), 0);
   rtcReleaseScene(scene);
+}
+
+// The wide walk's instruction set as this CPU reports it. HFE_EXPECT_ISA (sse2, avx2, avx512) says which
+// it must be: the qemu_nehalem tests (tests/core.cmake) set sse2, so that a run under an emulated CPU
+// without AVX proves it took the SSE2 path rather than assuming it.
+class Isa : public DeviceTest {};
+
+TEST_F(Isa, ReportsWhatTheCpuHas) {
+  const detail::Isa best = detail::bestIsa();
+  std::cout << "[ isa      ] best " << detail::isaName(best) << "; avx2 "
+            << (detail::isaSupported(detail::Isa::Avx2) ? "yes" : "no") << ", avx512 "
+            << (detail::isaSupported(detail::Isa::Avx512) ? "yes" : "no") << "\n";
+  EXPECT_NE(best, detail::Isa::Best);
+  EXPECT_TRUE(detail::isaSupported(detail::Isa::Sse2));
+  EXPECT_TRUE(detail::isaSupported(best));
+  const char* expected = std::getenv("HFE_EXPECT_ISA");
+  if (!expected || !*expected) return;
+  EXPECT_STREQ(detail::isaName(best), expected) << "HFE_EXPECT_ISA";
+  if (std::strcmp(expected, "sse2") == 0) {
+    EXPECT_FALSE(detail::isaSupported(detail::Isa::Avx2));
+    EXPECT_FALSE(detail::isaSupported(detail::Isa::Avx512));
+  }
+}
+
+// Forcing a wide walk the CPU lacks is an hfe::Error, never a geometry that would fault on its first ray;
+// one it has builds and traces as the default does. Under HFE_EXPECT_ISA=sse2 both wider sets must fail.
+TEST_F(Isa, ForcingAnIsaTheCpuLacksIsAnError) {
+  const uint32_t n = 40;
+  const auto h = terrainHeights(n, 36);
+  const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
+  const char* expected = std::getenv("HFE_EXPECT_ISA");
+  const bool sse2Only = expected && std::strcmp(expected, "sse2") == 0;
+  const std::vector<Ray> rays = mixedRays(hf, 200);
+  const DdaScene reference(device_.get(), hf, {});
+  const std::vector<TraceResult> want = trace(reference.scene, rays, Path::Intersect1);
+  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    detail::WalkConfig walk;
+    walk.isa = isa;
+    if (sse2Only && isa != detail::Isa::Sse2) EXPECT_FALSE(detail::isaSupported(isa)) << detail::isaName(isa);
+    if (!detail::isaSupported(isa)) {
+      EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, walk), Error) << detail::isaName(isa);
+      continue;
+    }
+    const DdaScene forced(device_.get(), hf, {}, walk);
+    const std::vector<TraceResult> got = trace(forced.scene, rays, Path::Intersect1);
+    for (size_t i = 0; i < rays.size(); ++i)
+      ASSERT_TRUE(sameBits(got[i], want[i])) << detail::isaName(isa) << ", ray " << i;
+  }
 }
 
 }  // namespace
