@@ -34,3 +34,11 @@ endif()
 
 # hfe_util's child-process helper, which hf_bench and the tools' tests run programs with.
 hfe_add_test(test_child_process SOURCES test_child_process.cpp LIBS hfe_util)
+
+# The dispatch's safety property, in the library's own objects: see check_isa_symbols.cmake. It concerns the
+# shipped build; the sanitizers' instrumentation adds symbols of its own.
+if(NOT HFE_SANITIZE)
+  add_test(NAME isa.object_symbols
+    COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:hfembree>,|>"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
+endif()
