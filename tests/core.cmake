@@ -42,3 +42,41 @@ if(NOT HFE_SANITIZE)
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:hfembree>,|>"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
 endif()
+
+# The fallback path on this machine, whatever it has: the tests below run test binaries under qemu-user as
+# a Nehalem (SSE4.2, no AVX), where the wide walk picks SSE2 by itself and any AVX instruction outside the
+# ISA files is an illegal instruction. qemu_nehalem.embree_api proves the pick (Isa.*, HFE_EXPECT_ISA) and
+# is the others' fixture. Each subset keeps to about a minute of emulation on a 2-core machine (15-20x
+# native); the watertight sets trace half their rays (HFE_WATERTIGHT_RAYS). Not in the sanitized build:
+# the sanitizers' runtime under qemu is too slow and fragile.
+if(NOT HFE_SANITIZE)
+  find_program(HFE_QEMU_X86_64 qemu-x86_64)
+  # hfe_add_qemu_test(NAME BINARY TEST...): qemu_nehalem.NAME runs those tests of BINARY, each by its full name.
+  function(hfe_add_qemu_test name binary)
+    list(JOIN ARGN ":" tests)
+    add_test(NAME qemu_nehalem.${name}
+      COMMAND ${CMAKE_COMMAND} "-DQEMU=${HFE_QEMU_X86_64}" -DCPU=Nehalem -DBINARY=$<TARGET_FILE:${binary}>
+              -DTESTS=${tests} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_under_qemu.cmake)
+    set_tests_properties(qemu_nehalem.${name} PROPERTIES
+      ENVIRONMENT "HFE_EXPECT_ISA=sse2;HFE_WATERTIGHT_RAYS=200000"
+      SKIP_REGULAR_EXPRESSION "SKIPPED:" TIMEOUT 600)
+  endfunction()
+  hfe_add_qemu_test(embree_api test_embree_api
+    Isa.ReportsWhatTheCpuHas Isa.ForcingAnIsaTheCpuLacksIsAnError
+    EmbreeApi.TraversalStatsCountWhenOn EmbreeApi.TraversalStatsStayZeroWhenOff
+    EmbreeApi.TraversalStatsAreExactUnderConcurrency EmbreeApi.MaskDisableAndDetach)
+  set_tests_properties(qemu_nehalem.embree_api PROPERTIES FIXTURES_SETUP hfe_qemu_nehalem)
+  if(TARGET test_agreement)
+    hfe_add_qemu_test(agreement test_agreement
+      Agreement.EveryWideIsaAgrees Agreement.Pbrt4x4 Agreement.PbrtLand64 Agreement.Fbm500Quantized16
+      Agreement.FarFromOrigin Agreement.Integer16FarFromOrigin Agreement.TinySpacing Agreement.HugeSpacing
+      Agreement.NonSquareAnisotropic Agreement.InsideAnInstance Agreement.TwoHeightfieldsInOneScene
+      Agreement.FilterRejectingOddPrimIDs Agreement.FilterInTheIntersectContext
+      Agreement.ShadingNormalsAndStatsOnAgree)
+    set_tests_properties(qemu_nehalem.agreement PROPERTIES FIXTURES_REQUIRED hfe_qemu_nehalem)
+  endif()
+  hfe_add_qemu_test(watertight test_watertight
+    Watertight.RaysAtVerticesSidesAndDiagonalsAllHit Watertight.SteepRaysAtVerticesAllHit
+    Watertight.SteepRayAtVertex223x155Hits Watertight.TinyDirectionsGiveFiniteTOrAMiss)
+  set_tests_properties(qemu_nehalem.watertight PROPERTIES FIXTURES_REQUIRED hfe_qemu_nehalem)
+endif()

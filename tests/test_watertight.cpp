@@ -17,6 +17,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -44,6 +45,14 @@ constexpr int kWatertightRays = 100000;  // ASan's cost; still thousands per kin
 #else
 constexpr int kWatertightRays = 400000;
 #endif
+
+// The aimed rays of each set: kWatertightRays, or HFE_WATERTIGHT_RAYS where a slower run sets fewer (the
+// qemu_nehalem tests, under an emulated CPU, tests/core.cmake).
+int watertightRays() {
+  const char* env = std::getenv("HFE_WATERTIGHT_RAYS");
+  const int n = env && *env ? std::atoi(env) : 0;
+  return n > 0 ? n : kWatertightRays;
+}
 
 std::string hex(float f) {
   char b[32];
@@ -324,7 +333,7 @@ class Watertight : public DeviceTest {};
 TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
   const auto hf = fbmField(513, 21);
   const Scenes scenes(device_.get(), *hf);
-  expectAllHit("fbm", *hf, scenes, aimedRays(*hf, kWatertightRays, 5));
+  expectAllHit("fbm", *hf, scenes, aimedRays(*hf, watertightRays(), 5));
 }
 
 // Steep rays (0.5 to 1.5 radians above the horizon) at vertices, where six triangles meet: a test that
@@ -333,7 +342,7 @@ TEST_F(Watertight, SteepRaysAtVerticesAllHit) {
   const auto hf = floatSineField();
   const Scenes scenes(device_.get(), *hf);
   expectAllHit("steep-vertex", *hf, scenes,
-               aimedRays(*hf, kWatertightRays, 18, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true}));
+               aimedRays(*hf, watertightRays(), 18, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true}));
 }
 
 // The ray of issue 18 that slipped through vertex (223, 155): Embree's mesh hits triangle 159167 (cell
