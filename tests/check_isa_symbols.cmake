@@ -32,6 +32,8 @@ if(NOT checked EQUAL 2)
   message(FATAL_ERROR "expected the AVX2 and AVX-512 objects among the library's, found ${checked}: ${OBJECTS}")
 endif()
 if(offending)
-  message(FATAL_ERROR "symbols defined outside the ISA's own namespace:${offending}")
+  message(FATAL_ERROR "symbols defined outside the ISA's own namespace:${offending}\n"
+          "Each must be the baseline's: defined before HFE_ISA_BEGIN (core/isa.h) and free of VEX and EVEX "
+          "instructions (objdump -d), or inlined, or moved into the ISA's namespace.")
 endif()
 message("the AVX2 and AVX-512 objects define only their setters")

@@ -35,9 +35,10 @@ endif()
 # hfe_util's child-process helper, which hf_bench and the tools' tests run programs with.
 hfe_add_test(test_child_process SOURCES test_child_process.cpp LIBS hfe_util)
 
-# The dispatch's safety property, in the library's own objects: see check_isa_symbols.cmake. It concerns the
-# shipped build; the sanitizers' instrumentation adds symbols of its own.
-if(NOT HFE_SANITIZE)
+# The dispatch's safety property, in the library's own objects: see check_isa_symbols.cmake. In the shipped
+# build only (Release, unsanitized): at -O2 and below GCC also keeps out-of-line copies of the shared headers'
+# inline functions there, compiled for the baseline and so harmless, but not told apart by name.
+if(NOT HFE_SANITIZE AND CMAKE_BUILD_TYPE STREQUAL "Release")
   add_test(NAME isa.object_symbols
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:hfembree>,|>"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_symbols.cmake)
