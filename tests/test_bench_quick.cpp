@@ -64,8 +64,8 @@ TEST_F(BenchQuick, CoversEveryCombinationOnce) {
     ++seen[t + "/" + s + "/" + m + "/" + std::to_string(th)];
   }
   EXPECT_EQ(sets, (std::set<std::string>{"camera", "topdown", "grazing", "random", "shadow"}));
-  for (const char* m : {"dda", "dda16", "dda-scalar-nocellbounds", "dda-scalar-flat", "bvh", "bvh-compact", "bvh-robust", "bvh-high",
-                        "grid", "floor"})
+  for (const char* m : {"dda", "dda16", "dda-scalar-nocellbounds", "dda-scalar-flat", "bvh", "bvh-compact",
+                        "bvh-robust", "bvh-high", "grid", "floor"})
     EXPECT_TRUE(methods.count(m)) << m;
   EXPECT_TRUE(threads.count(1));
   EXPECT_EQ(seen.size(), terrains.size() * sets.size() * methods.size() * threads.size());

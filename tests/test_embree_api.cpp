@@ -295,8 +295,8 @@ TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
 TEST_F(EmbreeApi, DefaultWalkFollowsTheGridSize) {
   using Walk = detail::WalkConfig::Walk;
   const uint32_t small = detail::kScalarGridCells + 1, large = small + 1;  // samples a side
-  for (const auto& [n, expected, other] : {std::tuple{small, Walk::Scalar, Walk::Wide},
-                                           std::tuple{large, Walk::Wide, Walk::Scalar}}) {
+  for (const auto& [n, expected, other] :
+       {std::tuple{small, Walk::Scalar, Walk::Wide}, std::tuple{large, Walk::Wide, Walk::Scalar}}) {
     const auto h = terrainHeights(n, 38);
     const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
     const auto rays = mixedRays(hf, 3000);

@@ -45,12 +45,9 @@ bool usesScalarLevers(const detail::WalkConfig& c) {
 void setWideCallbacks(RTCGeometry g, detail::Isa isa, bool quantized, bool collectStats) {
   using detail::Isa;
   switch (isa == Isa::Best ? detail::bestIsa() : isa) {
-    case Isa::Avx512:
-      return detail::setWideWalkCallbacksAvx512(g, quantized, collectStats);
-    case Isa::Avx2:
-      return detail::setWideWalkCallbacksAvx2(g, quantized, collectStats);
-    default:
-      return detail::setWideWalkCallbacksSse2(g, quantized, collectStats);
+    case Isa::Avx512: return detail::setWideWalkCallbacksAvx512(g, quantized, collectStats);
+    case Isa::Avx2: return detail::setWideWalkCallbacksAvx2(g, quantized, collectStats);
+    default: return detail::setWideWalkCallbacksSse2(g, quantized, collectStats);
   }
 }
 
@@ -66,17 +63,18 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
                                            const WalkConfig& config) {
   if (!device) throw Error("newHeightfieldGeometry: device is null");
   using Walk = detail::WalkConfig::Walk;
-  const bool wide = !config.clipOnly && (config.walk == Walk::Wide ||
-                                         (config.walk == Walk::ByGrid &&
-                                          std::max(hf.nx(), hf.ny()) - 1 > detail::kScalarGridCells));
+  const bool wide =
+      !config.clipOnly && (config.walk == Walk::Wide ||
+                           (config.walk == Walk::ByGrid && std::max(hf.nx(), hf.ny()) - 1 > detail::kScalarGridCells));
   if (wide && usesScalarLevers(config))
     throw Error(
         "WalkConfig: cellBounds, blockLevels, finestBlockCells, prefetchSamples, lowStart, topLevelLoop and "
         "risingExit are the scalar walk's levers; this grid takes the wide walk (walk = Walk::Scalar forces "
         "the scalar one)");
   if (!wide && config.isa != detail::Isa::Best && !config.clipOnly)
-    throw Error("WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
-                "Walk::Wide forces the wide one)");
+    throw Error(
+        "WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
+        "Walk::Wide forces the wide one)");
   if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
@@ -89,8 +87,8 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   if (wide) d->wide = buildWideTree(hf);
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
-  d->bytes =
-      sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes + (d->normals ? d->normals->memoryBytes() : 0);
+  d->bytes = sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes +
+             (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   if (!g) throw Error("rtcNewGeometry(USER) failed with Embree error " + std::to_string(rtcGetDeviceError(device)));

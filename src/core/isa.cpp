@@ -15,26 +15,19 @@ bool isaSupported(Isa isa) {
   const Isa best = bestIsa();
   switch (isa) {
     case Isa::Best:
-    case Isa::Sse2:
-      return true;
-    case Isa::Avx2:
-      return best == Isa::Avx2 || best == Isa::Avx512;
-    case Isa::Avx512:
-      return best == Isa::Avx512;
+    case Isa::Sse2: return true;
+    case Isa::Avx2: return best == Isa::Avx2 || best == Isa::Avx512;
+    case Isa::Avx512: return best == Isa::Avx512;
   }
   return false;
 }
 
 const char* isaName(Isa isa) {
   switch (isa) {
-    case Isa::Best:
-      return "best";
-    case Isa::Sse2:
-      return "sse2";
-    case Isa::Avx2:
-      return "avx2";
-    case Isa::Avx512:
-      return "avx512";
+    case Isa::Best: return "best";
+    case Isa::Sse2: return "sse2";
+    case Isa::Avx2: return "avx2";
+    case Isa::Avx512: return "avx512";
   }
   return "?";
 }

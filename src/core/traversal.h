@@ -60,8 +60,8 @@ enum class CellOutcome { kNone, kAccepted, kStop };
 // A cell's two triangles (primIDs prim0 and prim0 + 1) against the ray over (tnear, tMax]: each hit goes
 // to policy.accept, the nearer first; an accepted one lowers tMax, or ends the walk for any-hit.
 template <class HitPolicy>
-HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, unsigned prim0, float tnear,
-                                     float& tMax, HitPolicy& policy) {
+HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, unsigned prim0, float tnear, float& tMax,
+                                     HitPolicy& policy) {
   TriangleHit hits[2];
   const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
   if (!mask) return CellOutcome::kNone;

@@ -24,8 +24,7 @@ struct WideAxis {
 };
 
 inline WideAxis wideAxis(const Axis& a, float o, float d, float tScale) {
-  return {o, d != 0.0f ? 1.0f / d : 0.0f, d != 0.0f, kCornerTie * tScale,
-          kOnLine * maxf(o < 0 ? -o : o, a.dx)};
+  return {o, d != 0.0f ? 1.0f / d : 0.0f, d != 0.0f, kCornerTie * tScale, kOnLine * maxf(o < 0 ? -o : o, a.dx)};
 }
 
 // The t-spans [lo, hi] of the four columns of children of a node whose first cell line is `first` and
@@ -50,8 +49,7 @@ HFE_INLINE Spans axisSpans(const Axis& a, const WideAxis& w, uint32_t first, int
     return {_mm_sub_ps(_mm_min_ps(t0, t1), pad), _mm_add_ps(_mm_max_ps(t0, t1), pad)};
   }
   const __m128 tol = _mm_set1_ps(w.onLineTol);
-  const __m128 inside =
-      _mm_and_ps(_mm_cmple_ps(_mm_sub_ps(l0, tol), o), _mm_cmple_ps(o, _mm_add_ps(l1, tol)));
+  const __m128 inside = _mm_and_ps(_mm_cmple_ps(_mm_sub_ps(l0, tol), o), _mm_cmple_ps(o, _mm_add_ps(l1, tol)));
   const __m128 inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
   return {_mm_or_ps(_mm_and_ps(inside, ninf), _mm_andnot_ps(inside, inf)),
           _mm_or_ps(_mm_and_ps(inside, inf), _mm_andnot_ps(inside, ninf))};

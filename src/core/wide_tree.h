@@ -39,17 +39,15 @@ static_assert(sizeof(WideNode) == 64, "a node is one cache line");
 // The nodes of every level; the cell axes and the root's range are the geometry's TraversalGrid's
 // (core/hierarchy.h), which the walk clips with.
 struct WideTree {
-  int levels = 0;                              // the root's level (>= 1)
-  uint32_t nodesX[kMaxWideLevels] = {};        // nodes of level l a side
+  int levels = 0;                        // the root's level (>= 1)
+  uint32_t nodesX[kMaxWideLevels] = {};  // nodes of level l a side
   uint32_t nodesY[kMaxWideLevels] = {};
   const WideNode* nodes[kMaxWideLevels] = {};  // level l >= 2, row-major
   std::shared_ptr<WideNode[]> storage;         // every level's nodes
   size_t bytes = 0;
 
   // Node (i, j) of level l >= 2.
-  HFE_INLINE const WideNode& node(int l, uint32_t i, uint32_t j) const {
-    return nodes[l][size_t(j) * nodesX[l] + i];
-  }
+  HFE_INLINE const WideNode& node(int l, uint32_t i, uint32_t j) const { return nodes[l][size_t(j) * nodesX[l] + i]; }
 };
 
 // The tree over a heightfield's samples (float or 16-bit, decoded as the walk decodes them).

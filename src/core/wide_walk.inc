@@ -37,8 +37,8 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
 }
 
 template <bool kStats, class Samples, class Counters, class HitPolicy>
-void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r,
-                  float tnear, float tfar, Counters& counters, HitPolicy& policy) {
+void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
+                  float tfar, Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;

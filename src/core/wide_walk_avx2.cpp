@@ -16,8 +16,8 @@ namespace {
 
 struct Lanes {
   // Rows 2h and 2h + 1 of children: entry t into te[8h..], the lanes that pass.
-  static HFE_INLINE uint32_t rows(int h, const Spans& xs, const Spans& ys, const Segment& s, __m256 mins,
-                                  __m256 maxs, float* te) {
+  static HFE_INLINE uint32_t rows(int h, const Spans& xs, const Spans& ys, const Segment& s, __m256 mins, __m256 maxs,
+                                  float* te) {
     const __m256i pick = h == 0 ? _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1) : _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
     const __m256 xlo = _mm256_set_m128(xs.lo, xs.lo), xhi = _mm256_set_m128(xs.hi, xs.hi);
     const __m256 ylo = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(ys.lo), pick);
@@ -27,8 +27,9 @@ struct Lanes {
     const __m256 oz = _mm256_set1_ps(s.oz), dz = _mm256_set1_ps(s.dz), pad = _mm256_set1_ps(s.zPad);
     const __m256 za = _mm256_add_ps(oz, _mm256_mul_ps(tIn, dz)), zb = _mm256_add_ps(oz, _mm256_mul_ps(tOut, dz));
     const __m256 zlo = _mm256_sub_ps(_mm256_min_ps(za, zb), pad), zhi = _mm256_add_ps(_mm256_max_ps(za, zb), pad);
-    const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(tIn, tOut, _CMP_LE_OQ),
-                                    _mm256_and_ps(_mm256_cmp_ps(zlo, maxs, _CMP_LE_OQ), _mm256_cmp_ps(mins, zhi, _CMP_LE_OQ)));
+    const __m256 ok =
+        _mm256_and_ps(_mm256_cmp_ps(tIn, tOut, _CMP_LE_OQ),
+                      _mm256_and_ps(_mm256_cmp_ps(zlo, maxs, _CMP_LE_OQ), _mm256_cmp_ps(mins, zhi, _CMP_LE_OQ)));
     _mm256_store_ps(te + 8 * h, tIn);
     return uint32_t(_mm256_movemask_ps(ok)) << (8 * h);
   }
@@ -44,8 +45,10 @@ struct Lanes {
     const __m256 step = _mm256_set1_ps(quantStep(lo, hi)), vlo = _mm256_set1_ps(lo), vhi = _mm256_set1_ps(hi);
     uint32_t mask = 0;
     for (int h = 0; h < 2; ++h) {
-      const __m256 qlo = _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(n.lo + 8 * h))));
-      const __m256 qhi = _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(n.hi + 8 * h))));
+      const __m256 qlo =
+          _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(n.lo + 8 * h))));
+      const __m256 qhi =
+          _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(n.hi + 8 * h))));
       const __m256 mins = _mm256_add_ps(vlo, _mm256_mul_ps(qlo, step));
       const __m256 maxs = _mm256_sub_ps(vhi, _mm256_mul_ps(qhi, step));
       _mm256_store_ps(cmin + 8 * h, mins), _mm256_store_ps(cmax + 8 * h, maxs);

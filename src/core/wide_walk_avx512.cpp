@@ -45,8 +45,10 @@ struct Lanes {
   static HFE_INLINE uint32_t nodeTest(const WideNode& n, float lo, float hi, const Spans& xs, const Spans& ys,
                                       const Segment& s, float* te, float* cmin, float* cmax) {
     const __m512 step = _mm512_set1_ps(quantStep(lo, hi));
-    const __m512 qlo = _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(n.lo))));
-    const __m512 qhi = _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(n.hi))));
+    const __m512 qlo =
+        _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(n.lo))));
+    const __m512 qhi =
+        _mm512_cvtepi32_ps(_mm512_cvtepu16_epi32(_mm256_load_si256(reinterpret_cast<const __m256i*>(n.hi))));
     const __m512 mins = _mm512_add_ps(_mm512_set1_ps(lo), _mm512_mul_ps(qlo, step));
     const __m512 maxs = _mm512_sub_ps(_mm512_set1_ps(hi), _mm512_mul_ps(qhi, step));
     _mm512_store_ps(cmin, mins), _mm512_store_ps(cmax, maxs);

@@ -26,8 +26,7 @@ struct Lanes {
     const __m128 oz = _mm_set1_ps(s.oz), dz = _mm_set1_ps(s.dz), pad = _mm_set1_ps(s.zPad);
     const __m128 za = _mm_add_ps(oz, _mm_mul_ps(tIn, dz)), zb = _mm_add_ps(oz, _mm_mul_ps(tOut, dz));
     const __m128 zlo = _mm_sub_ps(_mm_min_ps(za, zb), pad), zhi = _mm_add_ps(_mm_max_ps(za, zb), pad);
-    const __m128 ok = _mm_and_ps(_mm_cmple_ps(tIn, tOut),
-                                 _mm_and_ps(_mm_cmple_ps(zlo, maxs), _mm_cmple_ps(mins, zhi)));
+    const __m128 ok = _mm_and_ps(_mm_cmple_ps(tIn, tOut), _mm_and_ps(_mm_cmple_ps(zlo, maxs), _mm_cmple_ps(mins, zhi)));
     _mm_store_ps(te + 4 * kRow, tIn);
     return uint32_t(_mm_movemask_ps(ok)) << (4 * kRow);
   }
