@@ -21,8 +21,9 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> samples16;
   FloatSamples floatSamples{};
   Uint16Samples uint16Samples{};
-  Hierarchy hierarchy;  // the scalar walk's blocks; for the wide walk, the cell axes alone
-  WideTree wide;        // the wide walk's nodes; empty for the scalar walk
+  Hierarchy hierarchy;        // the scalar walk's blocks; for the wide walk, the cell axes alone
+  WideTree wide;              // the wide walk's nodes; empty for the scalar walk
+  bool widePrefetch = false;  // WalkConfig::prefetchSamples, for the wide walk on this grid
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;

@@ -38,8 +38,7 @@ unsigned leversOf(const detail::WalkConfig& c, const Heightfield& hf) {
 bool usesScalarLevers(const detail::WalkConfig& c) {
   const detail::WalkConfig d;
   return c.cellBounds != d.cellBounds || c.blockLevels != d.blockLevels || c.finestBlockCells != d.finestBlockCells ||
-         c.prefetchSamples != d.prefetchSamples || c.lowStart != d.lowStart || c.topLevelLoop != d.topLevelLoop ||
-         c.risingExit != d.risingExit;
+         c.lowStart != d.lowStart || c.topLevelLoop != d.topLevelLoop || c.risingExit != d.risingExit;
 }
 
 void setWideCallbacks(RTCGeometry g, detail::Isa isa, bool quantized, bool collectStats) {
@@ -68,7 +67,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
                            (config.walk == Walk::ByGrid && std::max(hf.nx(), hf.ny()) - 1 > detail::kScalarGridCells));
   if (wide && usesScalarLevers(config))
     throw Error(
-        "WalkConfig: cellBounds, blockLevels, finestBlockCells, prefetchSamples, lowStart, topLevelLoop and "
+        "WalkConfig: cellBounds, blockLevels, finestBlockCells, lowStart, topLevelLoop and "
         "risingExit are the scalar walk's levers; this grid takes the wide walk (walk = Walk::Scalar forces "
         "the scalar one)");
   if (!wide && config.isa != detail::Isa::Best && !config.clipOnly)
@@ -85,6 +84,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   // Each walk's data only: the wide tree, or the scalar walk's blocks (the axes are in both).
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
   if (wide) d->wide = buildWideTree(hf);
+  d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes = sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes +

@@ -40,9 +40,11 @@ struct WalkConfig {
   // (0.17 bytes a sample for the whole hierarchy; 2 costs 2.7 and was slower from 512^2 up). 2, 4 or 8
   // force one (dda-scalar-finest2, -finest4, -finest8).
   uint32_t finestBlockCells = 0;
-  // Where the samples take more than 8 MiB, and so mostly miss the caches: on each descent, prefetch the
-  // ranges of both rows of the children, and on entering a finest block the rows of samples the ray will
-  // cross in it; below 8 MiB it cost up to 3 % (off: dda-scalar-noprefetch).
+  // Where the samples take more than 8 MiB, and so mostly miss the caches. The scalar walk, on each
+  // descent, prefetches the ranges of both rows of the children, and on entering a finest block the rows of
+  // samples the ray will cross in it; below 8 MiB it cost up to 3 % (off: dda-scalar-noprefetch). The wide
+  // walk prefetches each child it puts on its stack: a node's line, or a leaf's five rows of samples (off:
+  // dda-noprefetch). Both walks' lever.
   bool prefetchSamples = true;
   // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
   // leaves the surface) starts its walk in that block rather than descending from the top level, where

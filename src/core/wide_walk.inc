@@ -38,7 +38,7 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
 
 template <bool kStats, class Samples, class Counters, class HitPolicy>
 void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
-                  float tfar, Counters& counters, HitPolicy& policy) {
+                  float tfar, bool prefetch, Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -130,6 +130,15 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
       const unsigned c = unsigned(31 - __builtin_clz(keys)) ^ flip;
       stack[top++] = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
+      if (prefetch) {  // it is walked later, after its nearer siblings: read it ahead
+        const uint32_t i = ci + (c & 3u), j = cj + (c >> 2);
+        if (childLevel >= 2) {
+          __builtin_prefetch(&tree.node(childLevel, i, j));
+        } else {
+          const size_t k = size_t(4 * j) * nx + 4 * i;
+          for (uint32_t row = 0; row < 5 && 4 * j + row <= ay.count; ++row) samples.prefetch(k + row * size_t(nx));
+        }
+      }
     }
     const unsigned c = nearest ^ flip;
     e = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
@@ -141,7 +150,7 @@ struct WideWalk {
   template <bool kStats, class Samples, class Counters, class HitPolicy>
   static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
                     Counters& counters, HitPolicy& policy) {
-    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, counters, policy);
+    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, counters, policy);
   }
 };
 
