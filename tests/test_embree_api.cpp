@@ -389,7 +389,7 @@ TEST_F(Isa, ReportsWhatTheCpuHas) {
 // Forcing a wide walk the CPU lacks is an hfe::Error, never a geometry that would fault on its first ray;
 // one it has builds and traces as the default does. Under HFE_EXPECT_ISA=sse2 both wider sets must fail.
 TEST_F(Isa, ForcingAnIsaTheCpuLacksIsAnError) {
-  const uint32_t n = 40;
+  const uint32_t n = 100;  // above kScalarGridCells: the default is the wide walk
   const auto h = terrainHeights(n, 36);
   const Heightfield hf(n, n, h.data(), Placement{0, 0, 1, 1});
   const char* expected = std::getenv("HFE_EXPECT_ISA");
@@ -399,6 +399,7 @@ TEST_F(Isa, ForcingAnIsaTheCpuLacksIsAnError) {
   const std::vector<TraceResult> want = trace(reference.scene, rays, Path::Intersect1);
   for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
     detail::WalkConfig walk;
+    walk.walk = detail::WalkConfig::Walk::Wide;
     walk.isa = isa;
     if (sse2Only && isa != detail::Isa::Sse2) EXPECT_FALSE(detail::isaSupported(isa)) << detail::isaName(isa);
     if (!detail::isaSupported(isa)) {
