@@ -183,11 +183,12 @@ size_t heightfieldGeometryBytes(RTCGeometry geometry);
 struct TraversalStats {
   static constexpr int kMaxBlockLevels = 24;
   uint64_t rays = 0;           // rays whose segment overlapped the heightfield's box
-  uint64_t cellsVisited = 0;   // cells the walk entered
+  uint64_t cellsVisited = 0;   // cells the walk entered (the wide walk: those whose box and range met the ray)
   uint64_t cellsPassed = 0;    // cells whose height range overlapped the ray
   uint64_t triangleTests = 0;  // ray-triangle tests run
   // blocksVisited[l-1]: blocks of hierarchy level l (l = 1 is the finest blocks) whose range the walk
-  // tested; blockLevels of them exist for this geometry.
+  // tested; blockLevels of them exist for this geometry. For the wide walk (grids above 64 cells a side), the
+  // nodes of level l (4^l cells a side; l = 1 holds cells) whose children it tested.
   uint64_t blocksVisited[kMaxBlockLevels] = {};
   int blockLevels = 0;
 };
