@@ -56,15 +56,15 @@ std::vector<Range> parentRanges(const std::vector<Range>& child, uint32_t cx, ui
 uint16_t minCode(float v, float lo, float step) {
   if (!(step > 0.0f)) return 0;
   uint32_t q = uint32_t(std::min(double(kQuantMax), std::max(0.0, (double(v) - lo) / step)));
-  while (q > 0 && lo + float(q) * step > v) --q;
-  while (q < kQuantMax && lo + float(q + 1) * step <= v) ++q;
+  while (q > 0 && decodeMin(lo, q, step) > v) --q;
+  while (q < kQuantMax && decodeMin(lo, q + 1, step) <= v) ++q;
   return uint16_t(q);
 }
 uint16_t maxCode(float v, float hi, float step) {
   if (!(step > 0.0f)) return 0;
   uint32_t r = uint32_t(std::min(double(kQuantMax), std::max(0.0, (double(hi) - v) / step)));
-  while (r > 0 && hi - float(r) * step < v) --r;
-  while (r < kQuantMax && hi - float(r + 1) * step >= v) ++r;
+  while (r > 0 && decodeMax(hi, r, step) < v) --r;
+  while (r < kQuantMax && decodeMax(hi, r + 1, step) >= v) ++r;
   return uint16_t(r);
 }
 
@@ -107,7 +107,9 @@ WideTree build(const Heightfield& hf, const Samples& samples) {
           const Range c = truth[l - 1][size_t(cj) * kx + ci];
           w.lo[s] = minCode(c.lo, node.lo, step);
           w.hi[s] = maxCode(c.hi, node.hi, step);
-          childDecoded[size_t(cj) * kx + ci] = {node.lo + float(w.lo[s]) * step, node.hi - float(w.hi[s]) * step};
+          Range& d = childDecoded[size_t(cj) * kx + ci];
+          d = node;
+          decodeChild(w, s, d.lo, d.hi);
         }
       }
     next += size_t(nx) * ny;

@@ -29,12 +29,21 @@ constexpr uint32_t kQuantMax = 65535;
 // still bounds the child's true range, with the very float operations the walk decodes with.
 constexpr float kInvQuantMax = 1.0f / 65535.0f;
 HFE_INLINE float quantStep(float lo, float hi) { return hi * kInvQuantMax - lo * kInvQuantMax; }
+HFE_INLINE float decodeMin(float lo, uint32_t q, float step) { return lo + float(q) * step; }
+HFE_INLINE float decodeMax(float hi, uint32_t r, float step) { return hi - float(r) * step; }
 
 struct alignas(64) WideNode {
   uint16_t lo[16];  // child (c, r) at 4r + c: its minimum as q above the node's lo
   uint16_t hi[16];  // its maximum as r below the node's hi
 };
 static_assert(sizeof(WideNode) == 64, "a node is one cache line");
+
+// Child s's range within its node's [lo, hi], lane s of the walk's SIMD decode (Lanes::nodeTest).
+HFE_INLINE void decodeChild(const WideNode& n, unsigned s, float& lo, float& hi) {
+  const float step = quantStep(lo, hi);
+  const float childLo = decodeMin(lo, n.lo[s], step), childHi = decodeMax(hi, n.hi[s], step);
+  lo = childLo, hi = childHi;
+}
 
 // The nodes of every level; the cell axes and the root's range are the geometry's TraversalGrid's
 // (core/hierarchy.h), which the walk clips with.

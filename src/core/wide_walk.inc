@@ -61,10 +61,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   float lo = g.zmin, hi = g.zmax;
   for (int l = tree.levels; l > level; --l) {
     const WideNode& n = tree.node(l, ilo >> (2 * l), jlo >> (2 * l));
-    const unsigned s = ((ilo >> (2 * l - 2)) & 3u) | (((jlo >> (2 * l - 2)) & 3u) << 2);
-    const float step = quantStep(lo, hi);
-    const float childLo = lo + float(n.lo[s]) * step, childHi = hi - float(n.hi[s]) * step;
-    lo = childLo, hi = childHi;
+    decodeChild(n, ((ilo >> (2 * l - 2)) & 3u) | (((jlo >> (2 * l - 2)) & 3u) << 2), lo, hi);
   }
 
   bool found = false;  // a hit accepted: seg.tEnd is its t
