@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "core/wide_tree.h"
 #include "support/agreement.h"
 #include "support/brute_force.h"
 #include "support/error_message.h"
+#include "support/terrains.h"
 
 namespace hfe::test {
 namespace {
@@ -384,6 +386,65 @@ TEST(HeightfieldGeometry, OutlivesItsHeightfield) {
   releaseHeightfieldGeometry(g);
   rtcReleaseGeometry(t);
   EXPECT_TRUE(device.errors().empty());
+}
+
+// The wide tree's 16-bit child ranges, node by node from the root as the walk decodes them, against the true
+// range of each child's samples (brute force): each decoded range must bound its child's, and each code be
+// the largest that does (the tightest culling). Heights far from 0 against their relief make long runs of
+// codes decode to one float; a flat field and 16-bit samples too.
+TEST(WideTree, ChildCodesAreTheTightestThatBound) {
+  const auto relief = fbmHeights(301, 190, 41, 0.02f, 0.3f);
+  std::vector<float> lifted(relief.size());
+  for (size_t k = 0; k < relief.size(); ++k) lifted[k] = 1000.0f + relief[k];
+  const std::vector<float> flat(97 * 97, 3.25f);
+  std::vector<uint16_t> q(170 * 211);
+  for (size_t k = 0; k < q.size(); ++k) q[k] = uint16_t((k * 2654435761u) >> 20);
+  const Heightfield fields[] = {fbmHeightfield(301, 190, 41, 1.0f, 0.3f), Heightfield(301, 190, lifted.data()),
+                                Heightfield(97, 97, flat.data()), Heightfield(170, 211, q.data(), {-40.0f, 0.01f})};
+  for (const Heightfield& hf : fields) {
+    const detail::WideTree tree = detail::buildWideTree(hf);
+    const uint32_t cx = hf.nx() - 1, cy = hf.ny() - 1;
+    ASSERT_GE(tree.levels, 2);
+    // The true [min, max] of block (bi, bj) of level b (4^b cells a side), corners included.
+    auto truth = [&](int b, uint32_t bi, uint32_t bj) {
+      const uint32_t side = 1u << (2 * b);
+      float lo = INFINITY, hi = -INFINITY;
+      for (uint32_t j = bj * side; j <= std::min((bj + 1) * side, cy); ++j)
+        for (uint32_t i = bi * side; i <= std::min((bi + 1) * side, cx); ++i)
+          lo = std::min(lo, hf.height(i, j)), hi = std::max(hi, hf.height(i, j));
+      return std::pair{lo, hi};
+    };
+    size_t checked = 0;
+    // Each node with its decoded range, from the root down.
+    struct Node {
+      int level;
+      uint32_t i, j;
+      float lo, hi;
+    };
+    std::vector<Node> todo{{tree.levels, 0, 0, hf.minHeight(), hf.maxHeight()}};
+    while (!todo.empty()) {
+      const Node n = todo.back();
+      todo.pop_back();
+      const detail::WideNode& w = tree.node(n.level, n.i, n.j);
+      const float step = detail::quantStep(n.lo, n.hi);
+      for (unsigned s = 0; s < 16; ++s) {
+        const uint32_t ci = 4 * n.i + (s & 3), cj = 4 * n.j + (s >> 2);
+        if (ci >= tree.nodesX[n.level - 1] || cj >= tree.nodesY[n.level - 1]) continue;
+        const auto [lo, hi] = truth(n.level - 1, ci, cj);
+        float dlo = n.lo, dhi = n.hi;
+        detail::decodeChild(w, s, dlo, dhi);
+        ASSERT_LE(dlo, lo) << "level " << n.level << " node " << n.i << "," << n.j << " child " << s;
+        ASSERT_GE(dhi, hi) << "level " << n.level << " node " << n.i << "," << n.j << " child " << s;
+        if (step > 0.0f) {
+          EXPECT_TRUE(w.lo[s] == detail::kQuantMax || detail::decodeMin(n.lo, w.lo[s] + 1u, step) > lo);
+          EXPECT_TRUE(w.hi[s] == detail::kQuantMax || detail::decodeMax(n.hi, w.hi[s] + 1u, step) < hi);
+        }
+        ++checked;
+        if (n.level - 1 >= 2) todo.push_back({n.level - 1, ci, cj, dlo, dhi});
+      }
+    }
+    EXPECT_GT(checked, 16u);
+  }
 }
 
 }  // namespace

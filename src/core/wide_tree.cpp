@@ -52,20 +52,53 @@ std::vector<Range> parentRanges(const std::vector<Range>& child, uint32_t cx, ui
   return out;
 }
 
+// The largest code in [0, kQuantMax] for which holds(code) is true, for a predicate true at 0 and true up to
+// some code, false after (decoded values are monotone in the code). Searched from a guess, galloping:
+// where the node's range is narrow against its heights, float rounding makes long runs of codes decode to
+// one value, and stepping through them took 95 % of the build (2.0 s at 16385^2).
+template <class Holds>
+uint32_t largestCode(uint32_t guess, Holds holds) {
+  uint32_t good = 0, bad = kQuantMax + 1;  // holds(good); bad: the first code known false, or past the end
+  if (holds(guess)) {
+    good = guess;
+    for (uint32_t stride = 1; good + stride <= kQuantMax; stride *= 2) {
+      if (!holds(good + stride)) {
+        bad = good + stride;
+        break;
+      }
+      good += stride;
+    }
+  } else {
+    bad = guess;
+    for (uint32_t stride = 1; stride < bad; stride *= 2) {
+      if (holds(bad - stride)) {
+        good = bad - stride;
+        break;
+      }
+      bad -= stride;
+    }
+  }
+  while (bad - good > 1) {
+    const uint32_t mid = good + (bad - good) / 2;
+    (holds(mid) ? good : bad) = mid;
+  }
+  return good;
+}
+
+uint32_t guessCode(double distance, float step) {
+  return uint32_t(std::min(double(kQuantMax), std::max(0.0, distance / step)));
+}
+
 // The largest codes whose decoded range still bounds [v.lo, v.hi], relative to [lo, hi] (wide_tree.h).
 uint16_t minCode(float v, float lo, float step) {
   if (!(step > 0.0f)) return 0;
-  uint32_t q = uint32_t(std::min(double(kQuantMax), std::max(0.0, (double(v) - lo) / step)));
-  while (q > 0 && decodeMin(lo, q, step) > v) --q;
-  while (q < kQuantMax && decodeMin(lo, q + 1, step) <= v) ++q;
-  return uint16_t(q);
+  return uint16_t(
+      largestCode(guessCode(double(v) - lo, step), [&](uint32_t q) { return decodeMin(lo, q, step) <= v; }));
 }
 uint16_t maxCode(float v, float hi, float step) {
   if (!(step > 0.0f)) return 0;
-  uint32_t r = uint32_t(std::min(double(kQuantMax), std::max(0.0, (double(hi) - v) / step)));
-  while (r > 0 && decodeMax(hi, r, step) < v) --r;
-  while (r < kQuantMax && decodeMax(hi, r + 1, step) >= v) ++r;
-  return uint16_t(r);
+  return uint16_t(
+      largestCode(guessCode(double(hi) - v, step), [&](uint32_t r) { return decodeMax(hi, r, step) >= v; }));
 }
 
 template <class Samples>
