@@ -48,6 +48,10 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
       {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
       {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
+      {"dda-scalarleaf", K::Dda, {0.27, 0.27}, walkWith([](auto& c) {
+         c.walk = detail::WalkConfig::Walk::Wide;
+         c.simdLeaf = false;
+       })},
       {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
       {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
       {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},

@@ -1,6 +1,7 @@
 // The wide walk, written once and compiled once per instruction set: each core/wide_walk_<isa>.cpp
 // includes this file inside its own namespace, after defining `Lanes`, its SIMD test of a node's 16
-// children:
+// children, and the number of cells its SIMD leaf tests at once:
+//   constexpr int Lanes::kLeafCells;
 //   uint32_t Lanes::nodeTest(const WideNode&, float lo, float hi, const Spans& xs, const Spans& ys,
 //                            const Segment&, float te[16], float cmin[16], float cmax[16]);
 //   uint32_t Lanes::cellTest(const __m128 mins[4], const __m128 maxs[4], const Spans& xs, const Spans& ys,
@@ -14,7 +15,8 @@
 // flipLanes), the nearest at once and the others pushed farthest first. Children are disjoint
 // in x and y, so the walk is front to back: it stops at the first accepted hit for occlusion, and otherwise
 // skips every node that starts beyond the nearest hit so far. A leaf (level 1) tests its hit cells' two
-// triangles each, nearest first, with the scalar walk's watertight cell test.
+// triangles each, nearest first, with the scalar walk's watertight cell test, its inside/outside
+// decisions made for several cells at once (the SIMD leaf, WalkConfig::simdLeaf) or a cell at a time.
 // No Embree types here; no #pragma once: included once per ISA.
 
 // The stack: at most 15 siblings left per level besides the one being walked, and the start node.
@@ -36,9 +38,79 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
   hi = cellIndex(a, maxf(pa, pb) + tol, 0, a.count - 1);
 }
 
+// The SIMD leaf: the inside/outside decisions of several hit cells' two triangles at once, a cell a lane,
+// Lanes::kLeafCells cells a batch (GCC vector extensions, compiled for each ISA's width). The decisions
+// are bit for bit those of the scalar intersectCellAlong (core/cell_triangles.h): the same corners, the
+// same float projection ops in the same order (the core is built with -ffp-contract=off, which vector
+// extensions obey too: no fused multiply-add), converted exactly to double, and the same double edge
+// values, each a difference of two exact products. t, u, v and Ng are then the scalar triangleHit's.
+constexpr int kLeafCells = Lanes::kLeafCells;
+typedef float LeafFloats __attribute__((vector_size(4 * kLeafCells)));
+typedef int32_t LeafInts __attribute__((vector_size(4 * kLeafCells)));
+typedef double LeafDoubles __attribute__((vector_size(8 * kLeafCells)));
+
+// A batch of cells: lane k is cell (i[k], j[k]) with its four corner heights.
+struct LeafBatch {
+  alignas(64) int32_t i[kLeafCells], j[kLeafCells];
+  alignas(64) float h00[kLeafCells], h10[kLeafCells], h01[kLeafCells], h11[kLeafCells];
+};
+
+template <class V>
+HFE_INLINE V loadLanes(const void* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// inside[k]: bit t set where the ray passes through triangle t of the batch's cell k (insideMask).
+template <int kz>
+HFE_INLINE void leafInside(const CellRay& ray, const Axis& ax, const Axis& ay, const LeafBatch& b,
+                           unsigned inside[kLeafCells]) {
+  const LeafInts i = loadLanes<LeafInts>(b.i), j = loadLanes<LeafInts>(b.j);
+  // Axis::line's arithmetic: x0 + float(k) * dx; then a = p - o, as project() takes it.
+  const LeafFloats ax0 = (ax.x0 + __builtin_convertvector(i, LeafFloats) * ax.dx) - ray.org.x;
+  const LeafFloats ax1 = (ax.x0 + __builtin_convertvector(i + 1, LeafFloats) * ax.dx) - ray.org.x;
+  const LeafFloats ay0 = (ay.x0 + __builtin_convertvector(j, LeafFloats) * ay.dx) - ray.org.y;
+  const LeafFloats ay1 = (ay.x0 + __builtin_convertvector(j + 1, LeafFloats) * ay.dx) - ray.org.y;
+  const LeafFloats az00 = loadLanes<LeafFloats>(b.h00) - ray.org.z, az10 = loadLanes<LeafFloats>(b.h10) - ray.org.z;
+  const LeafFloats az01 = loadLanes<LeafFloats>(b.h01) - ray.org.z, az11 = loadLanes<LeafFloats>(b.h11) - ray.org.z;
+  // project<kz>: (a_kx - sx a_kz, a_ky - sy a_kz) with (kx, ky) = (x, y), (z, x) or (y, z).
+  LeafFloats u00, u10, u01, u11, w00, w10, w01, w11;
+  if constexpr (kz == 2) {
+    u00 = ax0 - ray.sx * az00, w00 = ay0 - ray.sy * az00;
+    u10 = ax1 - ray.sx * az10, w10 = ay0 - ray.sy * az10;
+    u01 = ax0 - ray.sx * az01, w01 = ay1 - ray.sy * az01;
+    u11 = ax1 - ray.sx * az11, w11 = ay1 - ray.sy * az11;
+  } else if constexpr (kz == 1) {
+    u00 = az00 - ray.sx * ay0, w00 = ax0 - ray.sy * ay0;
+    u10 = az10 - ray.sx * ay0, w10 = ax1 - ray.sy * ay0;
+    u01 = az01 - ray.sx * ay1, w01 = ax0 - ray.sy * ay1;
+    u11 = az11 - ray.sx * ay1, w11 = ax1 - ray.sy * ay1;
+  } else {
+    u00 = ay0 - ray.sx * ax0, w00 = az00 - ray.sy * ax0;
+    u10 = ay0 - ray.sx * ax1, w10 = az10 - ray.sy * ax1;
+    u01 = ay1 - ray.sx * ax0, w01 = az01 - ray.sy * ax0;
+    u11 = ay1 - ray.sx * ax1, w11 = az11 - ray.sy * ax1;
+  }
+  const LeafDoubles x00 = __builtin_convertvector(u00, LeafDoubles), y00 = __builtin_convertvector(w00, LeafDoubles);
+  const LeafDoubles x10 = __builtin_convertvector(u10, LeafDoubles), y10 = __builtin_convertvector(w10, LeafDoubles);
+  const LeafDoubles x01 = __builtin_convertvector(u01, LeafDoubles), y01 = __builtin_convertvector(w01, LeafDoubles);
+  const LeafDoubles x11 = __builtin_convertvector(u11, LeafDoubles), y11 = __builtin_convertvector(w11, LeafDoubles);
+  // edge(a, b) = a.x * b.y - a.y * b.x, each grid edge anchored at its lower vertex.
+  const LeafDoubles bottom = x00 * y10 - y00 * x10, left = x00 * y01 - y00 * x01, diagonal = x00 * y11 - y00 * x11;
+  const LeafDoubles right = x10 * y11 - y10 * x11, top = x01 * y11 - y01 * x11;
+  // sameSign(bottom, right, -diagonal) and sameSign(diagonal, -top, -left), as insideMask.
+  const auto in0 =
+      ((bottom >= 0.0) & (right >= 0.0) & (diagonal <= 0.0)) | ((bottom <= 0.0) & (right <= 0.0) & (diagonal >= 0.0));
+  const auto in1 =
+      ((diagonal >= 0.0) & (top <= 0.0) & (left <= 0.0)) | ((diagonal <= 0.0) & (top >= 0.0) & (left >= 0.0));
+  const auto bits = (in0 & 1) | (in1 & 2);
+  for (int k = 0; k < kLeafCells; ++k) inside[k] = unsigned(bits[k]);
+}
+
 template <bool kStats, class Samples, class Counters, class HitPolicy>
 void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
-                  float tfar, bool prefetch, Counters& counters, HitPolicy& policy) {
+                  float tfar, bool prefetch, bool simdLeaf, Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -98,21 +170,64 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         const unsigned n = unsigned(__builtin_popcount(keys));
         counters.cellsVisited += n, counters.cellsPassed += n;
       }
-      for (; keys; keys &= keys - 1) {
-        const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
-        if (te[lane] > seg.tEnd) continue;
-        const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
-        if constexpr (kStats) counters.triangleTests += 2;
-        const size_t k00 = size_t(j) * nx + i;
-        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
-                                          samples.at(k00 + nx + 1));
-        // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
-        // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
-        // order keeps it.
-        float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
-        const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
-        if (outcome == CellOutcome::kStop) return;
+      // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a grid
+      // line, a cliff) the cells on both sides hit at the same t, and the first in the walk's order keeps it.
+      auto limit = [&]() HFE_LAMBDA_INLINE { return found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd; };
+      // True where the outcome ends the walk.
+      auto settle = [&](CellOutcome outcome, float tLimit) HFE_LAMBDA_INLINE {
         if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
+        return outcome == CellOutcome::kStop;
+      };
+      if (simdLeaf) {
+        while (keys) {
+          // The next hit cells in staircase order, those not beyond the nearest hit so far.
+          LeafBatch b{};
+          unsigned lanes[kLeafCells];
+          int n = 0;
+          for (; keys && n < kLeafCells; keys &= keys - 1) {
+            const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
+            if (te[lane] > seg.tEnd) continue;
+            const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
+            const size_t k00 = size_t(j) * nx + i;
+            b.i[n] = int32_t(i), b.j[n] = int32_t(j);
+            b.h00[n] = samples.at(k00), b.h10[n] = samples.at(k00 + 1), b.h01[n] = samples.at(k00 + nx),
+            b.h11[n] = samples.at(k00 + nx + 1);
+            lanes[n++] = lane;
+          }
+          if (n == 0) break;
+          unsigned inside[kLeafCells];
+          if (cellTestRay.kz == 2)
+            leafInside<2>(cellTestRay, ax, ay, b, inside);
+          else if (cellTestRay.kz == 1)
+            leafInside<1>(cellTestRay, ax, ay, b, inside);
+          else
+            leafInside<0>(cellTestRay, ax, ay, b, inside);
+          for (int k = 0; k < n; ++k) {
+            if (te[lanes[k]] > seg.tEnd) continue;
+            if constexpr (kStats) counters.triangleTests += 2;
+            if (!inside[k]) continue;
+            const uint32_t i = uint32_t(b.i[k]), j = uint32_t(b.j[k]);
+            const CellCorners c = cellCorners(ax, ay, i, j, b.h00[k], b.h10[k], b.h01[k], b.h11[k]);
+            float tLimit = limit();
+            TriangleHit hits[2];
+            const unsigned mask = cellHits(cellTestRay, c, inside[k], tnear, tLimit, hits);
+            const CellOutcome outcome = offerHits(mask, hits, 2u * (j * ax.count + i), tLimit, policy);
+            if (settle(outcome, tLimit)) return;
+          }
+        }
+      } else {
+        for (; keys; keys &= keys - 1) {
+          const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
+          if (te[lane] > seg.tEnd) continue;
+          const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
+          if constexpr (kStats) counters.triangleTests += 2;
+          const size_t k00 = size_t(j) * nx + i;
+          const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
+                                            samples.at(k00 + nx + 1));
+          float tLimit = limit();
+          const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
+          if (settle(outcome, tLimit)) return;
+        }
       }
       if (!popNext()) return;
       continue;
@@ -150,7 +265,7 @@ struct WideWalk {
   template <bool kStats, class Samples, class Counters, class HitPolicy>
   static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
                     Counters& counters, HitPolicy& policy) {
-    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, counters, policy);
+    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, d.wideSimdLeaf, counters, policy);
   }
 };
 
