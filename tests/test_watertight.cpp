@@ -65,16 +65,16 @@ std::string describe(const Ray& r) {
          hex(r.dir.y) + ", " + hex(r.dir.z) + ") tnear " + hex(r.tnear) + " tfar " + hex(r.tfar);
 }
 
-// The scenes the rays go through: the DDA geometry and Embree's triangle mesh, each in a default and a
-// RTC_SCENE_FLAG_ROBUST scene.
+// The scenes the rays go through: the DDA geometry (the shipped walk, or one configured) and Embree's
+// triangle mesh, each in a default and a RTC_SCENE_FLAG_ROBUST scene.
 class Scenes {
  public:
-  Scenes(RTCDevice device, const Heightfield& hf) {
+  Scenes(RTCDevice device, const Heightfield& hf, const detail::WalkConfig& walk = {}) {
     for (int robust = 0; robust < 2; ++robust) {
       for (int mesh = 0; mesh < 2; ++mesh) {
         RTCScene s = rtcNewScene(device);
         if (robust) rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
-        RTCGeometry g = mesh ? newTriangleGeometry(device, hf) : newHeightfieldGeometry(device, hf);
+        RTCGeometry g = mesh ? newTriangleGeometry(device, hf) : detail::newHeightfieldGeometry(device, hf, {}, walk);
         rtcAttachGeometry(s, g);
         rtcCommitScene(s);
         scenes_[robust][mesh] = s;
@@ -343,6 +343,29 @@ TEST_F(Watertight, SteepRaysAtVerticesAllHit) {
   const Scenes scenes(device_.get(), *hf);
   expectAllHit("steep-vertex", *hf, scenes,
                aimedRays(*hf, watertightRays(), 18, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true}));
+}
+
+// The same rays through the wide walk's leaves for every instruction set the CPU has, with the SIMD leaf
+// (WalkConfig::simdLeaf, which makes the inside/outside decisions several cells at a time) and without.
+TEST_F(Watertight, SteepRaysAtVerticesAllHitEveryWideIsaAndLeaf) {
+  const auto hf = floatSineField();
+  const std::vector<AimedRay> rays =
+      aimedRays(*hf, watertightRays() / 4, 19, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true});
+  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    if (!detail::isaSupported(isa)) {
+      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
+      continue;
+    }
+    for (const bool simdLeaf : {true, false}) {
+      detail::WalkConfig walk;
+      walk.walk = detail::WalkConfig::Walk::Wide;
+      walk.isa = isa;
+      walk.simdLeaf = simdLeaf;
+      const Scenes scenes(device_.get(), *hf, walk);
+      expectAllHit(std::string("steep-vertex-") + detail::isaName(isa) + (simdLeaf ? "-simdleaf" : "-scalarleaf"), *hf,
+                   scenes, rays);
+    }
+  }
 }
 
 // The ray of issue 18 that slipped through vertex (223, 155): Embree's mesh hits triangle 159167 (cell

@@ -1,7 +1,6 @@
 // The wide walk, written once and compiled once per instruction set: each core/wide_walk_<isa>.cpp
 // includes this file inside its own namespace, after defining `Lanes`, its SIMD test of a node's 16
-// children, and the number of cells its SIMD leaf tests at once:
-//   constexpr int Lanes::kLeafCells;
+// children:
 //   uint32_t Lanes::nodeTest(const WideNode&, float lo, float hi, const Spans& xs, const Spans& ys,
 //                            const Segment&, float te[16], float cmin[16], float cmax[16]);
 //   uint32_t Lanes::cellTest(const __m128 mins[4], const __m128 maxs[4], const Spans& xs, const Spans& ys,
@@ -38,74 +37,84 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
   hi = cellIndex(a, maxf(pa, pb) + tol, 0, a.count - 1);
 }
 
-// The SIMD leaf: the inside/outside decisions of several hit cells' two triangles at once, a cell a lane,
-// Lanes::kLeafCells cells a batch (GCC vector extensions, compiled for each ISA's width). The decisions
-// are bit for bit those of the scalar intersectCellAlong (core/cell_triangles.h): the same corners, the
-// same float projection ops in the same order (the core is built with -ffp-contract=off, which vector
-// extensions obey too: no fused multiply-add), converted exactly to double, and the same double edge
-// values, each a difference of two exact products. t, u, v and Ng are then the scalar triangleHit's.
-constexpr int kLeafCells = Lanes::kLeafCells;
-typedef float LeafFloats __attribute__((vector_size(4 * kLeafCells)));
-typedef int32_t LeafInts __attribute__((vector_size(4 * kLeafCells)));
-typedef double LeafDoubles __attribute__((vector_size(8 * kLeafCells)));
+// The SIMD leaf: the inside/outside decisions of a row of a leaf's cells at once, a cell a lane, from its
+// two rows of samples, each vertex projected once for the whole row (GCC vector extensions of 4 lanes,
+// compiled for each ISA). The decisions are bit for bit those of the scalar intersectCellAlong
+// (core/cell_triangles.h): the same vertex floats, the same float projection ops in the same order (the
+// core is built with -ffp-contract=off, which vector extensions obey too: no fused multiply-add),
+// converted exactly to double, and the same double edge values, each a difference of two exact products.
+// t, u, v and Ng are then the scalar triangleHit's.
+typedef float RowFloats __attribute__((vector_size(16)));
+typedef int32_t RowInts __attribute__((vector_size(16)));
+typedef uint16_t RowUint16 __attribute__((vector_size(8)));
+typedef double RowDoubles __attribute__((vector_size(32)));
+typedef int64_t RowBits __attribute__((vector_size(32)));
 
-// A batch of cells: lane k is cell (i[k], j[k]) with its four corner heights.
-struct LeafBatch {
-  alignas(64) int32_t i[kLeafCells], j[kLeafCells];
-  alignas(64) float h00[kLeafCells], h10[kLeafCells], h01[kLeafCells], h11[kLeafCells];
-};
-
-template <class V>
-HFE_INLINE V loadLanes(const void* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
+// Samples k to k + 3 as Samples::at decodes them.
+HFE_INLINE RowFloats rowHeights(const FloatSamples& s, size_t k) {
+  RowFloats v;
+  std::memcpy(&v, s.p + k, sizeof v);
   return v;
 }
+HFE_INLINE RowFloats rowHeights(const Uint16Samples& s, size_t k) {
+  RowUint16 q;
+  std::memcpy(&q, s.p + k, sizeof q);
+  return s.offset + s.scale * __builtin_convertvector(q, RowFloats);
+}
 
-// inside[k]: bit t set where the ray passes through triangle t of the batch's cell k (insideMask).
-template <int kz>
-HFE_INLINE void leafInside(const CellRay& ray, const Axis& ax, const Axis& ay, const LeafBatch& b,
-                           unsigned inside[kLeafCells]) {
-  const LeafInts i = loadLanes<LeafInts>(b.i), j = loadLanes<LeafInts>(b.j);
-  // Axis::line's arithmetic: x0 + float(k) * dx; then a = p - o, as project() takes it.
-  const LeafFloats ax0 = (ax.x0 + __builtin_convertvector(i, LeafFloats) * ax.dx) - ray.org.x;
-  const LeafFloats ax1 = (ax.x0 + __builtin_convertvector(i + 1, LeafFloats) * ax.dx) - ray.org.x;
-  const LeafFloats ay0 = (ay.x0 + __builtin_convertvector(j, LeafFloats) * ay.dx) - ray.org.y;
-  const LeafFloats ay1 = (ay.x0 + __builtin_convertvector(j + 1, LeafFloats) * ay.dx) - ray.org.y;
-  const LeafFloats az00 = loadLanes<LeafFloats>(b.h00) - ray.org.z, az10 = loadLanes<LeafFloats>(b.h10) - ray.org.z;
-  const LeafFloats az01 = loadLanes<LeafFloats>(b.h01) - ray.org.z, az11 = loadLanes<LeafFloats>(b.h11) - ray.org.z;
-  // project<kz>: (a_kx - sx a_kz, a_ky - sy a_kz) with (kx, ky) = (x, y), (z, x) or (y, z).
-  LeafFloats u00, u10, u01, u11, w00, w10, w01, w11;
-  if constexpr (kz == 2) {
-    u00 = ax0 - ray.sx * az00, w00 = ay0 - ray.sy * az00;
-    u10 = ax1 - ray.sx * az10, w10 = ay0 - ray.sy * az10;
-    u01 = ax0 - ray.sx * az01, w01 = ay1 - ray.sy * az01;
-    u11 = ax1 - ray.sx * az11, w11 = ay1 - ray.sy * az11;
-  } else if constexpr (kz == 1) {
-    u00 = az00 - ray.sx * ay0, w00 = ax0 - ray.sy * ay0;
-    u10 = az10 - ray.sx * ay0, w10 = ax1 - ray.sy * ay0;
-    u01 = az01 - ray.sx * ay1, w01 = ax0 - ray.sy * ay1;
-    u11 = az11 - ray.sx * ay1, w11 = ax1 - ray.sy * ay1;
-  } else {
-    u00 = ay0 - ray.sx * ax0, w00 = az00 - ray.sy * ax0;
-    u10 = ay0 - ray.sx * ax1, w10 = az10 - ray.sy * ax1;
-    u01 = ay1 - ray.sx * ax0, w01 = az01 - ray.sy * ax0;
-    u11 = ay1 - ray.sx * ax1, w11 = az11 - ray.sy * ax1;
+// Bits 2l and 2l + 1, for lane l = 4r + c: the ray passes through triangle 0 or 1 of cell (c, r) of the
+// leaf whose first cell is (i0, j0), for each row r of cells in `rows` (bit r) and those between; the
+// leaf's 4x4 cells all in the grid.
+template <int kz, class Samples>
+HFE_INLINE uint32_t leafInside(const CellRay& ray, const Axis& ax, const Axis& ay, const Samples& s, uint32_t i0,
+                               uint32_t j0, unsigned rows) {
+  const size_t nx = size_t(ax.count) + 1;
+  // Axis::line's arithmetic, x0 + float(k) * dx; then a = p - o, as project() takes it. Columns 0-3 of
+  // a row of vertices are its cells' left corners (a), columns 1-4 their right ones (b).
+  const RowInts cols = int32_t(i0) + RowInts{0, 1, 2, 3};
+  const RowFloats xa = (ax.x0 + __builtin_convertvector(cols, RowFloats) * ax.dx) - ray.org.x;
+  const RowFloats xb = (ax.x0 + __builtin_convertvector(cols + 1, RowFloats) * ax.dx) - ray.org.x;
+  struct Points {
+    RowDoubles ax, ay, bx, by;
+  };
+  // project<kz> of row v of the leaf's vertices: (a_kx - sx a_kz, a_ky - sy a_kz) with (kx, ky, kz) =
+  // (x, y, z), (z, x, y) or (y, z, x).
+  auto projectRow = [&](uint32_t v, Points& p) HFE_LAMBDA_INLINE {
+    const size_t k = size_t(j0 + v) * nx + i0;
+    const float y = ay.line(j0 + v) - ray.org.y;
+    const RowFloats za = rowHeights(s, k) - ray.org.z, zb = rowHeights(s, k + 1) - ray.org.z;
+    RowFloats ua, wa, ub, wb;
+    if constexpr (kz == 2) {
+      ua = xa - ray.sx * za, wa = y - ray.sy * za, ub = xb - ray.sx * zb, wb = y - ray.sy * zb;
+    } else if constexpr (kz == 1) {
+      ua = za - ray.sx * y, wa = xa - ray.sy * y, ub = zb - ray.sx * y, wb = xb - ray.sy * y;
+    } else {
+      ua = y - ray.sx * xa, wa = za - ray.sy * xa, ub = y - ray.sx * xb, wb = zb - ray.sy * xb;
+    }
+    p = {__builtin_convertvector(ua, RowDoubles), __builtin_convertvector(wa, RowDoubles),
+         __builtin_convertvector(ub, RowDoubles), __builtin_convertvector(wb, RowDoubles)};
+  };
+  const unsigned first = unsigned(__builtin_ctz(rows)), last = unsigned(31 - __builtin_clz(rows));
+  Points lo, hi;
+  projectRow(first, lo);
+  // edge(a, b) = a.x * b.y - a.y * b.x, each grid edge anchored at its lower vertex: a row's top edges
+  // are the next row's bottom ones.
+  RowDoubles bottom = lo.ax * lo.by - lo.ay * lo.bx;
+  uint32_t inside = 0;
+  for (unsigned r = first; r <= last; ++r) {
+    projectRow(r + 1, hi);
+    const RowDoubles left = lo.ax * hi.ay - lo.ay * hi.ax, diagonal = lo.ax * hi.by - lo.ay * hi.bx;
+    const RowDoubles right = lo.bx * hi.by - lo.by * hi.bx, top = hi.ax * hi.by - hi.ay * hi.bx;
+    // sameSign(bottom, right, -diagonal) and sameSign(diagonal, -top, -left), as insideMask.
+    const RowBits in0 =
+        ((bottom >= 0.0) & (right >= 0.0) & (diagonal <= 0.0)) | ((bottom <= 0.0) & (right <= 0.0) & (diagonal >= 0.0));
+    const RowBits in1 =
+        ((diagonal >= 0.0) & (top <= 0.0) & (left <= 0.0)) | ((diagonal <= 0.0) & (top >= 0.0) & (left >= 0.0));
+    const RowBits bits = ((in0 & 1) | (in1 & 2)) << RowBits{0, 2, 4, 6};
+    inside |= uint32_t(bits[0] | bits[1] | bits[2] | bits[3]) << (8 * r);
+    lo = hi, bottom = top;
   }
-  const LeafDoubles x00 = __builtin_convertvector(u00, LeafDoubles), y00 = __builtin_convertvector(w00, LeafDoubles);
-  const LeafDoubles x10 = __builtin_convertvector(u10, LeafDoubles), y10 = __builtin_convertvector(w10, LeafDoubles);
-  const LeafDoubles x01 = __builtin_convertvector(u01, LeafDoubles), y01 = __builtin_convertvector(w01, LeafDoubles);
-  const LeafDoubles x11 = __builtin_convertvector(u11, LeafDoubles), y11 = __builtin_convertvector(w11, LeafDoubles);
-  // edge(a, b) = a.x * b.y - a.y * b.x, each grid edge anchored at its lower vertex.
-  const LeafDoubles bottom = x00 * y10 - y00 * x10, left = x00 * y01 - y00 * x01, diagonal = x00 * y11 - y00 * x11;
-  const LeafDoubles right = x10 * y11 - y10 * x11, top = x01 * y11 - y01 * x11;
-  // sameSign(bottom, right, -diagonal) and sameSign(diagonal, -top, -left), as insideMask.
-  const auto in0 =
-      ((bottom >= 0.0) & (right >= 0.0) & (diagonal <= 0.0)) | ((bottom <= 0.0) & (right <= 0.0) & (diagonal >= 0.0));
-  const auto in1 =
-      ((diagonal >= 0.0) & (top <= 0.0) & (left <= 0.0)) | ((diagonal <= 0.0) & (top >= 0.0) & (left >= 0.0));
-  const auto bits = (in0 & 1) | (in1 & 2);
-  for (int k = 0; k < kLeafCells; ++k) inside[k] = unsigned(bits[k]);
+  return inside;
 }
 
 template <bool kStats, class Samples, class Counters, class HitPolicy>
@@ -165,7 +174,8 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     if (e.level == 1) {
       __m128 mins[4], maxs[4];
       leafCellRanges(samples, g, i0, j0, mins, maxs);
-      uint32_t keys = flipLanes(Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists, flip);
+      const uint32_t hit = Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists;
+      uint32_t keys = flipLanes(hit, flip);
       if constexpr (kStats) {
         const unsigned n = unsigned(__builtin_popcount(keys));
         counters.cellsVisited += n, counters.cellsPassed += n;
@@ -178,56 +188,46 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
         return outcome == CellOutcome::kStop;
       };
-      if (simdLeaf) {
-        while (keys) {
-          // The next hit cells in staircase order, those not beyond the nearest hit so far.
-          LeafBatch b{};
-          unsigned lanes[kLeafCells];
-          int n = 0;
-          for (; keys && n < kLeafCells; keys &= keys - 1) {
-            const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
-            if (te[lane] > seg.tEnd) continue;
-            const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
-            const size_t k00 = size_t(j) * nx + i;
-            b.i[n] = int32_t(i), b.j[n] = int32_t(j);
-            b.h00[n] = samples.at(k00), b.h10[n] = samples.at(k00 + 1), b.h01[n] = samples.at(k00 + nx),
-            b.h11[n] = samples.at(k00 + nx + 1);
-            lanes[n++] = lane;
-          }
-          if (n == 0) break;
-          unsigned inside[kLeafCells];
+      // The rows of a full leaf with two hit cells or more: their cells' inside/outside decisions at once (a
+      // single cell is cheaper a cell at a time).
+      unsigned simdRows = 0;
+      uint32_t inside = 0;
+      if (simdLeaf && exists == 0xFFFFu) {
+        // Each row's count of hit cells, a nibble each; bit 4r where it is at least 2.
+        uint32_t n = hit - ((hit >> 1) & 0x5555u);
+        n = (n & 0x3333u) + ((n >> 2) & 0x3333u);
+        const uint32_t several = ((n >> 1) | (n >> 2)) & 0x1111u;
+        simdRows = (several & 1u) | ((several >> 3) & 2u) | ((several >> 6) & 4u) | ((several >> 9) & 8u);
+        if (simdRows) {
           if (cellTestRay.kz == 2)
-            leafInside<2>(cellTestRay, ax, ay, b, inside);
+            inside = leafInside<2>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
           else if (cellTestRay.kz == 1)
-            leafInside<1>(cellTestRay, ax, ay, b, inside);
+            inside = leafInside<1>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
           else
-            leafInside<0>(cellTestRay, ax, ay, b, inside);
-          for (int k = 0; k < n; ++k) {
-            if (te[lanes[k]] > seg.tEnd) continue;
-            if constexpr (kStats) counters.triangleTests += 2;
-            if (!inside[k]) continue;
-            const uint32_t i = uint32_t(b.i[k]), j = uint32_t(b.j[k]);
-            const CellCorners c = cellCorners(ax, ay, i, j, b.h00[k], b.h10[k], b.h01[k], b.h11[k]);
-            float tLimit = limit();
-            TriangleHit hits[2];
-            const unsigned mask = cellHits(cellTestRay, c, inside[k], tnear, tLimit, hits);
-            const CellOutcome outcome = offerHits(mask, hits, 2u * (j * ax.count + i), tLimit, policy);
-            if (settle(outcome, tLimit)) return;
-          }
+            inside = leafInside<0>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
         }
-      } else {
-        for (; keys; keys &= keys - 1) {
-          const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
-          if (te[lane] > seg.tEnd) continue;
-          const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
-          if constexpr (kStats) counters.triangleTests += 2;
-          const size_t k00 = size_t(j) * nx + i;
-          const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
-                                            samples.at(k00 + nx + 1));
-          float tLimit = limit();
-          const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
-          if (settle(outcome, tLimit)) return;
+      }
+      for (; keys; keys &= keys - 1) {
+        const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
+        if (te[lane] > seg.tEnd) continue;
+        const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
+        if constexpr (kStats) counters.triangleTests += 2;
+        const unsigned prim0 = 2u * (j * ax.count + i);
+        const size_t k00 = size_t(j) * nx + i;
+        const bool decided = (simdRows >> (lane >> 2)) & 1u;
+        const unsigned cellInside = (inside >> (2 * lane)) & 3u;
+        if (decided && !cellInside) continue;
+        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
+                                          samples.at(k00 + nx + 1));
+        float tLimit = limit();
+        CellOutcome outcome;
+        if (decided) {
+          TriangleHit hits[2];
+          outcome = offerHits(cellHits(cellTestRay, c, cellInside, tnear, tLimit, hits), hits, prim0, tLimit, policy);
+        } else {
+          outcome = offerCellHits(cellTestRay, c, prim0, tnear, tLimit, policy);
         }
+        if (settle(outcome, tLimit)) return;
       }
       if (!popNext()) return;
       continue;

@@ -15,7 +15,6 @@ namespace hfe::detail::avx2 {
 namespace {
 
 struct Lanes {
-  static constexpr int kLeafCells = 4;  // a leaf's cells a batch: their doubles in one vector
   // Rows 2h and 2h + 1 of children: entry t into te[8h..], the lanes that pass.
   static HFE_INLINE uint32_t rows(int h, const Spans& xs, const Spans& ys, const Segment& s, __m256 mins, __m256 maxs,
                                   float* te) {

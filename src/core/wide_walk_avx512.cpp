@@ -15,7 +15,6 @@ namespace hfe::detail::avx512 {
 namespace {
 
 struct Lanes {
-  static constexpr int kLeafCells = 8;  // a leaf's cells a batch: their doubles in one vector
   static HFE_INLINE uint32_t test(const Spans& xs, const Spans& ys, const Segment& s, __m512 mins, __m512 maxs,
                                   float* te) {
     const __m512i pick = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);

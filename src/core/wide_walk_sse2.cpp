@@ -17,7 +17,6 @@ HFE_INLINE __m128 laneOf(__m128 v) {
 }
 
 struct Lanes {
-  static constexpr int kLeafCells = 4;  // a leaf's cells a batch: 4 floats in a vector, doubles two by two
   // One row r of children: entry t into te[4r..], the lanes that pass.
   template <int kRow>
   static HFE_INLINE uint32_t row(const Spans& xs, const Spans& ys, const Segment& s, __m128 mins, __m128 maxs,
