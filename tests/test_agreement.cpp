@@ -6,7 +6,6 @@
 #include <hfembree/io.h>
 
 #include <cmath>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -263,79 +262,12 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
       std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
       continue;
     }
-    for (const bool simdLeaf : {true, false}) {  // WalkConfig::simdLeaf, and the leaf a cell at a time
-      SceneSetup setup;
-      setup.walk.walk = detail::WalkConfig::Walk::Wide;
-      setup.walk.isa = isa;
-      setup.walk.simdLeaf = simdLeaf;
-      const std::string name = std::string(detail::isaName(isa)) + (simdLeaf ? "" : "-scalarleaf");
-      checkTerrain("wide-" + name, device_.get(), hf, 8000, 960, setup);
-      checkTerrain("wide16-" + name, device_.get(), quantized, 6000, 970, setup);
-      checkTerrain("wide-small-" + name, device_.get(), small, 4000, 980, setup);
-    }
-  }
-}
-
-// The SIMD leaf (WalkConfig::simdLeaf) makes the inside/outside decisions bit for bit as the cell test
-// does a cell at a time: every ray, through each instruction set the CPU has, returns the same hit, t, u,
-// v, Ng and primID with it and without, for rays projected along each axis (kz = 0, 1, 2: grazing and
-// axis-parallel rays are mostly horizontal), float and 16-bit heights.
-TEST_F(Agreement, SimdLeafIsBitIdenticalToTheScalarLeaf) {
-  const Heightfield floats = fbmField(300, 28, 40);
-  const Heightfield quantized = quantizeHeightsLossy(fbmField(260, 29, 40));
-  for (const Heightfield* hf : {&floats, &quantized}) {
-    std::vector<Ray> rays;
-    for (auto&& set : {cameraRays(*hf, 6000, 990), grazingRays(*hf, 6000, 991), randomRays(*hf, 6000, 992),
-                       axisParallelRays(*hf, 6000, 993), vertexRays(*hf, 3000, 994), gridLineRays(*hf, 3000, 995),
-                       verticalRays(*hf, 2000, 996)})
-      rays.insert(rays.end(), set.begin(), set.end());
-    int byAxis[3] = {};
-    for (const Ray& r : rays) {
-      const float ax = std::fabs(r.dir.x), ay = std::fabs(r.dir.y), az = std::fabs(r.dir.z);
-      ++byAxis[az >= ax && az >= ay ? 2 : ay >= ax ? 1 : 0];
-    }
-    for (int kz = 0; kz < 3; ++kz) EXPECT_GT(byAxis[kz], 1000) << "rays projected along axis " << kz;
-    for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-      if (!detail::isaSupported(isa)) continue;
-      std::vector<TraceResult> results[2];
-      for (int simdLeaf = 0; simdLeaf < 2; ++simdLeaf) {
-        detail::WalkConfig walk;
-        walk.walk = detail::WalkConfig::Walk::Wide;
-        walk.isa = isa;
-        walk.simdLeaf = simdLeaf != 0;
-        RTCScene scene = rtcNewScene(device_.get());
-        RTCGeometry g = detail::newHeightfieldGeometry(device_.get(), *hf, {}, walk);
-        rtcAttachGeometry(scene, g);
-        rtcCommitScene(scene);
-        for (Path path : {Path::Intersect1, Path::Occluded1, Path::Intersect16}) {
-          const std::vector<TraceResult> r = trace(scene, rays, path);
-          results[simdLeaf].insert(results[simdLeaf].end(), r.begin(), r.end());
-        }
-        rtcReleaseScene(scene);
-        releaseHeightfieldGeometry(g);
-      }
-      size_t differ = 0, hits = 0;
-      auto bits = [](float f) {
-        uint32_t b;
-        std::memcpy(&b, &f, sizeof b);
-        return b;
-      };
-      for (size_t k = 0; k < results[0].size(); ++k) {
-        const TraceResult &a = results[0][k], &b = results[1][k];
-        hits += a.hit;
-        const bool same = a.hit == b.hit && a.primID == b.primID && bits(a.t) == bits(b.t) && bits(a.u) == bits(b.u) &&
-                          bits(a.v) == bits(b.v) && bits(a.ng[0]) == bits(b.ng[0]) && bits(a.ng[1]) == bits(b.ng[1]) &&
-                          bits(a.ng[2]) == bits(b.ng[2]);
-        if (!same && differ++ < 5)
-          ADD_FAILURE() << detail::isaName(isa) << " ray " << k % rays.size() << ": scalar leaf hit " << a.hit
-                        << " primID " << a.primID << " t " << a.t << ", SIMD leaf hit " << b.hit << " primID "
-                        << b.primID << " t " << b.t;
-      }
-      std::cout << "[simdleaf] " << (hf == &floats ? "float " : "16-bit ") << detail::isaName(isa) << ": "
-                << results[0].size() << " traces, " << hits << " hits, " << differ << " differ\n";
-      EXPECT_EQ(differ, 0u);
-      EXPECT_GT(hits, results[0].size() / 4);
-    }
+    SceneSetup setup;
+    setup.walk.walk = detail::WalkConfig::Walk::Wide;
+    setup.walk.isa = isa;
+    checkTerrain(std::string("wide-") + detail::isaName(isa), device_.get(), hf, 8000, 960, setup);
+    checkTerrain(std::string("wide16-") + detail::isaName(isa), device_.get(), quantized, 6000, 970, setup);
+    checkTerrain(std::string("wide-small-") + detail::isaName(isa), device_.get(), small, 4000, 980, setup);
   }
 }
 

@@ -345,9 +345,9 @@ TEST_F(Watertight, SteepRaysAtVerticesAllHit) {
                aimedRays(*hf, watertightRays(), 18, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true}));
 }
 
-// The same rays through the wide walk's leaves for every instruction set the CPU has, with the SIMD leaf
-// (WalkConfig::simdLeaf, which makes the inside/outside decisions several cells at a time) and without.
-TEST_F(Watertight, SteepRaysAtVerticesAllHitEveryWideIsaAndLeaf) {
+// The same rays through the wide walk's leaves for every instruction set the CPU has (the tests above
+// take the widest).
+TEST_F(Watertight, SteepRaysAtVerticesAllHitEveryWideIsa) {
   const auto hf = floatSineField();
   const std::vector<AimedRay> rays =
       aimedRays(*hf, watertightRays() / 4, 19, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true});
@@ -356,15 +356,11 @@ TEST_F(Watertight, SteepRaysAtVerticesAllHitEveryWideIsaAndLeaf) {
       std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
       continue;
     }
-    for (const bool simdLeaf : {true, false}) {
-      detail::WalkConfig walk;
-      walk.walk = detail::WalkConfig::Walk::Wide;
-      walk.isa = isa;
-      walk.simdLeaf = simdLeaf;
-      const Scenes scenes(device_.get(), *hf, walk);
-      expectAllHit(std::string("steep-vertex-") + detail::isaName(isa) + (simdLeaf ? "-simdleaf" : "-scalarleaf"), *hf,
-                   scenes, rays);
-    }
+    detail::WalkConfig walk;
+    walk.walk = detail::WalkConfig::Walk::Wide;
+    walk.isa = isa;
+    const Scenes scenes(device_.get(), *hf, walk);
+    expectAllHit(std::string("steep-vertex-") + detail::isaName(isa), *hf, scenes, rays);
   }
 }
 

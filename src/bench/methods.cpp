@@ -33,8 +33,7 @@ detail::WalkConfig scalarWith(Change change) {
 // Every method, one row each. dda is the shipped walk: the wide tree with the widest SIMD the CPU has
 // above 64 cells a side, the scalar 2D DDA up to that (core/walk_config.h). dda-wide and dda-scalar force
 // one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
-// it reports the method as an error, not a figure); dda-scalarleaf is the wide walk with its leaves' cells
-// tested a cell at a time (WalkConfig::simdLeaf off). The rows after dda-scalar each turn off (or fix) one
+// it reports the method as an error, not a figure). The rows after dda-scalar each turn off (or fix) one
 // of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
@@ -49,10 +48,6 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
       {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
       {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
-      {"dda-scalarleaf", K::Dda, {0.27, 0.27}, walkWith([](auto& c) {
-         c.walk = detail::WalkConfig::Walk::Wide;
-         c.simdLeaf = false;
-       })},
       {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
       {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
       {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},

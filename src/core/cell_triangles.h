@@ -108,24 +108,6 @@ HFE_INLINE bool triangleHit(const CellRay& ray, V3 v0, V3 v1, V3 v2, float tnear
   return true;
 }
 
-// The edge values of a cell's two triangles decide which the ray passes through: bit k set for
-// triangle k. The wide walk's SIMD leaf (core/wide_walk.inc) computes the same values, lane by lane.
-HFE_INLINE unsigned insideMask(double bottom, double left, double diagonal, double right, double top) {
-  // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00. k=1, (p00, p11, p01): edges p00->p11,
-  // p11->p01, p01->p00.
-  return (sameSign(bottom, right, -diagonal) ? 1u : 0u) | (sameSign(diagonal, -top, -left) ? 2u : 0u);
-}
-
-// The hits within (tnear, tfar] of the triangles of a cell that the ray passes through (bit k of inside
-// for triangle k): bit k of the result set where triangle k was hit, with its hit in hits[k].
-HFE_INLINE unsigned cellHits(const CellRay& ray, const CellCorners& c, unsigned inside, float tnear, float tfar,
-                             TriangleHit hits[2]) {
-  unsigned mask = 0;
-  if ((inside & 1u) && triangleHit(ray, c.p00, c.p10, c.p11, tnear, tfar, hits[0])) mask |= 1u;
-  if ((inside & 2u) && triangleHit(ray, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
-  return mask;
-}
-
 // The hits of both triangles of a cell within (tnear, tfar], the projection along axis kz.
 template <int kz>
 HFE_INLINE unsigned intersectCellAlong(const CellRay& ray, const CellCorners& c, float tnear, float tfar,
@@ -135,7 +117,12 @@ HFE_INLINE unsigned intersectCellAlong(const CellRay& ray, const CellCorners& c,
   // Each grid edge anchored at its lower vertex, as the neighbouring cell computes it too.
   const double bottom = edge(q00, q10), left = edge(q00, q01), diagonal = edge(q00, q11);
   const double right = edge(q10, q11), top = edge(q01, q11);
-  return cellHits(ray, c, insideMask(bottom, left, diagonal, right, top), tnear, tfar, hits);
+  unsigned mask = 0;
+  // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00.
+  if (sameSign(bottom, right, -diagonal) && triangleHit(ray, c.p00, c.p10, c.p11, tnear, tfar, hits[0])) mask |= 1u;
+  // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00.
+  if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
+  return mask;
 }
 
 // The hits of both triangles of a cell within (tnear, tfar]: bit k of the result is set if triangle k

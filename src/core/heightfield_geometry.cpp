@@ -70,9 +70,9 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
         "WalkConfig: cellBounds, blockLevels, finestBlockCells, lowStart, topLevelLoop and "
         "risingExit are the scalar walk's levers; this grid takes the wide walk (walk = Walk::Scalar forces "
         "the scalar one)");
-  if (!wide && (config.isa != detail::Isa::Best || !config.simdLeaf) && !config.clipOnly)
+  if (!wide && config.isa != detail::Isa::Best && !config.clipOnly)
     throw Error(
-        "WalkConfig: an instruction set and simdLeaf are the wide walk's; this grid takes the scalar walk (walk = "
+        "WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
         "Walk::Wide forces the wide one)");
   if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
@@ -85,7 +85,6 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
   if (wide) d->wide = buildWideTree(hf);
   d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
-  d->wideSimdLeaf = config.simdLeaf;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes = sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes +

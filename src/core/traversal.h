@@ -57,11 +57,13 @@ HFE_INLINE CellCorners cellCorners(const Axis& ax, const Axis& ay, uint32_t i, u
 // accepted that ends the walk (any-hit).
 enum class CellOutcome { kNone, kAccepted, kStop };
 
-// A cell's triangle hits (bit k of mask for hits[k], primID prim0 + k) within (tnear, tMax]: each goes
+// A cell's two triangles (primIDs prim0 and prim0 + 1) against the ray over (tnear, tMax]: each hit goes
 // to policy.accept, the nearer first; an accepted one lowers tMax, or ends the walk for any-hit.
 template <class HitPolicy>
-HFE_INLINE CellOutcome offerHits(unsigned mask, const TriangleHit hits[2], unsigned prim0, float& tMax,
-                                 HitPolicy& policy) {
+HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, unsigned prim0, float tnear, float& tMax,
+                                     HitPolicy& policy) {
+  TriangleHit hits[2];
+  const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
   if (!mask) return CellOutcome::kNone;
   CellOutcome outcome = CellOutcome::kNone;
   auto offer = [&](const TriangleHit& hit, unsigned primID) -> bool {
@@ -82,16 +84,6 @@ HFE_INLINE CellOutcome offerHits(unsigned mask, const TriangleHit hits[2], unsig
   const unsigned k = mask == 2u ? 1u : 0u;
   offer(hits[k], prim0 + k);
   return outcome;
-}
-
-// A cell's two triangles (primIDs prim0 and prim0 + 1) against the ray over (tnear, tMax], offered as
-// offerHits does.
-template <class HitPolicy>
-HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, unsigned prim0, float tnear, float& tMax,
-                                     HitPolicy& policy) {
-  TriangleHit hits[2];
-  const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
-  return offerHits(mask, hits, prim0, tMax, policy);
 }
 
 // The segment [tnear, tfar] of the ray inside the heightfield's box, padded; false if none.

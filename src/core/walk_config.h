@@ -28,10 +28,6 @@ struct WalkConfig {
   // -avx512; the tests run each the machine has). Forcing one the CPU lacks, or one for the scalar walk,
   // is an hfe::Error.
   Isa isa = Isa::Best;
-  // A wide-walk leaf decides which of its hit cells' triangles the ray passes through several cells at
-  // once (4 a batch for SSE2 and AVX2, 8 for AVX-512), bit for bit as the cell test does a cell at a time,
-  // before intersecting those triangles (off: hf_bench's dda-scalarleaf, a cell at a time).
-  bool simdLeaf = true;
   // Test each visited cell's height range (from its four corners) against the ray before its triangles
   // (off: hf_bench's dda-scalar-nocellbounds).
   bool cellBounds = true;

@@ -14,8 +14,7 @@
 // flipLanes), the nearest at once and the others pushed farthest first. Children are disjoint
 // in x and y, so the walk is front to back: it stops at the first accepted hit for occlusion, and otherwise
 // skips every node that starts beyond the nearest hit so far. A leaf (level 1) tests its hit cells' two
-// triangles each, nearest first, with the scalar walk's watertight cell test, its inside/outside
-// decisions made for several cells at once (the SIMD leaf, WalkConfig::simdLeaf) or a cell at a time.
+// triangles each, nearest first, with the scalar walk's watertight cell test.
 // No Embree types here; no #pragma once: included once per ISA.
 
 // The stack: at most 15 siblings left per level besides the one being walked, and the start node.
@@ -37,89 +36,9 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
   hi = cellIndex(a, maxf(pa, pb) + tol, 0, a.count - 1);
 }
 
-// The SIMD leaf: the inside/outside decisions of a row of a leaf's cells at once, a cell a lane, from its
-// two rows of samples, each vertex projected once for the whole row (GCC vector extensions of 4 lanes,
-// compiled for each ISA). The decisions are bit for bit those of the scalar intersectCellAlong
-// (core/cell_triangles.h): the same vertex floats, the same float projection ops in the same order (the
-// core is built with -ffp-contract=off, which vector extensions obey too: no fused multiply-add),
-// converted exactly to double, and the same double edge values, each a difference of two exact products.
-// t, u, v and Ng are then the scalar triangleHit's.
-typedef float RowFloats __attribute__((vector_size(16)));
-typedef int32_t RowInts __attribute__((vector_size(16)));
-typedef uint16_t RowUint16 __attribute__((vector_size(8)));
-typedef double RowDoubles __attribute__((vector_size(32)));
-typedef int64_t RowBits __attribute__((vector_size(32)));
-
-// Samples k to k + 3 as Samples::at decodes them.
-HFE_INLINE RowFloats rowHeights(const FloatSamples& s, size_t k) {
-  RowFloats v;
-  std::memcpy(&v, s.p + k, sizeof v);
-  return v;
-}
-HFE_INLINE RowFloats rowHeights(const Uint16Samples& s, size_t k) {
-  RowUint16 q;
-  std::memcpy(&q, s.p + k, sizeof q);
-  return s.offset + s.scale * __builtin_convertvector(q, RowFloats);
-}
-
-// Bits 2l and 2l + 1, for lane l = 4r + c: the ray passes through triangle 0 or 1 of cell (c, r) of the
-// leaf whose first cell is (i0, j0), for each row r of cells in `rows` (bit r) and those between; the
-// leaf's 4x4 cells all in the grid.
-template <int kz, class Samples>
-HFE_INLINE uint32_t leafInside(const CellRay& ray, const Axis& ax, const Axis& ay, const Samples& s, uint32_t i0,
-                               uint32_t j0, unsigned rows) {
-  const size_t nx = size_t(ax.count) + 1;
-  // Axis::line's arithmetic, x0 + float(k) * dx; then a = p - o, as project() takes it. Columns 0-3 of
-  // a row of vertices are its cells' left corners (a), columns 1-4 their right ones (b).
-  const RowInts cols = int32_t(i0) + RowInts{0, 1, 2, 3};
-  const RowFloats xa = (ax.x0 + __builtin_convertvector(cols, RowFloats) * ax.dx) - ray.org.x;
-  const RowFloats xb = (ax.x0 + __builtin_convertvector(cols + 1, RowFloats) * ax.dx) - ray.org.x;
-  struct Points {
-    RowDoubles ax, ay, bx, by;
-  };
-  // project<kz> of row v of the leaf's vertices: (a_kx - sx a_kz, a_ky - sy a_kz) with (kx, ky, kz) =
-  // (x, y, z), (z, x, y) or (y, z, x).
-  auto projectRow = [&](uint32_t v, Points& p) HFE_LAMBDA_INLINE {
-    const size_t k = size_t(j0 + v) * nx + i0;
-    const float y = ay.line(j0 + v) - ray.org.y;
-    const RowFloats za = rowHeights(s, k) - ray.org.z, zb = rowHeights(s, k + 1) - ray.org.z;
-    RowFloats ua, wa, ub, wb;
-    if constexpr (kz == 2) {
-      ua = xa - ray.sx * za, wa = y - ray.sy * za, ub = xb - ray.sx * zb, wb = y - ray.sy * zb;
-    } else if constexpr (kz == 1) {
-      ua = za - ray.sx * y, wa = xa - ray.sy * y, ub = zb - ray.sx * y, wb = xb - ray.sy * y;
-    } else {
-      ua = y - ray.sx * xa, wa = za - ray.sy * xa, ub = y - ray.sx * xb, wb = zb - ray.sy * xb;
-    }
-    p = {__builtin_convertvector(ua, RowDoubles), __builtin_convertvector(wa, RowDoubles),
-         __builtin_convertvector(ub, RowDoubles), __builtin_convertvector(wb, RowDoubles)};
-  };
-  const unsigned first = unsigned(__builtin_ctz(rows)), last = unsigned(31 - __builtin_clz(rows));
-  Points lo, hi;
-  projectRow(first, lo);
-  // edge(a, b) = a.x * b.y - a.y * b.x, each grid edge anchored at its lower vertex: a row's top edges
-  // are the next row's bottom ones.
-  RowDoubles bottom = lo.ax * lo.by - lo.ay * lo.bx;
-  uint32_t inside = 0;
-  for (unsigned r = first; r <= last; ++r) {
-    projectRow(r + 1, hi);
-    const RowDoubles left = lo.ax * hi.ay - lo.ay * hi.ax, diagonal = lo.ax * hi.by - lo.ay * hi.bx;
-    const RowDoubles right = lo.bx * hi.by - lo.by * hi.bx, top = hi.ax * hi.by - hi.ay * hi.bx;
-    // sameSign(bottom, right, -diagonal) and sameSign(diagonal, -top, -left), as insideMask.
-    const RowBits in0 =
-        ((bottom >= 0.0) & (right >= 0.0) & (diagonal <= 0.0)) | ((bottom <= 0.0) & (right <= 0.0) & (diagonal >= 0.0));
-    const RowBits in1 =
-        ((diagonal >= 0.0) & (top <= 0.0) & (left <= 0.0)) | ((diagonal <= 0.0) & (top >= 0.0) & (left >= 0.0));
-    const RowBits bits = ((in0 & 1) | (in1 & 2)) << RowBits{0, 2, 4, 6};
-    inside |= uint32_t(bits[0] | bits[1] | bits[2] | bits[3]) << (8 * r);
-    lo = hi, bottom = top;
-  }
-  return inside;
-}
-
 template <bool kStats, class Samples, class Counters, class HitPolicy>
 void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
-                  float tfar, bool prefetch, bool simdLeaf, Counters& counters, HitPolicy& policy) {
+                  float tfar, bool prefetch, Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -174,60 +93,26 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     if (e.level == 1) {
       __m128 mins[4], maxs[4];
       leafCellRanges(samples, g, i0, j0, mins, maxs);
-      const uint32_t hit = Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists;
-      uint32_t keys = flipLanes(hit, flip);
+      uint32_t keys = flipLanes(Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists, flip);
       if constexpr (kStats) {
         const unsigned n = unsigned(__builtin_popcount(keys));
         counters.cellsVisited += n, counters.cellsPassed += n;
-      }
-      // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a grid
-      // line, a cliff) the cells on both sides hit at the same t, and the first in the walk's order keeps it.
-      auto limit = [&]() HFE_LAMBDA_INLINE { return found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd; };
-      // True where the outcome ends the walk.
-      auto settle = [&](CellOutcome outcome, float tLimit) HFE_LAMBDA_INLINE {
-        if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
-        return outcome == CellOutcome::kStop;
-      };
-      // The rows of a full leaf with two hit cells or more: their cells' inside/outside decisions at once (a
-      // single cell is cheaper a cell at a time).
-      unsigned simdRows = 0;
-      uint32_t inside = 0;
-      if (simdLeaf && exists == 0xFFFFu) {
-        // Each row's count of hit cells, a nibble each; bit 4r where it is at least 2.
-        uint32_t n = hit - ((hit >> 1) & 0x5555u);
-        n = (n & 0x3333u) + ((n >> 2) & 0x3333u);
-        const uint32_t several = ((n >> 1) | (n >> 2)) & 0x1111u;
-        simdRows = (several & 1u) | ((several >> 3) & 2u) | ((several >> 6) & 4u) | ((several >> 9) & 8u);
-        if (simdRows) {
-          if (cellTestRay.kz == 2)
-            inside = leafInside<2>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
-          else if (cellTestRay.kz == 1)
-            inside = leafInside<1>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
-          else
-            inside = leafInside<0>(cellTestRay, ax, ay, samples, i0, j0, simdRows);
-        }
       }
       for (; keys; keys &= keys - 1) {
         const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
         if (te[lane] > seg.tEnd) continue;
         const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
         if constexpr (kStats) counters.triangleTests += 2;
-        const unsigned prim0 = 2u * (j * ax.count + i);
         const size_t k00 = size_t(j) * nx + i;
-        const bool decided = (simdRows >> (lane >> 2)) & 1u;
-        const unsigned cellInside = (inside >> (2 * lane)) & 3u;
-        if (decided && !cellInside) continue;
         const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
                                           samples.at(k00 + nx + 1));
-        float tLimit = limit();
-        CellOutcome outcome;
-        if (decided) {
-          TriangleHit hits[2];
-          outcome = offerHits(cellHits(cellTestRay, c, cellInside, tnear, tLimit, hits), hits, prim0, tLimit, policy);
-        } else {
-          outcome = offerCellHits(cellTestRay, c, prim0, tnear, tLimit, policy);
-        }
-        if (settle(outcome, tLimit)) return;
+        // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
+        // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
+        // order keeps it.
+        float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
+        const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
+        if (outcome == CellOutcome::kStop) return;
+        if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
       }
       if (!popNext()) return;
       continue;
@@ -265,7 +150,7 @@ struct WideWalk {
   template <bool kStats, class Samples, class Counters, class HitPolicy>
   static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
                     Counters& counters, HitPolicy& policy) {
-    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, d.wideSimdLeaf, counters, policy);
+    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, counters, policy);
   }
 };
 
