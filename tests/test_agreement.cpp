@@ -271,6 +271,32 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
   }
 }
 
+// Tiled samples (WalkConfig::tiledSamples) for every instruction set, float and 16-bit, on grids whose
+// tiles (4x4) and pages of tiles (32x32) the far edges cut: odd sizes, a grid narrower than one page.
+TEST_F(Agreement, TiledSamplesAgree) {
+  const Heightfield square = fbmField(300, 28, 40);
+  const Heightfield tall = fbmHeightfield(170, 233, 29, 30, 0.4f, Placement{0, 0, 1, 1});
+  const Heightfield thin = fbmHeightfield(1000, 37, 30, 40, 0.4f, Placement{0, 0, 1, 1});
+  const Heightfield tall16 = quantizeHeightsLossy(fbmHeightfield(170, 233, 31, 30, 0.4f, Placement{0, 0, 1, 1}));
+  const Heightfield thin16 = quantizeHeightsLossy(fbmHeightfield(37, 1000, 32, 40, 0.4f, Placement{0, 0, 1, 1}));
+  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    if (!detail::isaSupported(isa)) {
+      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
+      continue;
+    }
+    SceneSetup setup;
+    setup.walk.walk = detail::WalkConfig::Walk::Wide;
+    setup.walk.isa = isa;
+    setup.walk.tiledSamples = true;
+    const std::string name = std::string("tiled-") + detail::isaName(isa);
+    checkTerrain(name + "-300", device_.get(), square, 6000, 1200, setup);
+    checkTerrain(name + "-170x233", device_.get(), tall, 5000, 1210, setup);
+    checkTerrain(name + "-1000x37", device_.get(), thin, 5000, 1220, setup);
+    checkTerrain(name + "-16bit-170x233", device_.get(), tall16, 5000, 1230, setup);
+    checkTerrain(name + "-16bit-37x1000", device_.get(), thin16, 5000, 1240, setup);
+  }
+}
+
 TEST_F(Agreement, BlockLevelsOffAgrees) {
   const Heightfield hf = fbmField(600, 22, 80);
   SceneSetup setup;

@@ -288,6 +288,11 @@ TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
   scalarWithIsa.walk = detail::WalkConfig::Walk::Scalar;
   scalarWithIsa.isa = detail::Isa::Sse2;
   EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, scalarWithIsa), Error);
+  // Nor tiled samples, which only the wide walk reads.
+  detail::WalkConfig scalarTiled;
+  scalarTiled.walk = detail::WalkConfig::Walk::Scalar;
+  scalarTiled.tiledSamples = true;
+  EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, scalarTiled), Error);
 }
 
 // By default the grid picks the walk: the scalar one up to kScalarGridCells cells a side, the wide one

@@ -111,14 +111,17 @@ std::vector<Ray> stabilityRays(const Heightfield& hf, int n, uint64_t seed) {
 
 class Stability : public DeviceTest {
  protected:
-  // Each case through both walks, whatever the grid would pick.
+  // Each case through both walks, whatever the grid would pick, and the wide walk over tiled samples.
   void check(const std::string& name, const Heightfield& hf, int n = 2400) {
     checkWalk(name + ".wide", hf, n, detail::WalkConfig::Walk::Wide);
+    checkWalk(name + ".wide-tiled", hf, n, detail::WalkConfig::Walk::Wide, true);
     checkWalk(name + ".scalar", hf, n, detail::WalkConfig::Walk::Scalar);
   }
-  void checkWalk(const std::string& name, const Heightfield& hf, int n, detail::WalkConfig::Walk walk) {
+  void checkWalk(const std::string& name, const Heightfield& hf, int n, detail::WalkConfig::Walk walk,
+                 bool tiled = false) {
     SceneSetup setup;
     setup.walk.walk = walk;
+    setup.walk.tiledSamples = tiled;
     setup.heightfields = {&hf};
     const ScenePair scenes(device_.get(), setup);
     const auto rays = stabilityRays(hf, n, 77);

@@ -292,7 +292,7 @@ struct SixteenBit {
 
 SixteenBit sixteenBitHeights(const RunConfig& config, const Terrain& terrain) {
   SixteenBit out;
-  if (!measures(config, Method::dda16())) return out;
+  if (std::none_of(config.methods.begin(), config.methods.end(), tracesSixteenBit)) return out;
   try {
     out.terrain = sixteenBitTerrain(terrain);
     config.log(fmt::format("  16-bit heights: {}, largest error {:.3g}, step {:.3g} ({:.2f} s)",
@@ -304,9 +304,9 @@ SixteenBit sixteenBitHeights(const RunConfig& config, const Terrain& terrain) {
   return out;
 }
 
-// The heightfield a method traces: dda16 the 16-bit heights, every other method the floats.
+// The heightfield a method traces: dda16 (and dda16-tiled) the 16-bit heights, every other method the floats.
 const Heightfield& fieldFor(Method method, const Terrain& terrain, const SixteenBit& sixteen) {
-  return method == Method::dda16() ? *sixteen.terrain.hf : *terrain.hf;
+  return tracesSixteenBit(method) ? *sixteen.terrain.hf : *terrain.hf;
 }
 
 // Every method of the run in its order, the reference (owned->front()) in its place, the others built into
@@ -330,8 +330,8 @@ std::vector<const BuiltMethod*> buildMethods(const RunConfig& config, RTCDevice 
       built.push_back(owned->front().get());
       continue;
     }
-    if (method == Method::dda16() && !sixteen.terrain.hf) {
-      config.log("  dda16: 16-bit heights: " + sixteen.error);
+    if (tracesSixteenBit(method) && !sixteen.terrain.hf) {
+      config.log("  " + methodName(method) + ": 16-bit heights: " + sixteen.error);
       fail(method, "16-bit heights: " + sixteen.error);
       continue;
     }
@@ -367,7 +367,7 @@ void addDdaStats(const RunConfig& config, RTCDevice device, util::MemoryMonitor&
                  const SixteenBit& sixteen, const std::vector<RaySet>& sets, std::vector<Record>* records,
                  size_t first) {
   for (Method method : config.methods)
-    if (isDda(method) && (method != Method::dda16() || sixteen.terrain.hf)) try {
+    if (isDda(method) && (!tracesSixteenBit(method) || sixteen.terrain.hf)) try {
         addStats(device, monitor, fieldFor(method, terrain, sixteen), method, sets, records, first);
       } catch (const Error& e) {
         config.log("  " + methodName(method) + " statistics: " + e.what());
@@ -383,7 +383,7 @@ void describeTerrain(std::vector<Record>* records, size_t first, Method referenc
     r.reference = methodName(reference);
     r.terrainSeconds = terrainSeconds;
     r.peakProcessBytes = peak;
-    if (r.method == methodName(Method::dda16()) && sixteen.terrain.hf) {
+    if (tracesSixteenBit(parseMethod(r.method)) && sixteen.terrain.hf) {
       r.exactHeights = sixteen.terrain.exact;
       r.maxHeightError = sixteen.terrain.maxError;
       r.heightStep = sixteen.terrain.hf->quantization().scale;

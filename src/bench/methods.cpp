@@ -33,7 +33,9 @@ detail::WalkConfig scalarWith(Change change) {
 // Every method, one row each. dda is the shipped walk: the wide tree with the widest SIMD the CPU has
 // above 64 cells a side, the scalar 2D DDA up to that (core/walk_config.h). dda-wide and dda-scalar force
 // one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
-// it reports the method as an error, not a figure). The rows after dda-scalar each turn off (or fix) one
+// it reports the method as an error, not a figure). dda-tiled and dda16-tiled hold the samples in tiles
+// (WalkConfig::tiledSamples), a copy: their estimate includes it, and they are an error where the grid
+// takes the scalar walk. The rows after dda-scalar each turn off (or fix) one
 // of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
@@ -45,6 +47,8 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
       {"dda-wide", K::Dda, {0.27, 0.27}, wideWith(Isa::Best)},
       {"dda-noprefetch", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.prefetchSamples = false; })},
+      {"dda-tiled", K::Dda, {4.27, 4.27}, walkWith([](auto& c) { c.tiledSamples = true; })},
+      {"dda16-tiled", K::Dda, {2.27, 2.27}, walkWith([](auto& c) { c.tiledSamples = true; }), false, true},
       {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
       {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
       {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
@@ -109,6 +113,8 @@ Method parseMethod(const std::string& name) {
 bool isDda(Method m) { return m.spec().kind == MethodKind::Dda; }
 
 bool tracesSurface(Method m) { return m.spec().kind != MethodKind::Floor; }
+
+bool tracesSixteenBit(Method m) { return m.spec().sixteenBit; }
 
 MemoryEstimate estimateMemory(Method m, uint64_t samples) {
   MemoryEstimate e = m.spec().perSample;

@@ -69,6 +69,8 @@ bool isDda(Method m);  // the DDA geometry (not the floor)
 // False for floor, the DDA geometry built with WalkConfig::clipOnly: it clips every ray to the box and
 // hits nothing, so its hits are not compared with the reference's.
 bool tracesSurface(Method m);
+// Traces the terrain's 16-bit heights (dda16, dda16-tiled: MethodSpec::sixteenBit).
+bool tracesSixteenBit(Method m);
 MemoryEstimate estimateMemory(Method m, uint64_t samples);
 
 // One method's committed scene over one heightfield, with what it cost to build.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/hierarchy.h"
+#include "core/sample_tiles.h"
 #include "core/wide_tree.h"
 
 #include <hfembree/hfembree.h>
@@ -21,6 +22,12 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> samples16;
   FloatSamples floatSamples{};
   Uint16Samples uint16Samples{};
+  // WalkConfig::tiledSamples: the samples in tiles instead (core/sample_tiles.h), one kind or the other,
+  // the row-major ones above then null: nothing else in the geometry reads them.
+  std::shared_ptr<const float[]> tiledHeights;
+  std::shared_ptr<const uint16_t[]> tiledSamples16;
+  TiledFloatSamples tiledFloatSamples{};
+  TiledUint16Samples tiledUint16Samples{};
   Hierarchy hierarchy;        // the scalar walk's blocks; for the wide walk, the cell axes alone
   WideTree wide;              // the wide walk's nodes; empty for the scalar walk
   bool widePrefetch = false;  // WalkConfig::prefetchSamples, for the wide walk on this grid

@@ -41,13 +41,29 @@ bool usesScalarLevers(const detail::WalkConfig& c) {
          c.lowStart != d.lowStart || c.topLevelLoop != d.topLevelLoop || c.risingExit != d.risingExit;
 }
 
-void setWideCallbacks(RTCGeometry g, detail::Isa isa, bool quantized, bool collectStats) {
+void setWideCallbacks(RTCGeometry g, detail::Isa isa, bool quantized, bool tiled, bool collectStats) {
   using detail::Isa;
   switch (isa == Isa::Best ? detail::bestIsa() : isa) {
-    case Isa::Avx512: return detail::setWideWalkCallbacksAvx512(g, quantized, collectStats);
-    case Isa::Avx2: return detail::setWideWalkCallbacksAvx2(g, quantized, collectStats);
-    default: return detail::setWideWalkCallbacksSse2(g, quantized, collectStats);
+    case Isa::Avx512: return detail::setWideWalkCallbacksAvx512(g, quantized, tiled, collectStats);
+    case Isa::Avx2: return detail::setWideWalkCallbacksAvx2(g, quantized, tiled, collectStats);
+    default: return detail::setWideWalkCallbacksSse2(g, quantized, tiled, collectStats);
   }
+}
+
+// The samples in tiles (WalkConfig::tiledSamples) instead of the Heightfield's: its bytes.
+size_t useTiledSamples(GeometryData& d, const Heightfield& hf) {
+  using namespace detail;
+  const TileLayout layout = TileLayout::of(hf.nx(), hf.ny());
+  if (hf.isQuantized()) {
+    d.tiledSamples16 = tileSamples(d.samples16.get(), hf.nx(), hf.ny(), layout);
+    d.tiledUint16Samples = {d.tiledSamples16.get(), layout, hf.quantization().offset, hf.quantization().scale};
+  } else {
+    d.tiledHeights = tileSamples(d.heights.get(), hf.nx(), hf.ny(), layout);
+    d.tiledFloatSamples = {d.tiledHeights.get(), layout};
+  }
+  d.heights.reset(), d.samples16.reset();
+  d.floatSamples = {}, d.uint16Samples = {};
+  return layout.count() * (hf.isQuantized() ? sizeof(uint16_t) : sizeof(float));
 }
 
 GeometryData* dataOf(RTCGeometry geometry) {
@@ -70,10 +86,10 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
         "WalkConfig: cellBounds, blockLevels, finestBlockCells, lowStart, topLevelLoop and "
         "risingExit are the scalar walk's levers; this grid takes the wide walk (walk = Walk::Scalar forces "
         "the scalar one)");
-  if (!wide && config.isa != detail::Isa::Best && !config.clipOnly)
+  if (!wide && (config.isa != detail::Isa::Best || config.tiledSamples) && !config.clipOnly)
     throw Error(
-        "WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
-        "Walk::Wide forces the wide one)");
+        "WalkConfig: an instruction set and tiled samples are the wide walk's; this grid takes the scalar walk "
+        "(walk = Walk::Wide forces the wide one)");
   if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
@@ -87,7 +103,9 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
-  d->bytes = sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes +
+  const bool tiled = wide && config.tiledSamples;
+  const size_t sampleBytes = tiled ? useTiledSamples(*d, hf) : hf.sampleBytes();
+  d->bytes = sizeof(GeometryData) + sampleBytes + d->hierarchy.bytes + d->wide.bytes +
              (d->normals ? d->normals->memoryBytes() : 0);
 
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
@@ -98,7 +116,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   if (config.clipOnly) {
     setFloorCallbacks(g);
   } else if (wide) {
-    setWideCallbacks(g, config.isa, hf.isQuantized(), options.collectStats);
+    setWideCallbacks(g, config.isa, hf.isQuantized(), tiled, options.collectStats);
   } else if (!setWalkCallbacks(g, hf.isQuantized(), options.collectStats, leversOf(config, hf))) {
     rtcReleaseGeometry(g);
     throw Error(

@@ -96,8 +96,12 @@ template <class Samples>
 const Samples& samplesOf(const GeometryData* d) {
   if constexpr (std::is_same_v<Samples, FloatSamples>)
     return d->floatSamples;
-  else
+  else if constexpr (std::is_same_v<Samples, Uint16Samples>)
     return d->uint16Samples;
+  else if constexpr (std::is_same_v<Samples, TiledFloatSamples>)
+    return d->tiledFloatSamples;
+  else
+    return d->tiledUint16Samples;
 }
 
 // Walks every active lane of a callback's packet, each through its own epilog: Walk::trace<kStats>(data,

@@ -46,6 +46,11 @@ struct WalkConfig {
   // walk prefetches each child it puts on its stack: a node's line, or a leaf's five rows of samples (off:
   // dda-noprefetch). Both walks' lever.
   bool prefetchSamples = true;
+  // The wide walk's samples in tiles of 4x4, Morton-ordered in pages of 32x32 (core/sample_tiles.h), a
+  // copy the geometry holds instead of sharing the Heightfield's row-major samples, for grids whose sample
+  // rows a ray reads each miss the caches (hf_bench's dda-tiled, dda16-tiled). Off by default. For the scalar
+  // walk it is an hfe::Error.
+  bool tiledSamples = false;
   // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
   // leaves the surface) starts its walk in that block rather than descending from the top level, where
   // every level's test would pass (off: dda-scalar-topstart).

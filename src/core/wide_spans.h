@@ -6,6 +6,7 @@
 #include "core/base.h"
 #include "core/dda.h"
 #include "core/hierarchy.h"
+#include "core/sample_tiles.h"
 #include "core/tolerances.h"
 
 #include <emmintrin.h>
@@ -61,25 +62,74 @@ struct Segment {
   float tStart, tEnd, oz, dz, zPad;
 };
 
-// Four consecutive samples from k, and the four from k + 1, as floats (16-bit decoded as Heightfield
-// decodes them: a product, then a sum).
-HFE_INLINE void sampleRow(const FloatSamples& s, size_t k, __m128& a, __m128& b) {
-  a = _mm_loadu_ps(s.p + k);
-  b = _mm_loadu_ps(s.p + k + 1);
+// Sample (i, j), nx samples a row in the row-major layouts.
+template <class Samples>
+HFE_INLINE float sampleAt(const Samples& s, uint32_t nx, uint32_t i, uint32_t j) {
+  if constexpr (kTiledSamples<Samples>)
+    return s.at(i, j);
+  else
+    return s.at(size_t(j) * nx + i);
 }
-HFE_INLINE __m128 decode4(const Uint16Samples& s, const uint16_t* p) {
+
+// Four consecutive 16-bit samples from p as floats, decoded as Heightfield decodes them: a product, then a
+// sum.
+HFE_INLINE __m128 decode4(float offset, float scale, const uint16_t* p) {
   int64_t bits;
   std::memcpy(&bits, p, sizeof bits);
   const __m128i q = _mm_unpacklo_epi16(_mm_cvtsi64_si128(bits), _mm_setzero_si128());
-  return _mm_add_ps(_mm_set1_ps(s.offset), _mm_mul_ps(_mm_set1_ps(s.scale), _mm_cvtepi32_ps(q)));
+  return _mm_add_ps(_mm_set1_ps(offset), _mm_mul_ps(_mm_set1_ps(scale), _mm_cvtepi32_ps(q)));
 }
-HFE_INLINE void sampleRow(const Uint16Samples& s, size_t k, __m128& a, __m128& b) {
-  a = decode4(s, s.p + k);
-  b = decode4(s, s.p + k + 1);
+// (a1, a2, a3, e): a row's four samples from its second, e the fifth.
+HFE_INLINE __m128 shiftIn(__m128 a, float e) {
+  const __m128 t = _mm_move_ss(a, _mm_set_ss(e));
+  return _mm_shuffle_ps(t, t, _MM_SHUFFLE(0, 3, 2, 1));
+}
+
+// The five rows of a leaf's 5x5 samples from (i0, j0), all inside the grid: samples i0..i0+3 of row r in
+// a[r], i0+1..i0+4 in b[r].
+HFE_INLINE void leafRows(const FloatSamples& s, uint32_t nx, uint32_t i0, uint32_t j0, __m128 a[5], __m128 b[5]) {
+  for (int r = 0; r < 5; ++r) {
+    const float* p = s.p + size_t(j0 + r) * nx + i0;
+    a[r] = _mm_loadu_ps(p), b[r] = _mm_loadu_ps(p + 1);
+  }
+}
+HFE_INLINE void leafRows(const Uint16Samples& s, uint32_t nx, uint32_t i0, uint32_t j0, __m128 a[5], __m128 b[5]) {
+  for (int r = 0; r < 5; ++r) {
+    const uint16_t* p = s.p + size_t(j0 + r) * nx + i0;
+    a[r] = decode4(s.offset, s.scale, p), b[r] = decode4(s.offset, s.scale, p + 1);
+  }
+}
+// Tiled: rows 0-3 from the leaf's own tile and the first column of the tile to its right, row 4 from the
+// first rows of the tiles below and below right.
+HFE_INLINE void leafRows(const TiledFloatSamples& s, uint32_t, uint32_t i0, uint32_t j0, __m128 a[5], __m128 b[5]) {
+  const float *own = s.tile(i0, j0), *right = s.tile(i0 + 4, j0);
+  for (int r = 0; r < 4; ++r) a[r] = _mm_load_ps(own + 4 * r), b[r] = shiftIn(a[r], right[4 * r]);
+  a[4] = _mm_load_ps(s.tile(i0, j0 + 4)), b[4] = shiftIn(a[4], *s.tile(i0 + 4, j0 + 4));
+}
+HFE_INLINE void leafRows(const TiledUint16Samples& s, uint32_t, uint32_t i0, uint32_t j0, __m128 a[5], __m128 b[5]) {
+  const uint16_t *own = s.tile(i0, j0), *right = s.tile(i0 + 4, j0);
+  for (int r = 0; r < 4; ++r)
+    a[r] = decode4(s.offset, s.scale, own + 4 * r), b[r] = shiftIn(a[r], s.decode(right[4 * r]));
+  a[4] = decode4(s.offset, s.scale, s.tile(i0, j0 + 4)), b[4] = shiftIn(a[4], s.decode(*s.tile(i0 + 4, j0 + 4)));
+}
+
+// Reads ahead the samples of the leaf from (i0, j0): its five rows, or its (up to) four tiles.
+template <class Samples>
+HFE_INLINE void prefetchLeaf(const Samples& s, const TraversalGrid& g, uint32_t i0, uint32_t j0) {
+  if constexpr (kTiledSamples<Samples>) {
+    const bool right = i0 + 4 <= g.x.count, below = j0 + 4 <= g.y.count;
+    s.prefetch(i0, j0);
+    if (right) s.prefetch(i0 + 4, j0);
+    if (below) s.prefetch(i0, j0 + 4);
+    if (right && below) s.prefetch(i0 + 4, j0 + 4);
+  } else {
+    const size_t nx = g.x.count + 1, k = size_t(j0) * nx + i0;
+    for (uint32_t row = 0; row < 5 && j0 + row <= g.y.count; ++row) s.prefetch(k + row * nx);
+  }
 }
 
 // The [min, max] of the 4x4 cells from cell (i0, j0), row r of cells in mins[r] and maxs[r], from the
-// 5x5 samples of their corners; nx samples a row. Cells past the grid's edge (a leaf at the far edge)
+// 5x5 samples of their corners. Cells past the grid's edge (a leaf at the far edge)
 // repeat the edge's samples: the walk masks them out.
 template <class Samples>
 HFE_INLINE void leafCellRanges(const Samples& s, const TraversalGrid& g, uint32_t i0, uint32_t j0, __m128 mins[4],
@@ -87,16 +137,14 @@ HFE_INLINE void leafCellRanges(const Samples& s, const TraversalGrid& g, uint32_
   const uint32_t nx = g.x.count + 1;
   __m128 rowMin[5], rowMax[5];
   if (i0 + 4 <= g.x.count && j0 + 4 <= g.y.count) {
-    for (int r = 0; r < 5; ++r) {
-      __m128 a, b;
-      sampleRow(s, size_t(j0 + r) * nx + i0, a, b);
-      rowMin[r] = _mm_min_ps(a, b), rowMax[r] = _mm_max_ps(a, b);
-    }
+    __m128 a[5], b[5];
+    leafRows(s, nx, i0, j0, a, b);
+    for (int r = 0; r < 5; ++r) rowMin[r] = _mm_min_ps(a[r], b[r]), rowMax[r] = _mm_max_ps(a[r], b[r]);
   } else {
     for (int r = 0; r < 5; ++r) {
       float row[5];
-      const size_t j = j0 + r <= g.y.count ? j0 + r : g.y.count;
-      for (int c = 0; c < 5; ++c) row[c] = s.at(j * nx + (i0 + c <= g.x.count ? i0 + c : g.x.count));
+      const uint32_t j = j0 + r <= g.y.count ? j0 + r : g.y.count;
+      for (uint32_t c = 0; c < 5; ++c) row[c] = sampleAt(s, nx, i0 + c <= g.x.count ? i0 + c : g.x.count, j);
       const __m128 a = _mm_loadu_ps(row), b = _mm_loadu_ps(row + 1);
       rowMin[r] = _mm_min_ps(a, b), rowMax[r] = _mm_max_ps(a, b);
     }

@@ -103,9 +103,8 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (te[lane] > seg.tEnd) continue;
         const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
         if constexpr (kStats) counters.triangleTests += 2;
-        const size_t k00 = size_t(j) * nx + i;
-        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
-                                          samples.at(k00 + nx + 1));
+        const CellCorners c = cellCorners(ax, ay, i, j, sampleAt(samples, nx, i, j), sampleAt(samples, nx, i + 1, j),
+                                          sampleAt(samples, nx, i, j + 1), sampleAt(samples, nx, i + 1, j + 1));
         // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
         // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
         // order keeps it.
@@ -135,8 +134,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (childLevel >= 2) {
           __builtin_prefetch(&tree.node(childLevel, i, j));
         } else {
-          const size_t k = size_t(4 * j) * nx + 4 * i;
-          for (uint32_t row = 0; row < 5 && 4 * j + row <= ay.count; ++row) samples.prefetch(k + row * size_t(nx));
+          prefetchLeaf(samples, g, 4 * i, 4 * j);
         }
       }
     }
@@ -170,8 +168,12 @@ void setCallbacksOf(RTCGeometry g, bool collectStats) {
   rtcSetGeometryOccludedFunction(g, collectStats ? occludedN<true, Samples> : occludedN<false, Samples>);
 }
 
-inline void setCallbacks(RTCGeometry g, bool quantized, bool collectStats) {
-  if (quantized)
+inline void setCallbacks(RTCGeometry g, bool quantized, bool tiled, bool collectStats) {
+  if (tiled && quantized)
+    setCallbacksOf<TiledUint16Samples>(g, collectStats);
+  else if (tiled)
+    setCallbacksOf<TiledFloatSamples>(g, collectStats);
+  else if (quantized)
     setCallbacksOf<Uint16Samples>(g, collectStats);
   else
     setCallbacksOf<FloatSamples>(g, collectStats);

@@ -65,7 +65,7 @@ struct Lanes {
 HFE_ISA_END
 
 namespace hfe::detail {
-void setWideWalkCallbacksAvx2(RTCGeometry geometry, bool quantized, bool collectStats) {
-  avx2::setCallbacks(geometry, quantized, collectStats);
+void setWideWalkCallbacksAvx2(RTCGeometry geometry, bool quantized, bool tiled, bool collectStats) {
+  avx2::setCallbacks(geometry, quantized, tiled, collectStats);
 }
 }  // namespace hfe::detail

@@ -63,7 +63,7 @@ struct Lanes {
 HFE_ISA_END
 
 namespace hfe::detail {
-void setWideWalkCallbacksAvx512(RTCGeometry geometry, bool quantized, bool collectStats) {
-  avx512::setCallbacks(geometry, quantized, collectStats);
+void setWideWalkCallbacksAvx512(RTCGeometry geometry, bool quantized, bool tiled, bool collectStats) {
+  avx512::setCallbacks(geometry, quantized, tiled, collectStats);
 }
 }  // namespace hfe::detail

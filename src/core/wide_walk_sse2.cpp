@@ -61,7 +61,7 @@ struct Lanes {
 }  // namespace hfe::detail::sse2
 
 namespace hfe::detail {
-void setWideWalkCallbacksSse2(RTCGeometry geometry, bool quantized, bool collectStats) {
-  sse2::setCallbacks(geometry, quantized, collectStats);
+void setWideWalkCallbacksSse2(RTCGeometry geometry, bool quantized, bool tiled, bool collectStats) {
+  sse2::setCallbacks(geometry, quantized, tiled, collectStats);
 }
 }  // namespace hfe::detail
