@@ -297,6 +297,28 @@ TEST_F(Agreement, TiledSamplesAgree) {
   }
 }
 
+// The tiles hold the very samples: the tiled walk's results are the row-major walk's, bit for bit.
+TEST_F(Agreement, TiledSamplesGiveTheRowMajorWalksResults) {
+  const Heightfield tall = fbmHeightfield(170, 233, 33, 30, 0.4f, Placement{0, 0, 1, 1});
+  const Heightfield tall16 = quantizeHeightsLossy(fbmHeightfield(233, 170, 34, 30, 0.4f, Placement{0, 0, 1, 1}));
+  for (const Heightfield* hf : {&tall, &tall16}) {
+    SceneSetup rowMajor, tiled;
+    rowMajor.walk.walk = tiled.walk.walk = detail::WalkConfig::Walk::Wide;
+    tiled.walk.tiledSamples = true;
+    rowMajor.heightfields = tiled.heightfields = {hf};
+    const ScenePair a(device_.get(), rowMajor), b(device_.get(), tiled);
+    for (const RaySet& set : raySets(*hf, 4000, 1250))
+      for (Path p : {Path::Intersect1, Path::Occluded1, Path::Intersect16}) {
+        const auto ra = trace(a.dda(), set.rays, p), rb = trace(b.dda(), set.rays, p);
+        size_t differ = 0;
+        for (size_t k = 0; k < ra.size(); ++k)
+          differ += ra[k].hit != rb[k].hit || ra[k].t != rb[k].t || ra[k].u != rb[k].u || ra[k].v != rb[k].v ||
+                    ra[k].ng != rb[k].ng || ra[k].primID != rb[k].primID;
+        EXPECT_EQ(differ, 0u) << set.name << " " << pathName(p) << (hf->isQuantized() ? " 16-bit" : " float");
+      }
+  }
+}
+
 TEST_F(Agreement, BlockLevelsOffAgrees) {
   const Heightfield hf = fbmField(600, 22, 80);
   SceneSetup setup;

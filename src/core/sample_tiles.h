@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -28,6 +29,8 @@ struct TileLayout {
   size_t count() const { return size_t(superX) * superY * kSuper * kSuper; }
   // x's three bits spread to the even bits of six.
   static HFE_INLINE uint32_t spread3(uint32_t x) { return (x & 1u) | ((x & 2u) << 1) | ((x & 4u) << 2); }
+  // The inverse: the even bits of six gathered to three.
+  static HFE_INLINE uint32_t unspread3(uint32_t m) { return (m & 1u) | ((m >> 1) & 2u) | ((m >> 2) & 4u); }
   // Sample (i, j)'s place.
   HFE_INLINE size_t index(uint32_t i, uint32_t j) const {
     const size_t super = size_t(j >> 5) * superX + (i >> 5);
@@ -70,15 +73,23 @@ std::shared_ptr<T[]> tileSamples(const T* rowMajor, uint32_t nx, uint32_t ny, co
     if (!p) throw std::bad_alloc();
     out = std::shared_ptr<T[]>(static_cast<T*>(p), [](T* q) { std::free(q); });
   }
+  // Written in order, a super-tile at a time, its tiles in Morton order: the source's rows are read 16
+  // bytes at a time, 32 rows at once.
   T* o = out.get();
-  const uint32_t sx = layout.superX * TileLayout::kSuper, sy = layout.superY * TileLayout::kSuper;
-  for (uint32_t j = 0; j < sy; ++j) {
-    const T* row = rowMajor + size_t(j < ny ? j : ny - 1) * nx;
-    for (uint32_t i = 0; i < sx; i += TileLayout::kTile) {
-      T* dst = o + layout.index(i, j);
-      for (uint32_t c = 0; c < TileLayout::kTile; ++c) dst[c] = row[i + c < nx ? i + c : nx - 1];
-    }
-  }
+  for (uint32_t sy = 0; sy < layout.superY; ++sy)
+    for (uint32_t sx = 0; sx < layout.superX; ++sx)
+      for (uint32_t t = 0; t < 64; ++t) {
+        const uint32_t i = sx * TileLayout::kSuper + 4 * TileLayout::unspread3(t),
+                       j0 = sy * TileLayout::kSuper + 4 * TileLayout::unspread3(t >> 1);
+        for (uint32_t r = 0; r < TileLayout::kTile; ++r, o += TileLayout::kTile) {
+          const T* row = rowMajor + size_t(j0 + r < ny ? j0 + r : ny - 1) * nx;
+          if (i + TileLayout::kTile <= nx) {
+            std::memcpy(o, row + i, TileLayout::kTile * sizeof(T));
+          } else {
+            for (uint32_t c = 0; c < TileLayout::kTile; ++c) o[c] = row[i + c < nx ? i + c : nx - 1];
+          }
+        }
+      }
   return out;
 }
 

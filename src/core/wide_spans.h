@@ -131,23 +131,33 @@ HFE_INLINE void prefetchLeaf(const Samples& s, const TraversalGrid& g, uint32_t 
 // The [min, max] of the 4x4 cells from cell (i0, j0), row r of cells in mins[r] and maxs[r], from the
 // 5x5 samples of their corners. Cells past the grid's edge (a leaf at the far edge)
 // repeat the edge's samples: the walk masks them out.
+// A leaf's 5x5 samples as leafCellRanges read them, kept for its cells' corners: cell (c, r)'s are
+// a[r][c], b[r][c], a[r + 1][c] and b[r + 1][c]. The tiled walk reads them there rather than work out
+// four places in the tiles again.
+struct LeafSamples {
+  alignas(16) float a[5][4];
+  alignas(16) float b[5][4];
+};
+
 template <class Samples>
 HFE_INLINE void leafCellRanges(const Samples& s, const TraversalGrid& g, uint32_t i0, uint32_t j0, __m128 mins[4],
-                               __m128 maxs[4]) {
+                               __m128 maxs[4], LeafSamples* keep = nullptr) {
   const uint32_t nx = g.x.count + 1;
-  __m128 rowMin[5], rowMax[5];
+  __m128 a[5], b[5];
   if (i0 + 4 <= g.x.count && j0 + 4 <= g.y.count) {
-    __m128 a[5], b[5];
     leafRows(s, nx, i0, j0, a, b);
-    for (int r = 0; r < 5; ++r) rowMin[r] = _mm_min_ps(a[r], b[r]), rowMax[r] = _mm_max_ps(a[r], b[r]);
   } else {
     for (int r = 0; r < 5; ++r) {
       float row[5];
       const uint32_t j = j0 + r <= g.y.count ? j0 + r : g.y.count;
       for (uint32_t c = 0; c < 5; ++c) row[c] = sampleAt(s, nx, i0 + c <= g.x.count ? i0 + c : g.x.count, j);
-      const __m128 a = _mm_loadu_ps(row), b = _mm_loadu_ps(row + 1);
-      rowMin[r] = _mm_min_ps(a, b), rowMax[r] = _mm_max_ps(a, b);
+      a[r] = _mm_loadu_ps(row), b[r] = _mm_loadu_ps(row + 1);
     }
+  }
+  __m128 rowMin[5], rowMax[5];
+  for (int r = 0; r < 5; ++r) {
+    rowMin[r] = _mm_min_ps(a[r], b[r]), rowMax[r] = _mm_max_ps(a[r], b[r]);
+    if (keep) _mm_store_ps(keep->a[r], a[r]), _mm_store_ps(keep->b[r], b[r]);
   }
   for (int r = 0; r < 4; ++r) {
     mins[r] = _mm_min_ps(rowMin[r], rowMin[r + 1]);

@@ -92,7 +92,8 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
                                                    std::min(4u, ((ay.count - j0 - 1) >> childShift) + 1));
     if (e.level == 1) {
       __m128 mins[4], maxs[4];
-      leafCellRanges(samples, g, i0, j0, mins, maxs);
+      LeafSamples leaf;
+      leafCellRanges(samples, g, i0, j0, mins, maxs, kTiledSamples<Samples> ? &leaf : nullptr);
       uint32_t keys = flipLanes(Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists, flip);
       if constexpr (kStats) {
         const unsigned n = unsigned(__builtin_popcount(keys));
@@ -103,8 +104,15 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (te[lane] > seg.tEnd) continue;
         const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
         if constexpr (kStats) counters.triangleTests += 2;
-        const CellCorners c = cellCorners(ax, ay, i, j, sampleAt(samples, nx, i, j), sampleAt(samples, nx, i + 1, j),
-                                          sampleAt(samples, nx, i, j + 1), sampleAt(samples, nx, i + 1, j + 1));
+        CellCorners c;
+        if constexpr (kTiledSamples<Samples>) {
+          const unsigned col = lane & 3u, row = lane >> 2;
+          c = cellCorners(ax, ay, i, j, leaf.a[row][col], leaf.b[row][col], leaf.a[row + 1][col], leaf.b[row + 1][col]);
+        } else {
+          const size_t k00 = size_t(j) * nx + i;
+          c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
+                          samples.at(k00 + nx + 1));
+        }
         // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
         // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
         // order keeps it.
