@@ -46,6 +46,11 @@ struct TiledFloatSamples {
   HFE_INLINE float at(uint32_t i, uint32_t j) const { return p[layout.index(i, j)]; }
   HFE_INLINE const float* tile(uint32_t i, uint32_t j) const { return p + layout.index(i, j); }
   HFE_INLINE void prefetch(uint32_t i, uint32_t j) const { __builtin_prefetch(tile(i, j)); }
+  // The 4x4 tiles from sample (i, j), i and j multiples of 16: 16 consecutive tiles, 1 KiB.
+  HFE_INLINE void prefetchBlock(uint32_t i, uint32_t j) const {
+    const float* b = tile(i, j);
+    for (int k = 0; k < 256; k += 16) __builtin_prefetch(b + k);
+  }
 };
 struct TiledUint16Samples {
   const uint16_t* p;
@@ -55,6 +60,11 @@ struct TiledUint16Samples {
   HFE_INLINE float at(uint32_t i, uint32_t j) const { return decode(p[layout.index(i, j)]); }
   HFE_INLINE const uint16_t* tile(uint32_t i, uint32_t j) const { return p + layout.index(i, j); }
   HFE_INLINE void prefetch(uint32_t i, uint32_t j) const { __builtin_prefetch(tile(i, j)); }
+  // As TiledFloatSamples::prefetchBlock: 512 bytes.
+  HFE_INLINE void prefetchBlock(uint32_t i, uint32_t j) const {
+    const uint16_t* b = tile(i, j);
+    for (int k = 0; k < 256; k += 32) __builtin_prefetch(b + k);
+  }
 };
 
 template <class Samples>

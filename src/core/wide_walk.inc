@@ -133,6 +133,15 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     }
     const uint32_t ci = 4 * e.i, cj = 4 * e.j;
     const int childLevel = e.level - 1;
+    if constexpr (kTiledSamples<Samples>) {
+      // A level-2 node's 16x16 cells are 16 consecutive tiles: read them ahead, nearest first, with the
+      // node's own line, rather than after it, as the leaves' prefetches below would.
+      if (prefetch && childLevel == 2)
+        for (uint32_t k = keys; k; k &= k - 1) {
+          const unsigned c = unsigned(__builtin_ctz(k)) ^ flip;
+          samples.prefetchBlock(16 * (ci + (c & 3u)), 16 * (cj + (c >> 2)));
+        }
+    }
     const unsigned nearest = unsigned(__builtin_ctz(keys));
     for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
       const unsigned c = unsigned(31 - __builtin_clz(keys)) ^ flip;
