@@ -43,13 +43,16 @@ struct WalkConfig {
   // Where the samples take more than 8 MiB, and so mostly miss the caches. The scalar walk, on each
   // descent, prefetches the ranges of both rows of the children, and on entering a finest block the rows of
   // samples the ray will cross in it; below 8 MiB it cost up to 3 % (off: dda-scalar-noprefetch). The wide
-  // walk prefetches each child it puts on its stack: a node's line, or a leaf's five rows of samples (off:
+  // walk prefetches each child it puts on its stack: a node's line, or a leaf's five rows of samples (its
+  // four tiles with tiledSamples, which also reads each hit level-2 node's 16 tiles ahead; off:
   // dda-noprefetch). Both walks' lever.
   bool prefetchSamples = true;
   // The wide walk's samples in tiles of 4x4, Morton-ordered in pages of 32x32 (core/sample_tiles.h), a
   // copy the geometry holds instead of sharing the Heightfield's row-major samples, for grids whose sample
-  // rows a ray reads each miss the caches (hf_bench's dda-tiled, dda16-tiled). Off by default. For the scalar
-  // walk it is an hfe::Error.
+  // rows a ray reads each miss the caches (hf_bench's dda-tiled, dda16-tiled). Measured, tiled over
+  // row-major, 1 and 2 threads: fBm 16385^2 camera 1.22, 1.24, random 1.28, 1.27, shadow 1.21, 1.22 (16-bit
+  // 1.21-1.30); 4096^2 1.08-1.16; 1000^2 (no prefetch) 0.92-0.99. Off by default: the copy is 4 B a
+  // sample (2 16-bit) the user's Heightfield no longer shares. For the scalar walk it is an hfe::Error.
   bool tiledSamples = false;
   // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
   // leaves the surface) starts its walk in that block rather than descending from the top level, where
