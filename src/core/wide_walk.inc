@@ -89,7 +89,8 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
                                                    std::min(4u, ((ay.count - j0 - 1) >> childShift) + 1));
     if (e.level == 1) {
       __m128 mins[4], maxs[4];
-      leafCellRanges(samples, g, i0, j0, mins, maxs);
+      LeafSamples leaf;
+      leafCellRanges(samples, g, i0, j0, mins, maxs, kTiledSamples<Samples> ? &leaf : nullptr);
       uint32_t keys = flipLanes(Lanes::cellTest(mins, maxs, xs, ys, seg, te) & exists, flip);
       if constexpr (kStats) {
         const unsigned n = unsigned(__builtin_popcount(keys));
@@ -100,9 +101,15 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (te[lane] > seg.tEnd) continue;
         const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
         if constexpr (kStats) counters.triangleTests += 2;
-        const size_t k00 = size_t(j) * nx + i;
-        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
-                                          samples.at(k00 + nx + 1));
+        CellCorners c;
+        if constexpr (kTiledSamples<Samples>) {
+          const unsigned col = lane & 3u, row = lane >> 2;
+          c = cellCorners(ax, ay, i, j, leaf.a[row][col], leaf.b[row][col], leaf.a[row + 1][col], leaf.b[row + 1][col]);
+        } else {
+          const size_t k00 = size_t(j) * nx + i;
+          c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
+                          samples.at(k00 + nx + 1));
+        }
         // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
         // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
         // order keeps it.
@@ -123,6 +130,15 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     }
     const uint32_t ci = 4 * e.i, cj = 4 * e.j;
     const int childLevel = e.level - 1;
+    if constexpr (kTiledSamples<Samples>) {
+      // A level-2 node's 16x16 cells are 16 consecutive tiles: read them ahead, nearest first, with the
+      // node's own line, rather than after it, as the leaves' prefetches below would.
+      if (prefetch && childLevel == 2)
+        for (uint32_t k = keys; k; k &= k - 1) {
+          const unsigned c = unsigned(__builtin_ctz(k)) ^ flip;
+          samples.prefetchBlock(16 * (ci + (c & 3u)), 16 * (cj + (c >> 2)));
+        }
+    }
     const unsigned nearest = unsigned(__builtin_ctz(keys));
     for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
       const unsigned c = unsigned(31 - __builtin_clz(keys)) ^ flip;
@@ -132,8 +148,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
         if (childLevel >= 2) {
           __builtin_prefetch(&tree.node(childLevel, i, j));
         } else {
-          const size_t k = size_t(4 * j) * nx + 4 * i;
-          for (uint32_t row = 0; row < 5 && 4 * j + row <= ay.count; ++row) samples.prefetch(k + row * size_t(nx));
+          prefetchLeaf(samples, g, 4 * i, 4 * j);
         }
       }
     }
@@ -167,8 +182,12 @@ void setCallbacksOf(RTCGeometry g, bool collectStats) {
   rtcSetGeometryOccludedFunction(g, collectStats ? occludedN<true, Samples> : occludedN<false, Samples>);
 }
 
-inline void setCallbacks(RTCGeometry g, bool quantized, bool collectStats) {
-  if (quantized)
+inline void setCallbacks(RTCGeometry g, bool quantized, bool tiled, bool collectStats) {
+  if (tiled && quantized)
+    setCallbacksOf<TiledUint16Samples>(g, collectStats);
+  else if (tiled)
+    setCallbacksOf<TiledFloatSamples>(g, collectStats);
+  else if (quantized)
     setCallbacksOf<Uint16Samples>(g, collectStats);
   else
     setCallbacksOf<FloatSamples>(g, collectStats);
