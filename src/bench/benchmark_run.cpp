@@ -79,7 +79,7 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
     // The untimed first pass warms the caches and gives the hits the accuracy is judged on.
     std::vector<Accuracy> accuracy;
     for (const BuiltMethod* b : built) {
-      traceRays(b->scene(), sets[s], config.threads.back(), &hits);
+      traceRays(b->scene(), sets[s], config.threads.back(), &hits, config.packet);
       b->toPbrtPrimIDs(&hits);
       accuracy.push_back(tracesSurface(b->method()) ? compareHits(hf, sets[s], hits, reference[s]) : Accuracy{});
     }
@@ -93,8 +93,8 @@ void measure(const RunConfig& config, const Terrain& terrain, const std::vector<
         // many rays through one scene runs warm. Without it, dda ran 6 % (up to 11 %) slower on random
         // rays than an identical copy timed after it (dda-scalar-noprefetch below 8 MiB; report of 09:33 UTC).
         for (size_t m = 0; m < built.size(); ++m) {
-          traceRays(built[m]->scene(), sets[s], threads, &hits);
-          mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits) * 1e-6);
+          traceRays(built[m]->scene(), sets[s], threads, &hits, config.packet);
+          mrays[m].push_back(rays / traceRays(built[m]->scene(), sets[s], threads, &hits, config.packet) * 1e-6);
         }
         for (size_t m = 0; m < built.size(); ++m) {
           if (bvh >= 0) ratio[m].push_back(mrays[m].back() / mrays[size_t(bvh)].back());

@@ -22,6 +22,9 @@ struct RunConfig {
   std::vector<int> threads;  // e.g. {1, all}
   size_t rays = 1 << 16;     // per ray set (the shadow set has one per camera hit)
   int repeats = 5;
+  // Rays a call: 1 traces each with rtcIntersect1 (rtcOccluded1); 4, 8 or 16 trace the sets in consecutive
+  // groups of that many through rtcIntersect4/8/16, every method alike (the reference's hits stay single).
+  int packet = 1;
   uint64_t seed = 1;
   bool ddaStats = true;
   // The process's memory budget in bytes (0: none). A method whose estimated build peak (estimateMemory),

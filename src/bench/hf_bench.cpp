@@ -44,6 +44,7 @@ struct Options {
   std::vector<int> threads;
   size_t rays = RunConfig().rays;
   int repeats = RunConfig().repeats;
+  int packet = RunConfig().packet;
   uint64_t seed = RunConfig().seed;
   uint32_t sweepMax = 8192;
   int referenceSpp = 256, maxSpp = 64;
@@ -121,6 +122,10 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   app.add_option("--threads", o->threads, "comma-separated thread counts (default 1 and all cores)")
       ->delimiter(',')
       ->check(CLI::Range(1, 1024));
+  app.add_option("--packet", o->packet,
+                 "rays a call: 1 (rtcIntersect1 / rtcOccluded1, the default), or 4, 8 or 16: each set in "
+                 "consecutive groups of that many through rtcIntersect4/8/16 (rtcOccluded4/8/16), every method alike")
+      ->check(CLI::IsMember({1, 4, 8, 16}));
   app.add_option("--seed", o->seed, "ray and terrain seed (default 1)")
       ->check(CLI::Range(uint64_t(0), uint64_t(1) << 62));
   app.add_option("--shared", o->sharedOption,
@@ -180,6 +185,7 @@ int main(int argc, char** argv) {
         o.memoryLimitGiB > 0 ? int64_t(o.memoryLimitGiB * double(int64_t(1) << 30)) : physicalMemory() / 10 * 7;
     config.rays = o.rays;
     config.repeats = o.repeats;
+    config.packet = o.packet;
     config.seed = o.seed;
     if (o.methodsGiven) {
       config.methods.clear();

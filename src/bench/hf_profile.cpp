@@ -3,8 +3,10 @@
 // itself cannot run under valgrind 3.19: Debian's OpenImageIO pulls in libhwy, whose static initializer
 // executes RDTSCP, which valgrind does not decode. This program links neither OpenImageIO nor the loaders.
 //
-//   hf_profile N METHOD SET RAYS    e.g. hf_profile 1000 dda camera 20000
+//   hf_profile N METHOD SET RAYS [PACKET]    e.g. hf_profile 1000 dda camera 20000 16
 //
+// PACKET 4, 8 or 16 traces the rays in consecutive groups of that many (rtcIntersect4/8/16), as hf_bench's
+// --packet; 1, the default, one by one.
 // It prints the rays traced; with --toggle-collect='*measuredTrace*' callgrind counts only the tracing of
 // the measured set (the shadow set's reference camera rays excluded).
 #include "bench/methods.h"
@@ -40,21 +42,26 @@ RaySet raySet(const std::string& name, const hfe::Heightfield& hf, RTCDevice dev
 }
 
 // Out of line, so that callgrind can collect this call alone.
-__attribute__((noinline)) void measuredTrace(const BuiltMethod& built, const RaySet& set, std::vector<Hit>* hits) {
-  traceRays(built.scene(), set, 1, hits);
+__attribute__((noinline)) void measuredTrace(const BuiltMethod& built, const RaySet& set, std::vector<Hit>* hits,
+                                             int packet) {
+  traceRays(built.scene(), set, 1, hits, packet);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: hf_profile N METHOD SET RAYS (an N x N fBm terrain, one hf_bench method and set)\n");
+  if (argc != 5 && argc != 6) {
+    std::fprintf(stderr,
+                 "usage: hf_profile N METHOD SET RAYS [PACKET] (an N x N fBm terrain, one hf_bench method and set; "
+                 "PACKET rays a call, 1, 4, 8 or 16)\n");
     return 2;
   }
   try {
     const long side = std::strtol(argv[1], nullptr, 10), rays = std::strtol(argv[4], nullptr, 10);
+    const long packet = argc == 6 ? std::strtol(argv[5], nullptr, 10) : 1;
     if (side < 2 || side > 16385 || rays < 1 || rays > (1 << 24))
       throw hfe::Error("N must be in [2, 16385] and RAYS in [1, 2^24]");
+    if (packet != 1 && packet != 4 && packet != 8 && packet != 16) throw hfe::Error("PACKET must be 1, 4, 8 or 16");
     TerrainSpec spec;
     spec.name = "fbm" + std::to_string(side);
     spec.nx = spec.ny = uint32_t(side);
@@ -67,7 +74,7 @@ int main(int argc, char** argv) {
       const RaySet set = raySet(argv[3], *terrain.hf, device, monitor, size_t(rays));
       const BuiltMethod built(device, monitor, *terrain.hf, method);
       std::vector<Hit> hits;
-      measuredTrace(built, set, &hits);
+      measuredTrace(built, set, &hits, int(packet));
       std::printf("%s %s %s: %zu rays\n", spec.name.c_str(), argv[2], argv[3], set.rays.size());
     }
     rtcReleaseDevice(device);

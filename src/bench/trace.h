@@ -10,7 +10,8 @@ namespace hfe::bench {
 
 // Traces every ray of the set (rtcIntersect1, or rtcOccluded1 for occlusion sets) on `threads` threads
 // (a TBB task arena of that many, util::forEachRay), writes one Hit per ray to *hits (resized) and returns
-// the wall-clock seconds from the first ray to the last.
-double traceRays(RTCScene scene, const RaySet& set, int threads, std::vector<Hit>* hits);
+// the wall-clock seconds from the first ray to the last. packet 4, 8 or 16: the rays in consecutive groups
+// of that many, each group one rtcIntersect4/8/16 (rtcOccluded4/8/16) call.
+double traceRays(RTCScene scene, const RaySet& set, int threads, std::vector<Hit>* hits, int packet = 1);
 
 }  // namespace hfe::bench
