@@ -163,6 +163,15 @@ HFE_INLINE bool walkWide(const TraversalGrid& g, const WideTree& tree, const Sam
   }
 }
 
+// walkWide out of line, for the packet walk's lanes that walk alone: inlined there, in a loop that keeps
+// every lane's state, it ran 13-15 % more instructions than traverseWide's own copy.
+template <bool kStats, class Samples, class Counters, class HitPolicy>
+__attribute__((noinline)) bool walkLaneFrom(const TraversalGrid& g, const WideTree& tree, const Samples& samples,
+                                            WideRay& w, float tnear, unsigned flip, bool& found, const WideEntry& e,
+                                            bool prefetch, Counters& counters, HitPolicy& policy) {
+  return walkWide<kStats>(g, tree, samples, w, tnear, flip, found, e, prefetch, counters, policy);
+}
+
 template <bool kStats, class Samples, class Counters, class HitPolicy>
 void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
                   float tfar, bool prefetch, Counters& counters, HitPolicy& policy) {
@@ -222,6 +231,26 @@ void traversePacket(const TraversalGrid& g, const WideTree& tree, const Samples&
   e.lanes = (1u << n) - 1;
   for (unsigned k = 0; k < n; ++k) e.t[k] = lanes[k].w.seg.tStart;
 
+  // Lanes that would start below that node share no test with the others above their start: unless at
+  // least two start there, each lane takes its own walk.
+  auto walkAlone = [&](unsigned k, const WideEntry& from) HFE_LAMBDA_INLINE {
+    WideLane& lane = lanes[k];
+    auto policy = policyOf(lane.id);
+    return walkLaneFrom<kStats>(g, tree, samples, lane.w, lane.tnear, flip, lane.found, from, prefetch, counters,
+                                policy);
+  };
+  auto ownStart = [&](unsigned k) HFE_LAMBDA_INLINE {
+    const WideLane& lane = lanes[k];
+    WideEntry from{lane.w.seg.tStart, 0, 0, lane.w.ilo >> (2 * lane.start), lane.w.jlo >> (2 * lane.start), lane.start};
+    startRange(g, tree, lane.start, lane.w.ilo, lane.w.jlo, from.lo, from.hi);
+    return from;
+  };
+  unsigned sharing = 0;
+  for (unsigned k = 0; k < n; ++k) sharing += lanes[k].start == e.level;
+  if (sharing < 2) {
+    for (unsigned k = 0; k < n; ++k) walkAlone(k, ownStart(k));
+    return;
+  }
   uint32_t alive = e.lanes;  // lanes not yet done (occlusion ends a lane at its first hit)
   PacketEntry stack[kWideStack];
   int top = 0;
@@ -245,14 +274,8 @@ void traversePacket(const TraversalGrid& g, const WideTree& tree, const Samples&
     }
     if ((visiting & (visiting - 1)) == 0) {  // one lane: its own walk, from here down
       const unsigned k = unsigned(__builtin_ctz(visiting));
-      WideLane& lane = lanes[k];
-      WideEntry from{e.t[k], e.lo, e.hi, e.i, e.j, e.level};
-      if (lane.start < e.level) {  // above its start node: its walk starts there
-        from = {lane.w.seg.tStart, 0, 0, lane.w.ilo >> (2 * lane.start), lane.w.jlo >> (2 * lane.start), lane.start};
-        startRange(g, tree, lane.start, lane.w.ilo, lane.w.jlo, from.lo, from.hi);
-      }
-      auto policy = policyOf(lane.id);
-      if (!walkWide<kStats>(g, tree, samples, lane.w, lane.tnear, flip, lane.found, from, prefetch, counters, policy))
+      // Above its start node, its walk starts there.
+      if (!walkAlone(k, lanes[k].start < e.level ? ownStart(k) : WideEntry{e.t[k], e.lo, e.hi, e.i, e.j, e.level}))
         alive &= ~(1u << k);
       if (alive == 0 || !popNext()) return;
       continue;
