@@ -6,7 +6,6 @@
 #include <hfembree/io.h>
 
 #include <cmath>
-#include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -269,62 +268,6 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
     checkTerrain(std::string("wide-") + detail::isaName(isa), device_.get(), hf, 8000, 960, setup);
     checkTerrain(std::string("wide16-") + detail::isaName(isa), device_.get(), quantized, 6000, 970, setup);
     checkTerrain(std::string("wide-small-") + detail::isaName(isa), device_.get(), small, 4000, 980, setup);
-  }
-}
-
-// Where two results of the DDA differ in any bit of what a lane returns (occlusion: hit or not).
-bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-uint64_t differences(const std::vector<TraceResult>& a, const std::vector<TraceResult>& b, bool occlusion) {
-  uint64_t n = 0;
-  for (size_t k = 0; k < a.size(); ++k) {
-    if (!a[k].active || !b[k].active) continue;
-    bool same = a[k].hit == b[k].hit;
-    if (!occlusion && same && a[k].hit)
-      same = sameBits(a[k].t, b[k].t) && sameBits(a[k].u, b[k].u) && sameBits(a[k].v, b[k].v) &&
-             a[k].primID == b[k].primID && sameBits(a[k].ng[0], b[k].ng[0]) && sameBits(a[k].ng[1], b[k].ng[1]) &&
-             sameBits(a[k].ng[2], b[k].ng[2]);
-    n += !same;
-  }
-  return n;
-}
-
-// The wide walk's packet walk (WalkConfig::packetWalk) gives each lane of rtcIntersect4/8/16 and
-// rtcOccluded4/8/16 exactly what rtcIntersect1 / rtcOccluded1 give that ray, bit for bit, on every ray set
-// and on shadow rays, for every instruction set this CPU has, float and 16-bit; and each lane walked alone
-// (the lever off) agrees with the mesh through every packet path.
-TEST_F(Agreement, PacketWalkGivesEachLaneItsSingleRayResult) {
-  const Heightfield hf = fbmField(300, 28, 40);
-  const Heightfield quantized = quantizeHeightsLossy(fbmField(170, 29, 40));
-  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-    if (!detail::isaSupported(isa)) {
-      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
-      continue;
-    }
-    for (const Heightfield* h : {&hf, &quantized}) {
-      SceneSetup setup;
-      setup.heightfields = {h};
-      setup.walk.walk = detail::WalkConfig::Walk::Wide;
-      setup.walk.isa = isa;
-      const ScenePair scenes(device_.get(), setup);
-      std::vector<RaySet> sets = raySets(*h, 6000, 990);
-      for (const Vec3& light : lights(*h)) sets.push_back({"shadow", shadowRays(scenes.bvh(), sets[0].rays, light)});
-      const std::string name = std::string("packetwalk-") + detail::isaName(isa) + (h == &hf ? "" : "-16bit");
-      for (const RaySet& set : sets) {
-        const auto single = trace(scenes.dda(), set.rays, Path::Intersect1);
-        const auto singleOcclusion = trace(scenes.dda(), set.rays, Path::Occluded1);
-        for (Path p : {Path::Intersect4, Path::Intersect8, Path::Intersect16, Path::Occluded4, Path::Occluded8,
-                       Path::Occluded16})
-          EXPECT_EQ(
-              differences(trace(scenes.dda(), set.rays, p), isOcclusion(p) ? singleOcclusion : single, isOcclusion(p)),
-              0u)
-              << name << "." << set.name << "." << pathName(p);
-      }
-    }
-    SceneSetup off;
-    off.walk.walk = detail::WalkConfig::Walk::Wide;
-    off.walk.isa = isa;
-    off.walk.packetWalk = false;
-    checkTerrain(std::string("nopacketwalk-") + detail::isaName(isa), device_.get(), hf, 6000, 995, off);
   }
 }
 

@@ -45,7 +45,6 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
       {"dda-wide", K::Dda, {0.27, 0.27}, wideWith(Isa::Best)},
       {"dda-noprefetch", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.prefetchSamples = false; })},
-      {"dda-nopacketwalk", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.packetWalk = false; })},
       {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
       {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
       {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},

@@ -85,7 +85,6 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
   if (wide) d->wide = buildWideTree(hf);
   d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
-  d->widePackets = config.packetWalk;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   d->bytes = sizeof(GeometryData) + hf.sampleBytes() + d->hierarchy.bytes + d->wide.bytes +

@@ -1,6 +1,5 @@
-// How a heightfield's callbacks trace a packet: lane by lane, or (the wide walk's packet walk) all lanes in
-// one walk, each lane's walk handing its candidate hits to that lane's epilog (Embree's filters, then the
-// commit). Shared by the scalar walk's glue
+// How a heightfield's callbacks trace a packet: lane by lane, each lane's walk handing its candidate hits
+// to that lane's epilog (Embree's filters, then the commit). Shared by the scalar walk's glue
 // (hf_usergeom.cpp) and the wide walk's (core/wide_walk_*.cpp). Inactive lanes are never read for tracing
 // nor written.
 #pragma once
@@ -114,22 +113,6 @@ void traceLanes(const Args* args, RTCRayN* ray) {
     const LaneEpilog<Args, kOcclusion> epilog{args, ray, N, i, lane};
     Walk::template trace<kStats>(*d, samplesOf<Samples>(d), lane.geom, lane.tnear, lane.tfar, counters, epilog);
   }
-  addCounters(d, counters);
-}
-
-// Walks a packet's active lanes with one call: Walk::tracePacket<kStats>(data, samples, lanes, n, counters,
-// policyOf) walks lanes[0, n), each handing its hits to its own epilog, policyOf(k) for lanes[k].
-template <class Walk, bool kStats, class Samples, bool kOcclusion, class Args>
-void tracePacket(const Args* args, RTCRayN* ray) {
-  auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
-  const unsigned N = args->N;
-  CountersOf<kStats> counters;
-  LaneRay lanes[kMaxPacket];
-  unsigned index[kMaxPacket], n = 0;
-  for (unsigned i = 0; i < N; ++i)
-    if (args->valid[i] != 0) lanes[n] = laneRay(ray, N, i), index[n++] = i;
-  const auto policyOf = [&](unsigned k) { return LaneEpilog<Args, kOcclusion>{args, ray, N, index[k], lanes[k]}; };
-  Walk::template tracePacket<kStats>(*d, samplesOf<Samples>(d), lanes, n, counters, policyOf);
   addCounters(d, counters);
 }
 

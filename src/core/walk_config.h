@@ -46,10 +46,6 @@ struct WalkConfig {
   // walk prefetches each child it puts on its stack: a node's line, or a leaf's five rows of samples (off:
   // dda-noprefetch). Both walks' lever.
   bool prefetchSamples = true;
-  // The wide walk's packet walk: the lanes of one callback (rtcIntersect4/8/16, rtcOccluded4/8/16) whose
-  // directions share their x and y signs walk the tree together (core/wide_walk.inc's traversePacket), each
-  // with exactly its single-ray result; off, each lane walks alone (dda-nopacketwalk).
-  bool packetWalk = true;
   // A ray that starts at or below the highest sample of its finest block (a shadow ray, or any ray that
   // leaves the surface) starts its walk in that block rather than descending from the top level, where
   // every level's test would pass (off: dda-scalar-topstart).
