@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace hfe::bench {
 namespace {
@@ -134,6 +135,46 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_GT(a.bothHit, 1000u) << methodName(m);
     if (isDda(m))
       EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (m == Method::dda16() ? 2 : 4))) << methodName(m);
+  }
+}
+
+// hf_bench --packet: every ray traced in a packet of 4, 8 or 16 (the last one short: 3000 rays) gets what
+// it gets alone; the DDA (its lanes walked one by one) bit for bit, Embree's BVH and grid within rounding.
+TEST(BenchTrace, PacketsGiveEachRayItsSingleRayHit) {
+  const std::unique_ptr<Heightfield> hf = field(300, 300);
+  Device d;
+  util::MemoryMonitor monitor(d.device);
+  const BuiltMethod bvh(d.device, monitor, *hf, Method::bvh());
+  std::vector<RaySet> sets{cameraRays(*hf, 3000, 1), randomRays(*hf, 3000, 2)};
+  std::vector<Hit> cameraHits;
+  traceRays(bvh.scene(), sets[0], 2, &cameraHits);
+  sets.push_back(shadowRays(*hf, sets[0], cameraHits));
+  for (Method m : {Method::dda(), Method::bvh(), Method::grid()}) {
+    const BuiltMethod built(d.device, monitor, *hf, m);
+    for (const RaySet& set : sets) {
+      std::vector<Hit> single, packed;
+      traceRays(built.scene(), set, 2, &single);
+      built.toPbrtPrimIDs(&single);
+      for (int packet : {4, 8, 16}) {
+        traceRays(built.scene(), set, 2, &packed, packet);
+        built.toPbrtPrimIDs(&packed);
+        ASSERT_EQ(packed.size(), single.size());
+        const std::string what = methodName(m) + " " + set.name + " packet " + std::to_string(packet);
+        if (isDda(m)) {
+          for (size_t n = 0; n < set.rays.size(); ++n) {
+            EXPECT_EQ(packed[n].t, single[n].t) << what << " ray " << n;
+            EXPECT_EQ(packed[n].u, single[n].u) << what << " ray " << n;
+            EXPECT_EQ(packed[n].v, single[n].v) << what << " ray " << n;
+            EXPECT_EQ(packed[n].primID, single[n].primID) << what << " ray " << n;
+          }
+          continue;
+        }
+        const Accuracy a = compareHits(*hf, set, packed, single);
+        EXPECT_LE(a.hitMissDisagreements, 2u) << what;
+        EXPECT_LE(a.primIDUnexplained, 2u) << what;
+        if (!set.occlusion) EXPECT_GT(a.bothHit, 300u) << what;
+      }
+    }
   }
 }
 
