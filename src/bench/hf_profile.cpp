@@ -1,9 +1,10 @@
-// hf_profile: traces one of hf_bench's ray sets over one fBm terrain with one method, once, on one thread,
+// hf_profile: traces one of hf_bench's ray sets over one terrain with one method, once, on one thread,
 // for an instruction count under valgrind's callgrind (scripts/count-instructions.sh runs it so). hf_bench
 // itself cannot run under valgrind 3.19: Debian's OpenImageIO pulls in libhwy, whose static initializer
 // executes RDTSCP, which valgrind does not decode. This program links neither OpenImageIO nor the loaders.
 //
 //   hf_profile N METHOD SET RAYS    e.g. hf_profile 1000 dda camera 20000
+//   hf_profile TILE.hgt METHOD SET RAYS   an SRTM tile as hf_bench loads it (kauai-srtm: N22W160.hgt)
 //
 // It prints the rays traced; with --toggle-collect='*measuredTrace*' callgrind counts only the tracing of
 // the measured set (the shadow set's reference camera rays excluded).
@@ -13,7 +14,9 @@
 #include "util/memory_monitor.h"
 
 #include <hfembree/hfembree.h>
+#include <hfembree/io.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -39,6 +42,31 @@ RaySet raySet(const std::string& name, const hfe::Heightfield& hf, RTCDevice dev
   throw hfe::Error("unknown ray set '" + name + "' (camera, topdown, grazing, random, shadow)");
 }
 
+// An SRTM tile as hf_bench's loadTerrainFile loads it: voids interpolated, x, y and z scaled alike so that
+// the longer side spans [0, 1], float heights. With the SRTM loader alone, and io::scaleHeights and
+// io::makeHeightfield done here: their object also holds the image loader, whose OpenImageIO valgrind
+// cannot start.
+Terrain loadSrtmTerrain(const std::string& path) {
+  hfe::io::RasterOptions o;
+  o.voids = hfe::io::VoidPolicy::Interpolate;
+  hfe::io::HeightGrid g = hfe::io::loadSrtmHgt(path, o);
+  const double ex = double(g.nx - 1) * g.placement.dx, ey = double(g.ny - 1) * g.placement.dy;
+  const double s = 1.0 / std::max(ex, ey);
+  g.placement = {0, 0, float(g.placement.dx * s), float(g.placement.dy * s)};
+  const float f = float(s);
+  if (g.is16Bit()) {
+    const hfe::Quantization q{g.quantization.offset * f, g.quantization.scale * f};
+    g.heights.resize(g.samples16.size());  // a grid of 16-bit samples alone gives float heights from them
+    for (size_t k = 0; k < g.heights.size(); ++k) g.heights[k] = q.offset + q.scale * float(g.samples16[k]);
+  } else {
+    for (float& h : g.heights) h *= f;
+  }
+  Terrain t;
+  t.name = path;
+  t.hf = std::make_unique<hfe::Heightfield>(g.nx, g.ny, g.heights.data(), g.placement);
+  return t;
+}
+
 // Out of line, so that callgrind can collect this call alone.
 __attribute__((noinline)) void measuredTrace(const BuiltMethod& built, const RaySet& set, std::vector<Hit>* hits) {
   traceRays(built.scene(), set, 1, hits);
@@ -48,17 +76,21 @@ __attribute__((noinline)) void measuredTrace(const BuiltMethod& built, const Ray
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: hf_profile N METHOD SET RAYS (an N x N fBm terrain, one hf_bench method and set)\n");
+    std::fprintf(stderr,
+                 "usage: hf_profile N|TILE.hgt METHOD SET RAYS (an N x N fBm terrain or an SRTM tile, one hf_bench "
+                 "method and set)\n");
     return 2;
   }
   try {
-    const long side = std::strtol(argv[1], nullptr, 10), rays = std::strtol(argv[4], nullptr, 10);
+    const std::string first = argv[1];
+    const bool tile = first.size() > 4 && first.compare(first.size() - 4, 4, ".hgt") == 0;
+    const long side = tile ? 2 : std::strtol(argv[1], nullptr, 10), rays = std::strtol(argv[4], nullptr, 10);
     if (side < 2 || side > 16385 || rays < 1 || rays > (1 << 24))
       throw hfe::Error("N must be in [2, 16385] and RAYS in [1, 2^24]");
     TerrainSpec spec;
-    spec.name = "fbm" + std::to_string(side);
+    spec.name = tile ? first : "fbm" + std::to_string(side);
     spec.nx = spec.ny = uint32_t(side);
-    const Terrain terrain = loadFbmTerrain(spec);
+    const Terrain terrain = tile ? loadSrtmTerrain(first) : loadFbmTerrain(spec);
     const Method method = parseMethod(argv[2]);
     if (method.spec().sixteenBit) throw hfe::Error("hf_profile traces float heights: dda16 is not offered");
     RTCDevice device = rtcNewDevice(nullptr);
