@@ -5,8 +5,11 @@
 #include <hfembree/hfembree.h>
 #include <hfembree/io.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +18,7 @@
 #include "support/brute_force.h"
 #include "support/shared_data.h"
 #include "support/terrains.h"
+#include "util/rng.h"
 
 namespace hfe::test {
 namespace {
@@ -269,6 +273,131 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
     checkTerrain(std::string("wide16-") + detail::isaName(isa), device_.get(), quantized, 6000, 970, setup);
     checkTerrain(std::string("wide-small-") + detail::isaName(isa), device_.get(), small, 4000, 980, setup);
   }
+}
+
+// Heights with large regions at exactly one height each: fBm's sea (30 % of the samples), plateaus where
+// it is cut at half its amplitude, and terraces every `step` below that (flat at heights inside their
+// nodes' ranges, not only at their minimum).
+std::vector<float> flatRegionHeights(uint32_t n, uint64_t seed, float amplitude, float step) {
+  std::vector<float> h = fbmHeights(n, n, seed, amplitude, 0.3f);
+  for (float& z : h) z = std::min(std::floor(z / step) * step, 0.5f * amplitude);
+  return h;
+}
+
+// The heights that at least a 50th of the samples share: the planes of the flat regions.
+std::vector<float> planeHeights(const Heightfield& hf) {
+  std::map<float, size_t> count;
+  for (uint32_t j = 0; j < hf.ny(); ++j)
+    for (uint32_t i = 0; i < hf.nx(); ++i) ++count[hf.vertex(i, j).z];
+  std::vector<float> planes;
+  for (const auto& [h, c] : count)
+    if (c * 50 >= size_t(hf.nx()) * hf.ny()) planes.push_back(h);
+  return planes;
+}
+
+// Rays at those planes: lying in one (dz = 0, a quarter along an axis, some on a grid line), starting on
+// one going up or down at slopes from 1e-6 to 1, grazing one from just above, straight down at a vertex or
+// a point of a grid line, and aimed at a vertex in the plane.
+std::vector<Ray> planeRays(const Heightfield& hf, int n, uint64_t seed) {
+  const std::vector<float> planes = planeHeights(hf);
+  util::SplitMix64 rng(seed);
+  const auto uniform = [&](double lo, double hi) { return float(lo + (hi - lo) * rng.uniform()); };
+  const auto index = [&](uint32_t count) { return uint32_t(rng.next() % count); };
+  const Bounds b = hf.bounds();
+  const float ext = std::max(b.upper.x - b.lower.x, b.upper.y - b.lower.y);
+  const float slopes[] = {1e-6f, 1e-4f, 1e-2f, 0.3f, 1.0f};
+  std::vector<Ray> rays;
+  for (int k = 0; k < n; ++k) {
+    const float h = planes[index(uint32_t(planes.size()))];
+    const Vec3 v = hf.vertex(index(hf.nx()), index(hf.ny()));
+    const float phi = uniform(0, 2 * M_PI);
+    Vec3 along{std::cos(phi), std::sin(phi), 0};
+    if (index(4) == 0) along = index(2) ? Vec3{index(2) ? 1.0f : -1.0f, 0, 0} : Vec3{0, index(2) ? 1.0f : -1.0f, 0};
+    // Anywhere over the box (and a little beyond), or on a grid line or vertex.
+    Vec3 org{uniform(b.lower.x - 0.05 * ext, b.upper.x + 0.05 * ext),
+             uniform(b.lower.y - 0.05 * ext, b.upper.y + 0.05 * ext), h};
+    const uint32_t where = index(4);
+    if (where == 1) org.x = v.x;
+    if (where == 2) org.y = v.y;
+    if (where == 3) org.x = v.x, org.y = v.y;
+    const float slope = slopes[index(5)];
+    Ray r;
+    switch (k % 6) {
+      case 0: r.org = org, r.dir = along; break;
+      case 1: r.org = org, r.dir = {along.x, along.y, slope}; break;
+      case 2: r.org = org, r.dir = {along.x, along.y, -slope}; break;
+      case 3: {  // from just above, meeting the plane within the box
+        const float lift = ext * slope * 1e-2f;
+        r.org = {org.x - along.x * 0.5f * ext, org.y - along.y * 0.5f * ext, h + lift};
+        r.dir = {along.x, along.y, -2 * lift / ext};
+        break;
+      }
+      case 4: r.org = {org.x, org.y, b.upper.z + 1}, r.dir = {0, 0, -1}; break;
+      default: r.org = {org.x, org.y, h + ext * slope}, r.dir = {v.x - r.org.x, v.y - r.org.y, h - r.org.z}; break;
+    }
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameResult(const TraceResult& a, const TraceResult& b) {
+  return a.active == b.active && a.untouched == b.untouched && a.hit == b.hit && sameBits(a.t, b.t) &&
+         sameBits(a.u, b.u) && sameBits(a.v, b.v) && sameBits(a.ng[0], b.ng[0]) && sameBits(a.ng[1], b.ng[1]) &&
+         sameBits(a.ng[2], b.ng[2]) && a.primID == b.primID && a.geomID == b.geomID && a.instID == b.instID;
+}
+
+// The wide walk with flat nodes met as planes (WalkConfig::flatNodes) against the mesh, and against the
+// same walk without them, which must give every ray's result bit for bit, by every path: on terrains of
+// sea, plateaus and terraces (float and 16-bit), entirely flat ones, and with rays in, on and along the
+// planes. For every instruction set this CPU has.
+TEST_F(Agreement, FlatNodesAgree) {
+  const Heightfield regions(300, 300, flatRegionHeights(300, 31, 40, 4).data(), Placement{0, 0, 1, 1});
+  const Heightfield regions16 = quantizeHeightsLossy(regions);
+  const std::vector<float> level(size_t(200) * 170, 2.5f);
+  const Heightfield flat(200, 170, level.data(), Placement{-30, 12, 0.75f, 1.25f});
+  const std::vector<uint16_t> q(size_t(150) * 150, 777);
+  const Heightfield flat16(150, 150, q.data(), Quantization{-3000, 1}, Placement{4.0e5f, -2.5e5f, 30, 30});
+  ASSERT_TRUE(regions16.isQuantized());
+  ASSERT_GE(planeHeights(regions).size(), 5u);
+  uint64_t compared = 0;
+  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    if (!detail::isaSupported(isa)) {
+      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
+      continue;
+    }
+    SceneSetup on;
+    on.walk.walk = detail::WalkConfig::Walk::Wide;
+    on.walk.isa = isa;
+    SceneSetup off = on;
+    off.walk.flatNodes = false;
+    const std::string name = std::string("flat-") + detail::isaName(isa);
+    checkTerrain(name + "-regions", device_.get(), regions, 6000, 1200, on);
+    checkTerrain(name + "-regions16", device_.get(), regions16, 4000, 1210, on);
+    int seed = 1220;
+    for (const Heightfield* hf : {&regions, &regions16, &flat, &flat16}) {
+      on.heightfields = off.heightfields = {hf};
+      const ScenePair withPlanes(device_.get(), on), without(device_.get(), off);
+      std::vector<std::vector<Ray>> sets;
+      for (const RaySet& set : raySets(*hf, 3000, uint64_t(seed))) sets.push_back(set.rays);
+      sets.push_back(planeRays(*hf, 6000, uint64_t(seed) + 1));
+      seed += 10;
+      for (const std::vector<Ray>& rays : sets)
+        for (Path path : kAllPaths) {
+          const std::vector<TraceResult> a = trace(withPlanes.dda(), rays, path), b = trace(without.dda(), rays, path);
+          size_t differ = 0, first = 0;
+          for (size_t k = 0; k < rays.size(); ++k)
+            if (!sameResult(a[k], b[k]) && differ++ == 0) first = k;
+          compared += rays.size();
+          EXPECT_EQ(differ, 0u) << name << " " << hf->nx() << "x" << hf->ny() << " " << pathName(path) << ": ray "
+                                << first << " of " << rays.size() << " (org " << rays[first].org.x << ", "
+                                << rays[first].org.y << ", " << rays[first].org.z << " dir " << rays[first].dir.x
+                                << ", " << rays[first].dir.y << ", " << rays[first].dir.z << "): t " << a[first].t
+                                << " / " << b[first].t << ", primID " << a[first].primID << " / " << b[first].primID;
+        }
+    }
+  }
+  std::cout << "[flat] " << compared << " rays the same with flat nodes met as planes and without\n";
 }
 
 TEST_F(Agreement, BlockLevelsOffAgrees) {

@@ -336,6 +336,20 @@ TEST_F(Watertight, RaysAtVerticesSidesAndDiagonalsAllHit) {
   expectAllHit("fbm", *hf, scenes, aimedRays(*hf, watertightRays(), 5));
 }
 
+// Terraces: fBm cut into steps a twentieth of its relief apart, so most 4x4 and 16x16 blocks are flat and
+// the walk meets them as planes (WalkConfig::flatNodes), picking the cell the plane point is in: rays at
+// their vertices, sides and diagonals must still all hit.
+TEST_F(Watertight, RaysAtVerticesOfFlatTerracesAllHit) {
+  const auto smooth = fbmField(513, 22);
+  std::vector<float> z(size_t(smooth->nx()) * smooth->ny());
+  for (uint32_t j = 0; j < smooth->ny(); ++j)
+    for (uint32_t i = 0; i < smooth->nx(); ++i)
+      z[size_t(j) * smooth->nx() + i] = std::floor(smooth->vertex(i, j).z / 0.008f) * 0.008f;
+  const Heightfield hf(smooth->nx(), smooth->ny(), z.data(), smooth->placement());
+  const Scenes scenes(device_.get(), hf);
+  expectAllHit("terraces", hf, scenes, aimedRays(hf, watertightRays() / 2, 23));
+}
+
 // Steep rays (0.5 to 1.5 radians above the horizon) at vertices, where six triangles meet: a test that
 // rounds the edge values around a vertex independently of each other lets some pass between all six.
 TEST_F(Watertight, SteepRaysAtVerticesAllHit) {

@@ -14,12 +14,17 @@ detail::WalkConfig walkWith(Change change) {
   change(c);
   return c;
 }
-// The wide walk on every grid, for an instruction set.
-detail::WalkConfig wideWith(detail::Isa isa) {
+// The wide walk on every grid, for an instruction set, with one of its levers changed.
+template <class Change>
+detail::WalkConfig wideWith(detail::Isa isa, Change change) {
   detail::WalkConfig c;
   c.walk = detail::WalkConfig::Walk::Wide;
   c.isa = isa;
+  change(c);
   return c;
+}
+detail::WalkConfig wideWith(detail::Isa isa) {
+  return wideWith(isa, [](auto&) {});
 }
 // The scalar walk (dda-scalar) on every grid, with one of its levers changed.
 template <class Change>
@@ -40,14 +45,15 @@ const std::vector<MethodSpec>& methodTable() {
   using K = MethodKind;
   using detail::Isa;
   static const std::vector<MethodSpec> table{
-      {"dda", K::Dda, {0.27, 0.27}},
-      {"dda16", K::Dda, {0.27, 0.27}, {}, false, true},
-      {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
-      {"dda-wide", K::Dda, {0.27, 0.27}, wideWith(Isa::Best)},
-      {"dda-noprefetch", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.prefetchSamples = false; })},
-      {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
-      {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
-      {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
+      {"dda", K::Dda, {0.28, 0.28}},
+      {"dda16", K::Dda, {0.28, 0.28}, {}, false, true},
+      {"dda-normals", K::Dda, {8.28, 8.28}, {}, true},
+      {"dda-wide", K::Dda, {0.28, 0.28}, wideWith(Isa::Best)},
+      {"dda-noprefetch", K::Dda, {0.28, 0.28}, walkWith([](auto& c) { c.prefetchSamples = false; })},
+      {"dda-noflat", K::Dda, {0.27, 0.27}, wideWith(Isa::Best, [](auto& c) { c.flatNodes = false; })},
+      {"dda-sse2", K::Dda, {0.28, 0.28}, wideWith(Isa::Sse2)},
+      {"dda-avx2", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx2)},
+      {"dda-avx512", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx512)},
       {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
       {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
       {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},

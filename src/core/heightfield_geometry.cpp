@@ -74,6 +74,10 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
     throw Error(
         "WalkConfig: an instruction set is the wide walk's; this grid takes the scalar walk (walk = "
         "Walk::Wide forces the wide one)");
+  if (!wide && !config.flatNodes && !config.clipOnly)
+    throw Error(
+        "WalkConfig: flatNodes is the wide walk's lever; this grid takes the scalar walk (walk = Walk::Wide "
+        "forces the wide one)");
   if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
@@ -83,7 +87,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->uint16Samples = {d->samples16.get(), hf.quantization().offset, hf.quantization().scale};
   // Each walk's data only: the wide tree, or the scalar walk's blocks (the axes are in both).
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
-  if (wide) d->wide = buildWideTree(hf);
+  if (wide) d->wide = buildWideTree(hf, config.flatNodes);
   d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);

@@ -28,6 +28,13 @@ struct WalkConfig {
   // -avx512; the tests run each the machine has). Forcing one the CPU lacks, or one for the scalar walk,
   // is an hfe::Error.
   Isa isa = Isa::Best;
+  // The wide walk takes a node or leaf whose samples are all one height (a flat sea, a lake, a plateau) as
+  // the plane z = h: where the ray meets that plane well inside one of its cells, it tests that cell's
+  // triangles alone, and where it meets the plane outside the block, or not within the segment, it skips
+  // the block; within rounding of a cell line it descends as usual. The hits are the descent's, bit for
+  // bit. Each node keeps a mask of its flat children (wide_tree.h; off: dda-noflat). A wide walk lever:
+  // off for a grid that takes the scalar walk is an hfe::Error.
+  bool flatNodes = true;
   // Test each visited cell's height range (from its four corners) against the ray before its triangles
   // (off: hf_bench's dda-scalar-nocellbounds).
   bool cellBounds = true;

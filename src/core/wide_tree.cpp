@@ -69,7 +69,7 @@ uint16_t maxCode(float v, float hi, float step) {
 }
 
 template <class Samples>
-WideTree build(const Heightfield& hf, const Samples& samples) {
+WideTree build(const Heightfield& hf, const Samples& samples, bool flatMasks) {
   WideTree t;
   const uint32_t cx = hf.nx() - 1, cy = hf.ny() - 1;
   int levels = 1;
@@ -90,9 +90,16 @@ WideTree build(const Heightfield& hf, const Samples& samples) {
   t.storage = newLargeArray<WideNode>(total);
   t.bytes = total * sizeof(WideNode);
   WideNode* next = t.storage.get();
+  uint16_t* nextFlat = nullptr;
+  if (flatMasks) {
+    t.flatStorage = newLargeArray<uint16_t>(total);
+    t.bytes += total * sizeof(uint16_t);
+    nextFlat = t.flatStorage.get();
+  }
   std::vector<Range> decoded{Range{hf.minHeight(), hf.maxHeight()}};  // of the nodes of the level being coded
   for (int l = levels; l >= 2; --l) {
     t.nodes[l] = next;
+    if (nextFlat) t.flat[l] = nextFlat;
     const uint32_t nx = t.nodesX[l], ny = t.nodesY[l], kx = t.nodesX[l - 1], ky = t.nodesY[l - 1];
     std::vector<Range> childDecoded(size_t(kx) * ky);
     for (uint32_t nj = 0; nj < ny; ++nj)
@@ -100,17 +107,21 @@ WideTree build(const Heightfield& hf, const Samples& samples) {
         const Range node = decoded[size_t(nj) * nx + ni];
         const float step = quantStep(node.lo, node.hi);
         WideNode& w = next[size_t(nj) * nx + ni];
+        uint32_t flat = 0;
         for (uint32_t s = 0; s < 16; ++s) {
           const uint32_t ci = 4 * ni + (s & 3), cj = 4 * nj + (s >> 2);
           w.lo[s] = w.hi[s] = 0;  // outside the grid: the walk never tests it
           if (ci >= kx || cj >= ky) continue;
           const Range c = truth[l - 1][size_t(cj) * kx + ci];
+          if (c.lo == c.hi) flat |= 1u << s;
           w.lo[s] = minCode(c.lo, node.lo, step);
           w.hi[s] = maxCode(c.hi, node.hi, step);
           childDecoded[size_t(cj) * kx + ci] = {node.lo + float(w.lo[s]) * step, node.hi - float(w.hi[s]) * step};
         }
+        if (nextFlat) nextFlat[size_t(nj) * nx + ni] = uint16_t(flat);
       }
     next += size_t(nx) * ny;
+    if (nextFlat) nextFlat += size_t(nx) * ny;
     decoded = std::move(childDecoded);
   }
   return t;
@@ -118,10 +129,11 @@ WideTree build(const Heightfield& hf, const Samples& samples) {
 
 }  // namespace
 
-WideTree buildWideTree(const Heightfield& hf) {
+WideTree buildWideTree(const Heightfield& hf, bool flatMasks) {
   if (hf.isQuantized())
-    return build(hf, Uint16Samples{hf.quantizedSamples(), hf.quantization().offset, hf.quantization().scale});
-  return build(hf, FloatSamples{hf.heights()});
+    return build(hf, Uint16Samples{hf.quantizedSamples(), hf.quantization().offset, hf.quantization().scale},
+                 flatMasks);
+  return build(hf, FloatSamples{hf.heights()}, flatMasks);
 }
 
 }  // namespace hfe::detail

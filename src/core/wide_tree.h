@@ -7,6 +7,11 @@
 //
 // Memory: level-2 nodes, one per 16x16 cells, dominate: 64 B / 256 cells = 0.25 B a sample, and all the
 // levels above add a fifteenth of that: 0.27 B a sample (float ranges would take twice as much, 0.53).
+//
+// Flat children (WalkConfig::flatNodes): a child whose samples are all one height is a plane, which the
+// walk intersects at once. The decoded range cannot say so: a flat child's decoded [min, max] only bounds
+// its height (0 of kauai-srtm's 81,695 flat leaves decode to min == max), so each node keeps a mask of its
+// flat children beside its line, 2 B more a node: 0.008 B a sample.
 #pragma once
 
 #include "core/base.h"
@@ -44,13 +49,22 @@ struct WideTree {
   uint32_t nodesY[kMaxWideLevels] = {};
   const WideNode* nodes[kMaxWideLevels] = {};  // level l >= 2, row-major
   std::shared_ptr<WideNode[]> storage;         // every level's nodes
+  // Level l >= 2, as nodes[l]: bit 4r + c set where child (c, r)'s samples (its cells' corners) are all
+  // one height. Null without flat masks.
+  const uint16_t* flat[kMaxWideLevels] = {};
+  std::shared_ptr<uint16_t[]> flatStorage;
   size_t bytes = 0;
 
   // Node (i, j) of level l >= 2.
   HFE_INLINE const WideNode& node(int l, uint32_t i, uint32_t j) const { return nodes[l][size_t(j) * nodesX[l] + i]; }
+  // Its flat children, as lane bits; none without flat masks.
+  HFE_INLINE uint32_t flatChildren(int l, uint32_t i, uint32_t j) const {
+    return flat[l] ? flat[l][size_t(j) * nodesX[l] + i] : 0u;
+  }
 };
 
-// The tree over a heightfield's samples (float or 16-bit, decoded as the walk decodes them).
-WideTree buildWideTree(const Heightfield& hf);
+// The tree over a heightfield's samples (float or 16-bit, decoded as the walk decodes them), with each
+// node's mask of flat children if flatMasks.
+WideTree buildWideTree(const Heightfield& hf, bool flatMasks);
 
 }  // namespace hfe::detail

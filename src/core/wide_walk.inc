@@ -14,7 +14,8 @@
 // flipLanes), the nearest at once and the others pushed farthest first. Children are disjoint
 // in x and y, so the walk is front to back: it stops at the first accepted hit for occlusion, and otherwise
 // skips every node that starts beyond the nearest hit so far. A leaf (level 1) tests its hit cells' two
-// triangles each, nearest first, with the scalar walk's watertight cell test.
+// triangles each, nearest first, with the scalar walk's watertight cell test. A flat node or leaf (its
+// samples all one height, WideTree::flat) is first met as a plane (flatVisit below).
 // No Embree types here; no #pragma once: included once per ISA.
 
 // The stack: at most 15 siblings left per level besides the one being walked, and the start node.
@@ -24,7 +25,12 @@ struct WideEntry {
   float t, lo, hi;  // entry t; the node's decoded range
   uint32_t i, j;
   int level;
+  bool flat;  // its samples are all one height
 };
+
+// What meeting a flat block as a plane did: no hit in it (skip it), a hit tested, the walk stopped by an
+// occlusion hit, or the plane met within rounding of a cell line (walk the block as usual).
+enum class FlatOutcome { kSkip, kTested, kStop, kDescend };
 
 // The cells [lo, hi] along an axis that the segment [t0, t1] can touch: its end points, widened by their
 // rounding and by kOnLine of a cell for a ray on a line.
@@ -66,6 +72,13 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     const float childLo = lo + float(n.lo[s]) * step, childHi = hi - float(n.hi[s]) * step;
     lo = childLo, hi = childHi;
   }
+  // Whether the start node is flat: its parent's mask says, or for the root its range (the samples' own).
+  bool flat = tree.flat[2] != nullptr && lo == hi;
+  if (level < tree.levels) {
+    const int p = level + 1;
+    const unsigned s = ((ilo >> (2 * p - 2)) & 3u) | (((jlo >> (2 * p - 2)) & 3u) << 2);
+    flat = (tree.flatChildren(p, ilo >> (2 * p), jlo >> (2 * p)) >> s) & 1u;
+  }
 
   bool found = false;  // a hit accepted: seg.tEnd is its t
   WideEntry stack[kWideStack];
@@ -73,7 +86,52 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   alignas(64) float te[16], cmin[16], cmax[16];
   const unsigned flip = laneFlip(r.dir.x, r.dir.y);
   // The node to test next: a node's nearest hit child goes straight on, the others on the stack.
-  WideEntry e{tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level};
+  WideEntry e{tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level, flat};
+
+  // Cell (i, j)'s two triangles, as a leaf tests each of its hit cells.
+  auto testCell = [&](uint32_t i, uint32_t j) HFE_LAMBDA_INLINE {
+    if constexpr (kStats) counters.triangleTests += 2;
+    const size_t k00 = size_t(j) * nx + i;
+    const CellCorners c =
+        cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx), samples.at(k00 + nx + 1));
+    // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
+    // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
+    // order keeps it.
+    float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
+    const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
+    if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
+    return outcome;
+  };
+
+  // A flat block, cells [i0, i0 + n) x [j0, j0 + n) clipped to the grid, every sample at height h: each of
+  // its triangles lies in the plane z = h (their normals are exactly (0, 0, nz): their edges have z
+  // exactly 0), which the ray meets at t = (h - oz) / dz only, or never (dz = 0: the cell test's
+  // denominator is then 0 for every one of them). Where that point is inside one cell by more than the
+  // rounding of the point and of the cell test's projected vertices (kCornerTie of every magnitude
+  // involved), that cell's triangles are the only ones of the block the ray can hit: the descent would
+  // test them and find nothing else in the block, so testing them alone gives its hit bit for bit, and
+  // where the point is outside the block, or t outside (tnear, tEnd], the descent would find nothing.
+  // Within that margin of a cell line two cells may report the hit, and the walk's order picks one:
+  // descend as usual.
+  auto flatVisit = [&](uint32_t i0, uint32_t j0, uint32_t n, float h) HFE_LAMBDA_INLINE -> FlatOutcome {
+    if (r.dir.z == 0.0f) return FlatOutcome::kSkip;
+    const float t = (h - r.org.z) / r.dir.z;
+    if (!(t >= tnear - kCornerTie * (std::fabs(t) + std::fabs(tnear)) &&
+          t <= seg.tEnd + kCornerTie * (std::fabs(t) + std::fabs(seg.tEnd))))
+      return FlatOutcome::kSkip;
+    const float px = r.org.x + t * r.dir.x, py = r.org.y + t * r.dir.y;
+    const float tol = kCornerTie * (std::fabs(r.org.x) + std::fabs(r.org.y) + std::fabs(r.org.z) +
+                                    std::fabs(t) * (std::fabs(r.dir.x) + std::fabs(r.dir.y) + std::fabs(r.dir.z)) +
+                                    std::fabs(px) + std::fabs(py) + std::fabs(h) + ax.dx + ay.dx);
+    const uint32_t i1 = std::min(i0 + n, ax.count) - 1, j1 = std::min(j0 + n, ay.count) - 1;
+    if (px < ax.line(i0) - tol || px > ax.line(i1 + 1) + tol || py < ay.line(j0) - tol || py > ay.line(j1 + 1) + tol)
+      return FlatOutcome::kSkip;
+    const uint32_t i = cellIndex(ax, px, i0, i1), j = cellIndex(ay, py, j0, j1);
+    if (!(ax.line(i) + tol < px && px < ax.line(i + 1) - tol && ay.line(j) + tol < py && py < ay.line(j + 1) - tol))
+      return FlatOutcome::kDescend;
+    if constexpr (kStats) ++counters.cellsVisited, ++counters.cellsPassed;
+    return testCell(i, j) == CellOutcome::kStop ? FlatOutcome::kStop : FlatOutcome::kTested;
+  };
   auto popNext = [&]() HFE_LAMBDA_INLINE {
     do {
       if (top == 0) return false;
@@ -85,6 +143,19 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     if constexpr (kStats) ++counters.blocksVisited[e.level];
     const int childShift = 2 * (e.level - 1);
     const uint32_t i0 = e.i << (2 * e.level), j0 = e.j << (2 * e.level), span = 4u << childShift;
+    if (e.flat) {
+      // Its height: a sample of it, or its range once that is exact (below).
+      const float h = e.lo == e.hi ? e.lo : samples.at(size_t(j0) * nx + i0);
+      const FlatOutcome outcome = flatVisit(i0, j0, span, h);
+      if (outcome == FlatOutcome::kStop) return;
+      if (outcome != FlatOutcome::kDescend) {
+        if (!popNext()) return;
+        continue;
+      }
+      // Every child is flat at h: decoded from [h, h], each child's range is [h, h], exact and so still
+      // conservative, and their own visits need no sample.
+      e.lo = e.hi = h;
+    }
     const Spans xs = axisSpans(ax, wx, i0, childShift), ys = axisSpans(ay, wy, j0, childShift);
     const uint32_t exists = i0 + span <= ax.count && j0 + span <= ay.count
                                 ? 0xFFFFu
@@ -101,18 +172,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
       for (; keys; keys &= keys - 1) {
         const unsigned lane = unsigned(__builtin_ctz(keys)) ^ flip;
         if (te[lane] > seg.tEnd) continue;
-        const uint32_t i = i0 + (lane & 3u), j = j0 + (lane >> 2);
-        if constexpr (kStats) counters.triangleTests += 2;
-        const size_t k00 = size_t(j) * nx + i;
-        const CellCorners c = cellCorners(ax, ay, i, j, samples.at(k00), samples.at(k00 + 1), samples.at(k00 + nx),
-                                          samples.at(k00 + nx + 1));
-        // After a hit, only a strictly nearer one replaces it: where a ray runs along a shared edge (a
-        // grid line, a cliff) the cells on both sides hit at the same t, and the first in the walk's
-        // order keeps it.
-        float tLimit = found ? std::nextafter(seg.tEnd, -kInf) : seg.tEnd;
-        const CellOutcome outcome = offerCellHits(cellTestRay, c, 2u * (j * ax.count + i), tnear, tLimit, policy);
-        if (outcome == CellOutcome::kStop) return;
-        if (outcome == CellOutcome::kAccepted) seg.tEnd = tLimit, found = true;
+        if (testCell(i0 + (lane & 3u), j0 + (lane >> 2)) == CellOutcome::kStop) return;
       }
       if (!popNext()) return;
       continue;
@@ -126,10 +186,11 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
     }
     const uint32_t ci = 4 * e.i, cj = 4 * e.j;
     const int childLevel = e.level - 1;
+    const uint32_t flatKids = tree.flatChildren(e.level, e.i, e.j);
     const unsigned nearest = unsigned(__builtin_ctz(keys));
     for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
       const unsigned c = unsigned(31 - __builtin_clz(keys)) ^ flip;
-      stack[top++] = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
+      stack[top++] = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel, ((flatKids >> c) & 1u) != 0};
       if (prefetch) {  // it is walked later, after its nearer siblings: read it ahead
         const uint32_t i = ci + (c & 3u), j = cj + (c >> 2);
         if (childLevel >= 2) {
@@ -141,7 +202,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
       }
     }
     const unsigned c = nearest ^ flip;
-    e = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel};
+    e = {te[c], cmin[c], cmax[c], ci + (c & 3u), cj + (c >> 2), childLevel, ((flatKids >> c) & 1u) != 0};
   }
 }
 
