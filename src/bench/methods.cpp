@@ -38,7 +38,8 @@ detail::WalkConfig scalarWith(Change change) {
 // Every method, one row each. dda is the shipped walk: the wide tree with the widest SIMD the CPU has
 // above 64 cells a side, the scalar 2D DDA up to that (core/walk_config.h). dda-wide and dda-scalar force
 // one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
-// it reports the method as an error, not a figure). The rows after dda-scalar each turn off (or fix) one
+// it reports the method as an error, not a figure); dda-noflat is dda-wide without flat nodes met as planes
+// (WalkConfig::flatNodes), its ratio to dda-wide what they earn. The rows after dda-scalar each turn off (or fix) one
 // of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {

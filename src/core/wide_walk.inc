@@ -24,8 +24,8 @@ constexpr int kWideStack = 16 * kMaxWideLevels;
 struct WideEntry {
   float t, lo, hi;  // entry t; the node's decoded range
   uint32_t i, j;
-  int level;
-  bool flat;  // its samples are all one height
+  int16_t level;
+  bool flat;  // its samples are all one height (with level, in the 4 bytes level took alone)
 };
 
 // What meeting a flat block as a plane did: no hit in it (skip it), a hit tested, the walk stopped by an
@@ -86,7 +86,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   alignas(64) float te[16], cmin[16], cmax[16];
   const unsigned flip = laneFlip(r.dir.x, r.dir.y);
   // The node to test next: a node's nearest hit child goes straight on, the others on the stack.
-  WideEntry e{tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), level, flat};
+  WideEntry e{tEnter, lo, hi, ilo >> (2 * level), jlo >> (2 * level), int16_t(level), flat};
 
   // Cell (i, j)'s two triangles, as a leaf tests each of its hit cells.
   auto testCell = [&](uint32_t i, uint32_t j) HFE_LAMBDA_INLINE {
@@ -185,7 +185,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
       continue;
     }
     const uint32_t ci = 4 * e.i, cj = 4 * e.j;
-    const int childLevel = e.level - 1;
+    const int16_t childLevel = int16_t(e.level - 1);
     const uint32_t flatKids = tree.flatChildren(e.level, e.i, e.j);
     const unsigned nearest = unsigned(__builtin_ctz(keys));
     for (keys &= ~(1u << nearest); keys; keys &= ~(1u << (31 - __builtin_clz(keys)))) {
