@@ -391,8 +391,9 @@ TEST(HeightfieldGeometry, OutlivesItsHeightfield) {
 // The wide tree's 16-bit child ranges, node by node from the root as the walk decodes them, against the true
 // range of each child's samples (brute force): each decoded range must bound its child's, and each code be
 // the largest that does (the tightest culling). Heights far from 0 against their relief make long runs of
-// codes decode to one float; a flat field and 16-bit samples too.
-TEST(WideTree, ChildCodesAreTheTightestThatBound) {
+// codes decode to one float; a flat field and 16-bit samples too. Each node's flat mask too: a child is
+// marked flat exactly when its samples are all one height.
+TEST(WideTree, ChildCodesAreTheTightestThatBoundAndFlatMasksAreExact) {
   const auto relief = fbmHeights(301, 190, 41, 0.02f, 0.3f);
   std::vector<float> lifted(relief.size());
   for (size_t k = 0; k < relief.size(); ++k) lifted[k] = 1000.0f + relief[k];
@@ -402,7 +403,7 @@ TEST(WideTree, ChildCodesAreTheTightestThatBound) {
   const Heightfield fields[] = {fbmHeightfield(301, 190, 41, 1.0f, 0.3f), Heightfield(301, 190, lifted.data()),
                                 Heightfield(97, 97, flat.data()), Heightfield(170, 211, q.data(), {-40.0f, 0.01f})};
   for (const Heightfield& hf : fields) {
-    const detail::WideTree tree = detail::buildWideTree(hf);
+    const detail::WideTree tree = detail::buildWideTree(hf, true);
     const uint32_t cx = hf.nx() - 1, cy = hf.ny() - 1;
     ASSERT_GE(tree.levels, 2);
     // The true [min, max] of block (bi, bj) of level b (4^b cells a side), corners included.
@@ -439,6 +440,8 @@ TEST(WideTree, ChildCodesAreTheTightestThatBound) {
           EXPECT_TRUE(w.lo[s] == detail::kQuantMax || detail::decodeMin(n.lo, w.lo[s] + 1u, step) > lo);
           EXPECT_TRUE(w.hi[s] == detail::kQuantMax || detail::decodeMax(n.hi, w.hi[s] + 1u, step) < hi);
         }
+        EXPECT_EQ((tree.flatChildren(n.level, n.i, n.j) >> s) & 1u, lo == hi ? 1u : 0u)
+            << "level " << n.level << " node " << n.i << "," << n.j << " child " << s;
         ++checked;
         if (n.level - 1 >= 2) todo.push_back({n.level - 1, ci, cj, dlo, dhi});
       }

@@ -14,12 +14,17 @@ detail::WalkConfig walkWith(Change change) {
   change(c);
   return c;
 }
-// The wide walk on every grid, for an instruction set.
-detail::WalkConfig wideWith(detail::Isa isa) {
+// The wide walk on every grid, for an instruction set, with one of its levers changed.
+template <class Change>
+detail::WalkConfig wideWith(detail::Isa isa, Change change) {
   detail::WalkConfig c;
   c.walk = detail::WalkConfig::Walk::Wide;
   c.isa = isa;
+  change(c);
   return c;
+}
+detail::WalkConfig wideWith(detail::Isa isa) {
+  return wideWith(isa, [](auto&) {});
 }
 // The scalar walk (dda-scalar) on every grid, with one of its levers changed.
 template <class Change>
@@ -35,23 +40,25 @@ detail::WalkConfig scalarWith(Change change) {
 // one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
 // it reports the method as an error, not a figure). dda-tiled and dda16-tiled hold the samples in tiles
 // (WalkConfig::tiledSamples), a copy: their estimate includes it, and they are an error where the grid
-// takes the scalar walk. The rows after dda-scalar each turn off (or fix) one
+// takes the scalar walk. dda-noflat is dda-wide without flat nodes met as planes (WalkConfig::flatNodes),
+// its ratio to dda-wide what they earn. The rows after dda-scalar each turn off (or fix) one
 // of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
   using K = MethodKind;
   using detail::Isa;
   static const std::vector<MethodSpec> table{
-      {"dda", K::Dda, {0.27, 0.27}},
-      {"dda16", K::Dda, {0.27, 0.27}, {}, false, true},
-      {"dda-normals", K::Dda, {8.27, 8.27}, {}, true},
-      {"dda-wide", K::Dda, {0.27, 0.27}, wideWith(Isa::Best)},
-      {"dda-noprefetch", K::Dda, {0.27, 0.27}, walkWith([](auto& c) { c.prefetchSamples = false; })},
-      {"dda-tiled", K::Dda, {4.27, 4.27}, walkWith([](auto& c) { c.tiledSamples = true; })},
-      {"dda16-tiled", K::Dda, {2.27, 2.27}, walkWith([](auto& c) { c.tiledSamples = true; }), false, true},
-      {"dda-sse2", K::Dda, {0.27, 0.27}, wideWith(Isa::Sse2)},
-      {"dda-avx2", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx2)},
-      {"dda-avx512", K::Dda, {0.27, 0.27}, wideWith(Isa::Avx512)},
+      {"dda", K::Dda, {0.28, 0.28}},
+      {"dda16", K::Dda, {0.28, 0.28}, {}, false, true},
+      {"dda-normals", K::Dda, {8.28, 8.28}, {}, true},
+      {"dda-wide", K::Dda, {0.28, 0.28}, wideWith(Isa::Best)},
+      {"dda-noprefetch", K::Dda, {0.28, 0.28}, walkWith([](auto& c) { c.prefetchSamples = false; })},
+      {"dda-noflat", K::Dda, {0.27, 0.27}, wideWith(Isa::Best, [](auto& c) { c.flatNodes = false; })},
+      {"dda-tiled", K::Dda, {4.28, 4.28}, walkWith([](auto& c) { c.tiledSamples = true; })},
+      {"dda16-tiled", K::Dda, {2.28, 2.28}, walkWith([](auto& c) { c.tiledSamples = true; }), false, true},
+      {"dda-sse2", K::Dda, {0.28, 0.28}, wideWith(Isa::Sse2)},
+      {"dda-avx2", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx2)},
+      {"dda-avx512", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx512)},
       {"dda-scalar", K::Dda, {0.17, 0.17}, scalarWith([](auto&) {})},
       {"dda-scalar-nocellbounds", K::Dda, {0.17, 0.17}, scalarWith([](auto& c) { c.cellBounds = false; })},
       {"dda-scalar-flat", K::Dda, {0, 0}, scalarWith([](auto& c) { c.blockLevels = false; })},

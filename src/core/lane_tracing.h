@@ -21,6 +21,8 @@ struct alignas(64) HitPacket {
 // Lane i's way out of the walk, as Embree's own epilogs (Intersect1Epilog1, Occluded1Epilog1) take it, in
 // three steps: the candidate, an RTCHit of the walk's hit; the filters, the geometry's and the context's;
 // the commit of an accepted hit into the lane. The HitPolicy of core/traversal.h: occlusion is any-hit.
+// Every member always inline: the wide walk instantiates it inside each ISA's namespace, where an
+// out-of-line copy would be a weak symbol built for that ISA and shared with the others (isa.object_symbols).
 template <class Args, bool kOcclusion>
 struct LaneEpilog {
   static constexpr bool kAnyHit = kOcclusion;
@@ -30,7 +32,7 @@ struct LaneEpilog {
   const LaneRay& lane;
 
   // hit.t is the walk's, in the lane's rescaled units; a t that is not finite in the ray's is no hit.
-  bool accept(const TriangleHit& hit, unsigned primID) const {
+  HFE_INLINE bool accept(const TriangleHit& hit, unsigned primID) const {
     const float t = lane.toRay(hit.t);
     if (!(t < kInf)) return false;
     HitPacket packet;
@@ -42,7 +44,7 @@ struct LaneEpilog {
     return true;
   }
 
-  RTCHit candidateHit(const TriangleHit& hit, unsigned primID) const {
+  HFE_INLINE RTCHit candidateHit(const TriangleHit& hit, unsigned primID) const {
     RTCHit h;
     h.Ng_x = hit.Ng.x, h.Ng_y = hit.Ng.y, h.Ng_z = hit.Ng.z;
     h.u = hit.u, h.v = hit.v;
@@ -54,7 +56,7 @@ struct LaneEpilog {
   // Embree's filters read the candidate's distance from the ray's tfar: it is set to t for the call, and
   // stays so if the candidate is accepted (the committed distance), restored if it is rejected. They may
   // also change the candidate, which the commit then takes as they left it.
-  bool passesFilters(RTCHitN* candidate, float t) const {
+  HFE_INLINE bool passesFilters(RTCHitN* candidate, float t) const {
     int valid[kMaxPacket] = {};
     valid[i] = -1;
     const RTCFilterFunctionNArguments filter{valid, args->geometryUserPtr, args->context, ray, candidate, N};
@@ -70,7 +72,7 @@ struct LaneEpilog {
     return false;
   }
 
-  void commit(RTCHitN* candidate) const {
+  HFE_INLINE void commit(RTCHitN* candidate) const {
     if constexpr (kOcclusion) {
       RTCRayN_tfar(ray, N, i) = -kInf;  // Embree's mark of an occluded ray
     } else {

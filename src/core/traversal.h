@@ -66,7 +66,7 @@ HFE_INLINE CellOutcome offerCellHits(const CellRay& r, const CellCorners& c, uns
   const unsigned mask = intersectCell(r, c, tnear, tMax, hits);
   if (!mask) return CellOutcome::kNone;
   CellOutcome outcome = CellOutcome::kNone;
-  auto offer = [&](const TriangleHit& hit, unsigned primID) -> bool {
+  auto offer = [&](const TriangleHit& hit, unsigned primID) HFE_LAMBDA_INLINE -> bool {
     if (!policy.accept(hit, primID)) return false;
     if constexpr (HitPolicy::kAnyHit) {
       outcome = CellOutcome::kStop;
