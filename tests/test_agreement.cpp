@@ -261,11 +261,7 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
   const Heightfield hf = fbmField(300, 25, 40);
   const Heightfield quantized = quantizeHeightsLossy(fbmField(170, 26, 40));
   const Heightfield small = fbmField(40, 27, 10);  // the scalar walk's by default
-  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-    if (!detail::isaSupported(isa)) {
-      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
-      continue;
-    }
+  for (detail::Isa isa : wideIsasOfThisCpu()) {
     SceneSetup setup;
     setup.walk.walk = detail::WalkConfig::Walk::Wide;
     setup.walk.isa = isa;
@@ -283,11 +279,7 @@ TEST_F(Agreement, TiledSamplesAgree) {
   const Heightfield thin = fbmHeightfield(1000, 37, 30, 40, 0.4f, Placement{0, 0, 1, 1});
   const Heightfield tall16 = quantizeHeightsLossy(fbmHeightfield(170, 233, 31, 30, 0.4f, Placement{0, 0, 1, 1}));
   const Heightfield thin16 = quantizeHeightsLossy(fbmHeightfield(37, 1000, 32, 40, 0.4f, Placement{0, 0, 1, 1}));
-  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-    if (!detail::isaSupported(isa)) {
-      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
-      continue;
-    }
+  for (detail::Isa isa : wideIsasOfThisCpu()) {
     SceneSetup setup;
     setup.walk.walk = detail::WalkConfig::Walk::Wide;
     setup.walk.isa = isa;
@@ -409,11 +401,7 @@ TEST_F(Agreement, FlatNodesAgree) {
   ASSERT_TRUE(regions16.isQuantized());
   ASSERT_GE(planeHeights(regions).size(), 5u);
   uint64_t compared = 0;
-  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-    if (!detail::isaSupported(isa)) {
-      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
-      continue;
-    }
+  for (detail::Isa isa : wideIsasOfThisCpu()) {
     SceneSetup on;
     on.walk.walk = detail::WalkConfig::Walk::Wide;
     on.walk.isa = isa;

@@ -365,11 +365,7 @@ TEST_F(Watertight, SteepRaysAtVerticesAllHitEveryWideIsa) {
   const auto hf = floatSineField();
   const std::vector<AimedRay> rays =
       aimedRays(*hf, watertightRays() / 4, 19, {true, 0.5 * 180 / M_PI, 1.5 * 180 / M_PI, true});
-  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
-    if (!detail::isaSupported(isa)) {
-      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
-      continue;
-    }
+  for (detail::Isa isa : wideIsasOfThisCpu()) {
     detail::WalkConfig walk;
     walk.walk = detail::WalkConfig::Walk::Wide;
     walk.isa = isa;

@@ -366,4 +366,15 @@ void expectAgreement(const std::string& name, const AgreementStats& s, double ma
   EXPECT_GT(s.rays, 0u) << name;
 }
 
+std::vector<detail::Isa> wideIsasOfThisCpu() {
+  std::vector<detail::Isa> out;
+  for (detail::Isa isa : {detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    if (detail::isaSupported(isa))
+      out.push_back(isa);
+    else
+      std::cout << "[ SKIPPED  ] the wide walk for " << detail::isaName(isa) << ": this CPU lacks it\n";
+  }
+  return out;
+}
+
 }  // namespace hfe::test

@@ -6,6 +6,7 @@
 //                each answer is one a correctly rounded float test could give.
 // Everything else is a mismatch.
 #pragma once
+#include "core/isa.h"
 #include "support/device.h"
 #include "support/ray_sets.h"
 #include "support/scene_pair.h"
@@ -55,5 +56,9 @@ void report(const std::string& name, const AgreementStats& s);
 // The contract: no mismatch at all, and shared-edge and grazing cases at most the given fractions of rays.
 void expectAgreement(const std::string& name, const AgreementStats& s, double maxSharedEdgeFraction,
                      double maxGrazingFraction);
+
+// The wide walk's instruction sets this CPU has, for the tests that run each; each it lacks is named as
+// skipped on stdout.
+std::vector<detail::Isa> wideIsasOfThisCpu();
 
 }  // namespace hfe::test
