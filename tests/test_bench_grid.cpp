@@ -116,10 +116,10 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_GT(bvh.embreeBytes(), int64_t(hf->triangleCount()) * 12) << "the monitor must see the index buffer";
     traceRays(bvh.scene(), set, 2, &ref);
   }
-  // dda16 traces the field's 16-bit heights (quantized on purpose: a step is 1/65535 of the relief).
+  // dda16 and dda16-tiled trace the field's 16-bit heights (quantized on purpose: a step is 1/65535 of the relief).
   const Heightfield hf16 = quantizeHeightsLossy(*hf);
   for (Method m : allMethods()) {
-    const BuiltMethod built(d.device, monitor, m == Method::dda16() ? hf16 : *hf, m);
+    const BuiltMethod built(d.device, monitor, tracesSixteenBit(m) ? hf16 : *hf, m);
     std::vector<Hit> hits;
     traceRays(built.scene(), set, 2, &hits);
     built.toPbrtPrimIDs(&hits);
@@ -134,7 +134,7 @@ TEST(BenchMethods, EveryMethodAgreesWithBvhOnASmallField) {
     EXPECT_LE(a.primIDUnexplained, 2u) << methodName(m);
     EXPECT_GT(a.bothHit, 1000u) << methodName(m);
     if (isDda(m))
-      EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (m == Method::dda16() ? 2 : 4))) << methodName(m);
+      EXPECT_GE(built.libraryBytes(), int64_t(hf->sampleCount() * (tracesSixteenBit(m) ? 2 : 4))) << methodName(m);
   }
 }
 

@@ -30,6 +30,9 @@ ChildResult run(std::vector<std::string> args) {
 // How a run ended and what it printed, for a failure's message.
 std::string output(const ChildResult& r) { return r.describe() + "\n" + r.err + r.out; }
 
+// A record of a method that traces the 16-bit heights: dda16, dda16-tiled.
+bool tracesSixteenBit(const json& record) { return record.at("method").get<std::string>().rfind("dda16", 0) == 0; }
+
 class BenchQuick : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -90,11 +93,11 @@ TEST_F(BenchQuick, FiguresHaveTheirFieldsAndAreConsistent) {
     const double bytes = mem.at("embree_bytes").get<double>() + mem.at("library_bytes").get<double>();
     EXPECT_GT(bytes, 0) << id;
     EXPECT_NEAR(mem.at("bytes_per_sample").get<double>(), bytes / r.at("samples").get<double>(), 1e-6) << id;
-    // Every method stores at least the heights: 4 bytes a sample, 2 for dda16's 16-bit ones.
-    EXPECT_GE(mem.at("bytes_per_sample").get<double>(), r.at("method") == "dda16" ? 2.0 : 4.0) << id;
+    // Every method stores at least the heights: 4 bytes a sample, 2 for the 16-bit ones of dda16 and dda16-tiled.
+    EXPECT_GE(mem.at("bytes_per_sample").get<double>(), tracesSixteenBit(r) ? 2.0 : 4.0) << id;
     // The 2.5 B/sample for 16-bit heights, on grids of more than 128 cells a side (smaller ones
     // get the 2x2-block hierarchy by default, 2.7 B/sample more, for speed).
-    if (r.at("method") == "dda16" && std::max(r.at("nx").get<int>(), r.at("ny").get<int>()) - 1 > 128)
+    if (tracesSixteenBit(r) && std::max(r.at("nx").get<int>(), r.at("ny").get<int>()) - 1 > 128)
       EXPECT_LE(mem.at("bytes_per_sample").get<double>(), 2.5) << id;
     EXPECT_GT(r.at("terrain_s").get<double>(), 0) << id;
     EXPECT_GT(r.at("peak_process_bytes").get<double>(), bytes) << id;
@@ -142,7 +145,7 @@ TEST_F(BenchQuick, AccuracyAgainstBvhIsSane) {
       EXPECT_EQ(max, 0.0) << id;
       continue;
     }
-    if (method == "dda16") {
+    if (tracesSixteenBit(r)) {
       // A surface moved by up to half a step (1/131070 of the relief): rays that start just above it, or
       // graze it, meet it at a visibly different t; misses and other triangles stay rare.
       EXPECT_LE(a.at("hit_miss_fraction").get<double>(), 1e-2) << id;
@@ -163,7 +166,7 @@ TEST_F(BenchQuick, Dda16HeightsAreWithinHalfAStepOfTheFloatTerrain) {
   int fbm = 0;
   for (const json& r : doc_.at("records")) {
     const json& h = r.at("heights");
-    if (r.at("method") != "dda16") {
+    if (!tracesSixteenBit(r)) {
       EXPECT_TRUE(h.at("exact").get<bool>());
       EXPECT_EQ(h.at("max_error").get<double>(), 0.0);
       continue;

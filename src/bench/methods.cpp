@@ -39,9 +39,10 @@ detail::WalkConfig scalarWith(Change change) {
 // above 64 cells a side, the scalar 2D DDA up to that (core/walk_config.h). dda-wide and dda-scalar force
 // one walk on every grid; dda-sse2, -avx2 and -avx512 force the wide walk's instruction set (a CPU without
 // it reports the method as an error, not a figure). dda-tiled and dda16-tiled hold the samples in tiles
-// (WalkConfig::tiledSamples), a copy: their estimate includes it, and they are an error where the grid
-// takes the scalar walk. dda-noflat is dda-wide without flat nodes met as planes (WalkConfig::flatNodes),
-// its ratio to dda-wide what they earn. The rows after dda-scalar each turn off (or fix) one
+// (WalkConfig::tiledSamples), a copy: their estimate includes it; they take the wide walk on every grid,
+// as only it reads tiles. dda-noflat is dda-wide without flat nodes met as planes (WalkConfig::flatNodes),
+// its ratio to dda-wide what they earn; dda-rootstart likewise starts every ray at the root
+// (WalkConfig::fastStart). The rows after dda-scalar each turn off (or fix) one
 // of its levers: their ratio to dda-scalar is what that lever earns. Memory estimates: bytes a sample beyond the
 // samples, measured on fBm 4096^2 (docs/BENCHMARKS.md), held and at the build's peak.
 const std::vector<MethodSpec>& methodTable() {
@@ -54,8 +55,9 @@ const std::vector<MethodSpec>& methodTable() {
       {"dda-wide", K::Dda, {0.28, 0.28}, wideWith(Isa::Best)},
       {"dda-noprefetch", K::Dda, {0.28, 0.28}, walkWith([](auto& c) { c.prefetchSamples = false; })},
       {"dda-noflat", K::Dda, {0.27, 0.27}, wideWith(Isa::Best, [](auto& c) { c.flatNodes = false; })},
-      {"dda-tiled", K::Dda, {4.28, 4.28}, walkWith([](auto& c) { c.tiledSamples = true; })},
-      {"dda16-tiled", K::Dda, {2.28, 2.28}, walkWith([](auto& c) { c.tiledSamples = true; }), false, true},
+      {"dda-rootstart", K::Dda, {0.28, 0.28}, wideWith(Isa::Best, [](auto& c) { c.fastStart = false; })},
+      {"dda-tiled", K::Dda, {4.28, 4.28}, wideWith(Isa::Best, [](auto& c) { c.tiledSamples = true; })},
+      {"dda16-tiled", K::Dda, {2.28, 2.28}, wideWith(Isa::Best, [](auto& c) { c.tiledSamples = true; }), false, true},
       {"dda-sse2", K::Dda, {0.28, 0.28}, wideWith(Isa::Sse2)},
       {"dda-avx2", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx2)},
       {"dda-avx512", K::Dda, {0.28, 0.28}, wideWith(Isa::Avx512)},
