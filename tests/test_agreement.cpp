@@ -271,6 +271,18 @@ TEST_F(Agreement, EveryWideIsaAgrees) {
   }
 }
 
+// The wide walk started at the root (WalkConfig::fastStart off, hf_bench's dda-rootstart) traces the same
+// surface, float and 16-bit.
+TEST_F(Agreement, WideWalkFromTheRootAgrees) {
+  const Heightfield hf = fbmField(300, 36, 40);
+  const Heightfield quantized = quantizeHeightsLossy(fbmField(170, 37, 40));
+  SceneSetup setup;
+  setup.walk.walk = detail::WalkConfig::Walk::Wide;
+  setup.walk.fastStart = false;
+  checkTerrain("wide-rootstart", device_.get(), hf, 8000, 1300, setup);
+  checkTerrain("wide16-rootstart", device_.get(), quantized, 6000, 1310, setup);
+}
+
 // Tiled samples (WalkConfig::tiledSamples) for every instruction set, float and 16-bit, on grids whose
 // tiles (4x4) and pages of tiles (32x32) the far edges cut: odd sizes, a grid narrower than one page.
 TEST_F(Agreement, TiledSamplesAgree) {

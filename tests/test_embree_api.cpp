@@ -293,6 +293,13 @@ TEST_F(EmbreeApi, UnsupportedWalkConfigurationsAreErrors) {
   scalarTiled.walk = detail::WalkConfig::Walk::Scalar;
   scalarTiled.tiledSamples = true;
   EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, scalarTiled), Error);
+  // Nor the wide walk's start at the root, nor its flat nodes off.
+  for (auto lever : {&detail::WalkConfig::fastStart, &detail::WalkConfig::flatNodes}) {
+    detail::WalkConfig scalarWithWideLever;
+    scalarWithWideLever.walk = detail::WalkConfig::Walk::Scalar;
+    scalarWithWideLever.*lever = false;
+    EXPECT_THROW(detail::newHeightfieldGeometry(device_.get(), hf, {}, scalarWithWideLever), Error);
+  }
 }
 
 // By default the grid picks the walk: the scalar one up to kScalarGridCells cells a side, the wide one

@@ -31,6 +31,7 @@ struct GeometryData {
   Hierarchy hierarchy;        // the scalar walk's blocks; for the wide walk, the cell axes alone
   WideTree wide;              // the wide walk's nodes; empty for the scalar walk
   bool widePrefetch = false;  // WalkConfig::prefetchSamples, for the wide walk on this grid
+  bool wideFastStart = true;  // WalkConfig::fastStart
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;

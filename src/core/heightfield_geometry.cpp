@@ -90,10 +90,10 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
     throw Error(
         "WalkConfig: an instruction set and tiled samples are the wide walk's; this grid takes the scalar walk "
         "(walk = Walk::Wide forces the wide one)");
-  if (!wide && !config.flatNodes && !config.clipOnly)
+  if (!wide && !(config.flatNodes && config.fastStart) && !config.clipOnly)
     throw Error(
-        "WalkConfig: flatNodes is the wide walk's lever; this grid takes the scalar walk (walk = Walk::Wide "
-        "forces the wide one)");
+        "WalkConfig: flatNodes and fastStart are the wide walk's levers; this grid takes the scalar walk (walk = "
+        "Walk::Wide forces the wide one)");
   if (wide && !detail::isaSupported(config.isa))
     throw Error(std::string("WalkConfig: this CPU cannot run the wide walk for ") + detail::isaName(config.isa));
   auto d = std::make_unique<GeometryData>();
@@ -105,6 +105,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->hierarchy = buildHierarchy(hf, config.blockLevels && !wide, config.finestBlockCells);
   if (wide) d->wide = buildWideTree(hf, config.flatNodes);
   d->widePrefetch = config.prefetchSamples && hf.sampleBytes() > kPrefetchSampleBytes;
+  d->wideFastStart = config.fastStart;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
   const bool tiled = wide && config.tiledSamples;

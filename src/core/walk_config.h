@@ -35,6 +35,10 @@ struct WalkConfig {
   // bit. Each node keeps a mask of its flat children (wide_tree.h; off: dda-noflat). A wide walk lever:
   // off for a grid that takes the scalar walk is an hfe::Error.
   bool flatNodes = true;
+  // The wide walk starts at the smallest node that holds every cell the clipped segment can touch (the
+  // XOR of its end cells' indices gives the level: Mitsuba 0.6's fast start), its range decoded from the
+  // root down; off: at the root (dda-rootstart). Off for a grid that takes the scalar walk is an hfe::Error.
+  bool fastStart = true;
   // Test each visited cell's height range (from its four corners) against the ray before its triangles
   // (off: hf_bench's dda-scalar-nocellbounds).
   bool cellBounds = true;

@@ -44,7 +44,7 @@ HFE_INLINE void segmentCells(const Axis& a, float o, float d, float t0, float t1
 
 template <bool kStats, class Samples, class Counters, class HitPolicy>
 void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& samples, const RayGeom& r, float tnear,
-                  float tfar, bool prefetch, Counters& counters, HitPolicy& policy) {
+                  float tfar, bool prefetch, bool fastStart, Counters& counters, HitPolicy& policy) {
   float tEnter, tExit;
   if (!clipToBox(g, r, tnear, tfar, tEnter, tExit)) return;
   if constexpr (kStats) ++counters.rays;
@@ -62,7 +62,7 @@ void traverseWide(const TraversalGrid& g, const WideTree& tree, const Samples& s
   segmentCells(ax, r.org.x, r.dir.x, tEnter, tExit, tScale, ilo, ihi);
   segmentCells(ay, r.org.y, r.dir.y, tEnter, tExit, tScale, jlo, jhi);
   const uint32_t differ = (ilo ^ ihi) | (jlo ^ jhi);
-  int level = 1;
+  int level = fastStart ? 1 : tree.levels;
   while (level < tree.levels && (differ >> (2 * level)) != 0) ++level;
   float lo = g.zmin, hi = g.zmax;
   for (int l = tree.levels; l > level; --l) {
@@ -226,7 +226,7 @@ struct WideWalk {
   template <bool kStats, class Samples, class Counters, class HitPolicy>
   static void trace(const GeometryData& d, const Samples& samples, const RayGeom& r, float tnear, float tfar,
                     Counters& counters, HitPolicy& policy) {
-    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, counters, policy);
+    traverseWide<kStats>(d.grid(), d.wide, samples, r, tnear, tfar, d.widePrefetch, d.wideFastStart, counters, policy);
   }
 };
 
