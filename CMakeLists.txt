@@ -45,7 +45,10 @@ endif()
 # because both src/ and tests/ use their targets; CLI11, nlohmann-json and GoogleTest by their folders.
 find_package(embree 3 REQUIRED)  # the core
 if(HFE_BUILD_IO)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenImageIO.cmake)  # hfembree_io, the tracer's textures, io tests
+  find_package(PNG REQUIRED)  # hfembree_io's PNG files (Debian libpng-dev)
+  find_package(OpenEXR CONFIG REQUIRED)  # hfembree_io's EXR files (Debian libopenexr-dev)
+  # Every other image format: hfembree_io's plugin (loaded at run time) and the tests, as their oracle.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/OpenImageIO.cmake)
   find_package(fmt REQUIRED)  # the numbers in messages, of hfembree_io and the tools (Debian libfmt-dev)
 endif()
 if(HFE_BUILD_TOOLS OR HFE_BUILD_TESTS OR hfe_build_python)

@@ -17,8 +17,9 @@ pybind11_add_module(_hfembree MODULE NO_EXTRAS module.cpp)
 # hfe_util: the ray batches (tbb::parallel_for) and Embree's memory monitor.
 target_link_libraries(_hfembree PRIVATE hfembree hfe_util embree TBB::tbb)
 if(TARGET hfembree_io)
-  # load(), load_raw() and write_image() need the loaders and OpenImageIO.
-  target_link_libraries(_hfembree PRIVATE hfembree_io OpenImageIO::OpenImageIO)
+  # load(), load_raw() and write_image() need the loaders (OpenImageIO only through their plugin, loaded
+  # on the first image that is neither PNG nor EXR: `import hfembree` does not load it).
+  target_link_libraries(_hfembree PRIVATE hfembree_io)
   target_compile_definitions(_hfembree PRIVATE HFE_PYTHON_WITH_IO=1)
 endif()
 target_compile_definitions(_hfembree PRIVATE HFE_VERSION="${PROJECT_VERSION}")
@@ -63,7 +64,7 @@ if(HFE_BUILD_TESTS)
   set(hfe_py_test_dir ${PROJECT_SOURCE_DIR}/tests/python)
   set(hfe_py_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "HFE_SHARED_DIR_DEFAULT=${HFE_SHARED_DIR}"
                       "HFE_PYTHON_BUILD_DIR=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1")
-  foreach(name agreement inputs io example_shadows hit_point)
+  foreach(name agreement inputs io startup example_shadows hit_point)
     add_test(NAME python.${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${hfe_py_test_dir}/test_${name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -8,7 +8,7 @@
 #ifdef HFE_PYTHON_WITH_IO
 #include <hfembree/io.h>
 
-#include <OpenImageIO/imageio.h>
+#include <hfembree/image_file.h>
 #endif
 
 #include "util/memory_monitor.h"
@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -394,7 +395,7 @@ hfe::io::RasterOptions rasterOptions(const std::string& voids, float voidFill, s
 }
 
 // pixels: (h, w) or (h, w, c) with c in 1..4, uint8, uint16 or float32/float64 (written as float), row 0 at
-// the top of the image. The format comes from the file extension (OpenImageIO).
+// the top of the image. The format comes from the file extension (<hfembree/image_file.h>).
 void writeImage(const std::filesystem::path& path, py::object pixels) {
   py::array a = py::array::ensure(pixels);
   if (!a) argError("pixels", "expected an array");
@@ -403,33 +404,28 @@ void writeImage(const std::filesystem::path& path, py::object pixels) {
   const int channels = a.ndim() == 3 ? int(a.shape(2)) : 1;
   if (channels < 1 || channels > 4) argError("pixels", "expected 1 to 4 channels, got shape " + shapeText(a));
   if (a.shape(0) < 1 || a.shape(1) < 1) argError("pixels", "is empty: shape " + shapeText(a));
-  OIIO::TypeDesc type;
+  hfe::io::ImageFile image;
   py::array data;
   if (py::isinstance<py::array_t<uint8_t>>(a)) {
-    type = OIIO::TypeDesc::UINT8;
+    image.header.type = hfe::io::PixelType::UInt8;
     data = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
   } else if (py::isinstance<py::array_t<uint16_t>>(a)) {
-    type = OIIO::TypeDesc::UINT16;
+    image.header.type = hfe::io::PixelType::UInt16;
     data = py::array_t<uint16_t, py::array::c_style | py::array::forcecast>::ensure(a);
   } else if (a.dtype().kind() == 'f') {
-    type = OIIO::TypeDesc::FLOAT;
+    image.header.type = hfe::io::PixelType::Float;
     data = FloatArray::ensure(a);
   } else {
     argError("pixels", "expected dtype uint8, uint16, float32 or float64, got " + dtypeText(a));
   }
+  image.header.width = uint32_t(a.shape(1));
+  image.header.height = uint32_t(a.shape(0));
+  image.header.channels = uint32_t(channels);
+  image.pixels.resize(size_t(data.nbytes()));
+  std::memcpy(image.pixels.data(), data.data(), image.pixels.size());
   const std::string file = path.string();
-  const int w = int(a.shape(1)), h = int(a.shape(0));
-  OIIO::ImageSpec spec(w, h, channels, type);
-  const void* ptr = data.data();
   py::gil_scoped_release release;
-  auto out = OIIO::ImageOutput::create(file);
-  if (!out) throw hfe::Error(file + ": cannot write images of this type: " + OIIO::geterror());
-  if (!out->open(file, spec) || !out->write_image(type, ptr) || !out->close()) {
-    const std::string why = out->geterror();
-    out.reset();
-    std::remove(file.c_str());  // no partial file left behind
-    throw hfe::Error(file + ": cannot write image: " + why);
-  }
+  hfe::io::writeImageFile(file, image);
 }
 #endif
 
@@ -609,7 +605,7 @@ NaN: select hits.hit before tracing, as intersect() rejects NaN origins.)");
        py::arg("path"), py::arg("voids") = "error", py::arg("void_fill") = 0.0f, py::arg("spacing") = py::none(),
        py::arg("height_scale") = py::none(), py::arg("height_offset") = py::none(), py::arg("channel") = 0,
        R"(A Heightfield from a terrain file, by extension: .pbrt (Shape "heightfield"), .hgt (SRTM), otherwise an
-image through OpenImageIO (PNG, TIFF, GeoTIFF, EXR, ...), with the file's placement (hfe::io's rules:
+image (PNG, EXR, and through OpenImageIO TIFF, GeoTIFF, ...), with the file's placement (hfe::io's rules:
 raster row 0 is north, +x east, +y north; SRTM in metres).
 
 voids: 'error' (default), 'constant' (void_fill) or 'interpolate' for SRTM/int16 no-data (-32768).
@@ -630,7 +626,8 @@ A missing or malformed file raises hfembree.Error naming it.)")
           "A Heightfield from raw little-endian float32 samples in raster order (row 0 north); the file size "
           "must be 4*nx*ny bytes.")
       .def("write_image", &writeImage, py::arg("path"), py::arg("pixels"),
-           R"(Writes pixels as an image through OpenImageIO, the format by extension (.png, .tif, .exr, ...).
+           R"(Writes pixels as an image, the format by extension: .png (libpng), .exr (OpenEXR), others (.tif, ...)
+through OpenImageIO.
 
 pixels: (h, w) or (h, w, channels) with 1 to 4 channels; uint8, uint16, or float (written as float32).
 Row 0 is the top of the image: for a map of a Heightfield (row j = y, south first) pass a[::-1] to put

@@ -4,7 +4,7 @@
 # scripts/check-format.sh; qemu-user: the qemu_nehalem tests run test binaries as a CPU without AVX, and skip
 # without it).
 set -euo pipefail
-packages=(cmake g++ make libembree-dev libtbb-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang clang-format qemu-user)
+packages=(cmake g++ make libembree-dev libtbb-dev libpng-dev libopenexr-dev libopenimageio-dev openimageio-tools libgtest-dev libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox pybind11-dev python3-dev python3-numpy python3-pytest clang clang-format qemu-user)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

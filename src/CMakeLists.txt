@@ -44,6 +44,7 @@ target_link_libraries(hfembree_internal INTERFACE hfembree)
 # tools' mains among them (hf_terrain in terrain/, hf_bench in bench/). hfe_util (shared helpers) serves
 # the tools, the tests and the Python module; hfe_terrain (the fBm generator) the tools and the tests.
 if(HFE_BUILD_IO)
+  set(hfe_oiio_plugin_dir ${CMAKE_INSTALL_LIBDIR}/hfembree)  # the installed OpenImageIO plugin's folder
   add_subdirectory(io)
 endif()
 if(HFE_BUILD_TOOLS)
@@ -67,7 +68,7 @@ if(HFE_BUILD_TOOLS)
 endif()
 
 # The installed package: hfembree::hfembree (needs Embree), and the component io, hfembree::io (needs
-# OpenImageIO), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
+# libpng, OpenEXR and fmt; its plugin hfembree_oiio, which links OpenImageIO, in <libdir>/hfembree), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
 # install component "hfembree" (cmake --install build --component hfembree: the C++ package alone).
 if(HFE_INSTALL)
   include(CMakePackageConfigHelpers)
@@ -86,9 +87,10 @@ if(HFE_INSTALL)
   hfe_install_library(hfembree hfembree.h hfembreeTargets)
   if(TARGET hfembree_io)
     hfe_install_library(hfembree_io io.h hfembreeIoTargets)
-    # The installed io component repairs Debian 12's OpenImageIO target as the build does.
-    install(FILES ${PROJECT_SOURCE_DIR}/cmake/OpenImageIO.cmake DESTINATION ${hfe_cmake_dir}
-      RENAME hfembreeFindOpenImageIO.cmake COMPONENT hfembree)
+    install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/image_file.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree
+      COMPONENT hfembree)
+    # Where image_plugin.cpp looks for it once installed (src/io/CMakeLists.txt).
+    install(TARGETS hfembree_oiio LIBRARY DESTINATION ${hfe_oiio_plugin_dir} COMPONENT hfembree)
   endif()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hfembreeConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake

@@ -29,6 +29,18 @@ if(TARGET hfe_bench)
   include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)
 endif()
 
+# No program or module links OpenImageIO: only its plugin does (check_startup_libraries.cmake). The Python
+# module's start-up is python.startup's.
+if(TARGET viewer_offline)
+  set(hfe_startup_files $<TARGET_FILE:viewer_offline> $<TARGET_FILE:hf_terrain> $<TARGET_FILE:hf_bench>)
+  if(hfe_build_python)
+    list(APPEND hfe_startup_files $<TARGET_FILE:_hfembree>)
+  endif()
+  add_test(NAME startup.no_openimageio
+    COMMAND ${CMAKE_COMMAND} "-DFILES=$<JOIN:${hfe_startup_files},|>" -DPLUGIN=$<TARGET_FILE:hfembree_oiio>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_startup_libraries.cmake)
+endif()
+
 # Outside projects that use hfembree as an Embree application would (tests/consumer/), both ways, each
 # running consumer (a ray against the reference mesh) and consumer_vertices (hf.vertex() bit for bit
 # against the library's geometries). Only meaningful for an unsanitized build, whose flags a consumer

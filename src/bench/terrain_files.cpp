@@ -2,7 +2,7 @@
 
 #include <hfembree/io.h>
 
-#include "util/file_names.h"
+#include "io/file_names.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -42,7 +42,7 @@ void reliefTenth(io::HeightGrid* g) {
 }  // namespace
 
 Terrain loadTerrainFile(const TerrainSpec& spec) {
-  const std::string ext = util::lowerExtension(spec.path);
+  const std::string ext = io::lowerExtension(spec.path);
   Terrain t;
   t.name = spec.name;
   io::HeightGrid g;

@@ -1,6 +1,7 @@
 // HeightGrid to the core's Heightfield (float or 16-bit), scaling, and loading by file extension.
 #include <hfembree/io.h>
 
+#include "io/file_names.h"
 #include "io/float_text.h"
 
 #include <algorithm>
@@ -103,8 +104,7 @@ Placement unitSquarePlacement(uint32_t nx, uint32_t ny) {
 }
 
 HeightGrid loadHeightGrid(const std::string& path, const RasterOptions& options) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".pbrt") return loadPbrtHeightfield(path);
   if (ext == ".hgt") return loadSrtmHgt(path, options);
   if (ext == ".hfe") return loadHfe(path, options);

@@ -1,12 +1,12 @@
-// Greyscale images as heightfields through OpenImageIO: reading any format it knows, writing 16-bit PNG
+// Greyscale images as heightfields: reading any format <hfembree/image_file.h> reads, writing 16-bit PNG
 // (with its scale recorded) and float32 TIFF.
+#include <hfembree/image_file.h>
 #include <hfembree/io.h>
-
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -21,31 +21,33 @@ constexpr const char* kScaleAttr = "hfembree:HeightScale";
 constexpr const char* kOffsetAttr = "hfembree:HeightOffset";
 
 // A float recorded as text by writePng16, if present and well formed.
-std::optional<float> recordedFloat(const OIIO::ImageSpec& spec, const char* name) {
-  const std::string text = spec.get_string_attribute(name);
+std::optional<float> recordedFloat(const ImageFile& image, const char* name) {
+  const std::string* text = image.textValue(name);
+  if (!text) return {};
   float v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return {};
+  const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), v);
+  if (text->empty() || ec != std::errc() || end != text->data() + text->size() || !std::isfinite(v)) return {};
   return v;
 }
 
-// Integers are kept as integers (16-bit grids where they fit); uint32 may exceed int32 and is read as
-// float values, as before. int16 images use SRTM's no-data value, -32768, for voids.
+// One channel of the interleaved pixels. Integers are kept as integers (16-bit grids where they fit);
+// uint32 may exceed int32 and is read as float values, as before. int16 images use SRTM's no-data value,
+// -32768, for voids.
 template <typename T>
-void readInteger(OIIO::ImageInput& in, const std::string& path, int channel, OIIO::TypeDesc type,
-                 detail::RasterSamples& raster) {
+void readChannel(const ImageFile& image, int channel, detail::RasterSamples& raster) {
   const size_t n = size_t(raster.width) * raster.height;
-  std::vector<T> data(n);
-  if (!in.read_image(0, 0, channel, channel + 1, type, data.data()))
-    throw Error(path + ": cannot read image data: " + in.geterror());
-  if constexpr (std::is_same_v<T, uint32_t>) {
-    raster.values.assign(data.begin(), data.end());
+  const size_t stride = image.header.channels;
+  const T* data = image.samples<T>() + channel;
+  if constexpr (std::is_same_v<T, uint32_t> || std::is_same_v<T, float>) {
+    raster.values.resize(n);
+    for (size_t k = 0; k < n; ++k) raster.values[k] = float(data[k * stride]);
   } else {
-    raster.integers.assign(data.begin(), data.end());
+    raster.integers.resize(n);
+    for (size_t k = 0; k < n; ++k) raster.integers[k] = data[k * stride];
   }
   if constexpr (std::is_same_v<T, int16_t>) {
     raster.isVoid.resize(n);
-    for (size_t k = 0; k < n; ++k) raster.isVoid[k] = data[k] == std::numeric_limits<int16_t>::min();
+    for (size_t k = 0; k < n; ++k) raster.isVoid[k] = data[k * stride] == std::numeric_limits<int16_t>::min();
   }
 }
 
@@ -69,59 +71,31 @@ std::vector<T> rasterRows(const HeightGrid& grid, F convert) {
   return out;
 }
 
-void writeImage(const std::string& path, const OIIO::ImageSpec& spec, const void* data) {
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw Error(path + ": cannot write images of this type: " + OIIO::geterror());
-  if (!out->open(path, spec) || !out->write_image(spec.format, data) || !out->close()) {
-    const std::string why = out->geterror();
-    out.reset();
-    std::remove(path.c_str());  // no partial file left behind
-    throw Error(path + ": cannot write image: " + why);
-  }
-}
-
 }  // namespace
 
 HeightGrid loadImageHeightfield(const std::string& path, const RasterOptions& options) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw Error(path + ": cannot open file");
-    std::fclose(f);
-    throw Error(path + ": cannot read as an image: " + OIIO::geterror());
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.depth > 1 || spec.deep) throw Error(path + ": volume and deep images are not heightfields");
-  if (options.channel < 0 || options.channel >= spec.nchannels)
-    throw Error(path + ": has " + std::to_string(spec.nchannels) + " channel(s), channel " +
-                std::to_string(options.channel) + " asked for");
-  detail::checkRasterSize(path, uint64_t(std::max(spec.width, 0)), uint64_t(std::max(spec.height, 0)));
-
+  // Sizes and the channel are checked before the pixels are read.
+  const ImageFile image = readImageFile(path, [&](const std::string& p, const ImageHeader& h) {
+    if (options.channel < 0 || uint32_t(options.channel) >= h.channels)
+      throw Error(p + ": has " + std::to_string(h.channels) + " channel(s), channel " +
+                  std::to_string(options.channel) + " asked for");
+    detail::checkRasterSize(p, h.width, h.height);
+  });
   detail::RasterSamples raster;
-  raster.width = uint32_t(spec.width);
-  raster.height = uint32_t(spec.height);
-  // Integer types are read as their integers (OpenImageIO would normalise them to [0, 1] as floats).
-  const OIIO::TypeDesc type = spec.channelformat(options.channel);
-  switch (type.basetype) {
-    case OIIO::TypeDesc::UINT8: readInteger<uint8_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::INT8: readInteger<int8_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::UINT16: readInteger<uint16_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::INT16: readInteger<int16_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::UINT32: readInteger<uint32_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::INT32: readInteger<int32_t>(*in, path, options.channel, type, raster); break;
-    case OIIO::TypeDesc::HALF:
-    case OIIO::TypeDesc::FLOAT:
-    case OIIO::TypeDesc::DOUBLE:
-      raster.values.resize(size_t(raster.width) * raster.height);
-      if (!in->read_image(0, 0, options.channel, options.channel + 1, OIIO::TypeDesc::FLOAT, raster.values.data()))
-        throw Error(path + ": cannot read image data: " + in->geterror());
-      break;
-    default: throw Error(path + ": unsupported sample type " + std::string(type.c_str()));
+  raster.width = image.header.width;
+  raster.height = image.header.height;
+  switch (image.header.type) {
+    case PixelType::UInt8: readChannel<uint8_t>(image, options.channel, raster); break;
+    case PixelType::Int8: readChannel<int8_t>(image, options.channel, raster); break;
+    case PixelType::UInt16: readChannel<uint16_t>(image, options.channel, raster); break;
+    case PixelType::Int16: readChannel<int16_t>(image, options.channel, raster); break;
+    case PixelType::UInt32: readChannel<uint32_t>(image, options.channel, raster); break;
+    case PixelType::Int32: readChannel<int32_t>(image, options.channel, raster); break;
+    case PixelType::Float: readChannel<float>(image, options.channel, raster); break;
   }
-  const float scale = options.heightScale.value_or(recordedFloat(spec, kScaleAttr).value_or(1.0f));
-  const float offset = options.heightOffset.value_or(recordedFloat(spec, kOffsetAttr).value_or(0.0f));
+  const float scale = options.heightScale.value_or(recordedFloat(image, kScaleAttr).value_or(1.0f));
+  const float offset = options.heightOffset.value_or(recordedFloat(image, kOffsetAttr).value_or(0.0f));
   const float spacing = options.spacing.value_or(1.0f);
-  in->close();
   return detail::gridFromRaster(path, std::move(raster), scale, offset, spacing, spacing, options);
 }
 
@@ -142,20 +116,26 @@ void writePng16(const std::string& path, const HeightGrid& grid) {
     data = rasterRows<uint16_t>(
         grid, [&](float h) { return uint16_t(std::clamp(std::lround((double(h) - offset) / scale), 0l, 65535l)); });
   }
-  OIIO::ImageSpec spec(int(grid.nx), int(grid.ny), 1, OIIO::TypeDesc::UINT16);
-  spec.attribute(kScaleAttr, detail::floatText(scale));
-  spec.attribute(kOffsetAttr, detail::floatText(offset));
-  spec.attribute("ImageDescription", "hfembree heights: height = " + detail::floatText(offset) + " + " +
-                                         detail::floatText(scale) + " * value; row 0 is north");
-  writeImage(path, spec, data.data());
+  ImageFile image;
+  image.header = {grid.nx, grid.ny, 1, PixelType::UInt16};
+  image.pixels.resize(data.size() * sizeof(uint16_t));
+  std::memcpy(image.pixels.data(), data.data(), image.pixels.size());
+  image.text = {{kScaleAttr, detail::floatText(scale)},
+                {kOffsetAttr, detail::floatText(offset)},
+                {"ImageDescription", "hfembree heights: height = " + detail::floatText(offset) + " + " +
+                                         detail::floatText(scale) + " * value; row 0 is north"}};
+  writeImageFile(path, image);
 }
 
 void writeFloatTiff(const std::string& path, const HeightGrid& grid) {
   checkWritable(path, grid);
   const std::vector<float> data = rasterRows<float>(grid, [](float h) { return h; });
-  OIIO::ImageSpec spec(int(grid.nx), int(grid.ny), 1, OIIO::TypeDesc::FLOAT);
-  spec.attribute("ImageDescription", "hfembree heights; row 0 is north");
-  writeImage(path, spec, data.data());
+  ImageFile image;
+  image.header = {grid.nx, grid.ny, 1, PixelType::Float};
+  image.pixels.resize(data.size() * sizeof(float));
+  std::memcpy(image.pixels.data(), data.data(), image.pixels.size());
+  image.text = {{"ImageDescription", "hfembree heights; row 0 is north"}};
+  writeImageFile(path, image);
 }
 
 }  // namespace hfe::io

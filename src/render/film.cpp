@@ -2,13 +2,13 @@
 
 #include <hfembree/hfembree.h>
 
-#include <OpenImageIO/imageio.h>
+#include <hfembree/image_file.h>
 
-#include "util/file_names.h"
+#include "io/file_names.h"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <cstring>
 
 namespace hfe::render {
 
@@ -23,43 +23,38 @@ uint8_t toSrgb8(float v) {
 }  // namespace
 
 bool isSupportedOutput(const std::string& path) {
-  const std::string e = util::lowerExtension(path);
+  const std::string e = io::lowerExtension(path);
   return e == ".exr" || e == ".png";
 }
 
 void writeImage(const std::string& path, const Image& image) {
-  const bool png = util::lowerExtension(path) == ".png";
   if (!isSupportedOutput(path)) throw Error(path + ": unsupported output format (use .exr or .png)");
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw Error(path + ": cannot write: " + OIIO::geterror());
-  OIIO::ImageSpec spec(image.width, image.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-  if (!out->open(path, spec)) throw Error(path + ": cannot write: " + out->geterror());
-  bool ok;
+  const bool png = io::lowerExtension(path) == ".png";
+  io::ImageFile file;
+  file.header = {uint32_t(image.width), uint32_t(image.height), 3, png ? io::PixelType::UInt8 : io::PixelType::Float};
   if (png) {
-    std::vector<uint8_t> data(image.pixels.size() * 3);
+    file.pixels.resize(image.pixels.size() * 3);
+    uint8_t* data = file.samples<uint8_t>();
     for (size_t i = 0; i < image.pixels.size(); ++i) {
       data[3 * i] = toSrgb8(image.pixels[i].r);
       data[3 * i + 1] = toSrgb8(image.pixels[i].g);
       data[3 * i + 2] = toSrgb8(image.pixels[i].b);
     }
-    ok = out->write_image(OIIO::TypeDesc::UINT8, data.data());
   } else {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
+    file.pixels.resize(image.pixels.size() * sizeof(Rgb));
+    std::memcpy(file.pixels.data(), image.pixels.data(), file.pixels.size());
   }
-  if (!ok || !out->close()) throw Error(path + ": cannot write: " + out->geterror());
+  io::writeImageFile(path, file);
 }
 
 Image readImage(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw Error(path + ": cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int nc = spec.nchannels;
-  std::vector<float> data(size_t(spec.width) * size_t(spec.height) * size_t(nc));
-  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, data.data()))
-    throw Error(path + ": cannot read image: " + in->geterror());
-  Image img{spec.width, spec.height, std::vector<Rgb>(size_t(spec.width) * size_t(spec.height))};
+  const io::ImageFile file = io::readImageFile(path);
+  const std::vector<float> data = io::floatSamples(file);
+  const size_t nc = file.header.channels;
+  Image img{int(file.header.width), int(file.header.height),
+            std::vector<Rgb>(size_t(file.header.width) * file.header.height)};
   for (size_t i = 0; i < img.pixels.size(); ++i) {
-    const float* p = &data[i * size_t(nc)];
+    const float* p = &data[i * nc];
     img.pixels[i] = nc >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
   }
   return img;

@@ -1,5 +1,5 @@
 // The image: pbrt's box filter of width 0.5 (each pixel the mean of its own samples) and the output file,
-// chosen by extension: .exr linear float RGB, .png sRGB 8-bit (through OpenImageIO).
+// chosen by extension: .exr linear float RGB (OpenEXR), .png sRGB 8-bit (libpng).
 #pragma once
 
 #include "render/spectrum.h"

@@ -1,6 +1,6 @@
 #include "render/textures.h"
 
-#include <OpenImageIO/imageio.h>
+#include <hfembree/image_file.h>
 
 #include <cmath>
 
@@ -88,20 +88,25 @@ class ImageTexture final : public Texture {
 }
 
 std::unique_ptr<Texture> loadImage(const TextureDesc& d, size_t* bytes) {
-  auto in = OIIO::ImageInput::open(d.path);
-  if (!in) fail(d, "cannot read image " + d.path + ": " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  if (w < 1 || h < 1 || nc < 1 || int64_t(w) * h > (int64_t(1) << 28))
-    fail(d, "image " + d.path + " has an unusable size");
-  // Straight into the texels: RGB of a colour image, or its one channel replicated.
+  io::ImageFile file;
+  try {
+    file = io::readImageFile(d.path, [](const std::string& path, const io::ImageHeader& h) {
+      if (int64_t(h.width) * h.height > (int64_t(1) << 28))
+        throw Error(path + ": " + std::to_string(h.width) + "x" + std::to_string(h.height) + " is too large a texture");
+    });
+  } catch (const Error& e) {
+    fail(d, std::string("cannot read image: ") + e.what());
+  }
+  const int w = int(file.header.width), h = int(file.header.height);
+  const size_t nc = file.header.channels;
+  const std::vector<float> samples = io::floatSamples(file);
+  // RGB of a colour image, or its one channel replicated.
   std::vector<Rgb> texels(size_t(w) * size_t(h));
-  const int channels = nc >= 3 ? 3 : 1;
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, texels.data(),
-                      channels == 3 ? OIIO::AutoStride : OIIO::stride_t(sizeof(Rgb))))
-    fail(d, "cannot read image " + d.path + ": " + in->geterror());
+  for (size_t i = 0; i < texels.size(); ++i) {
+    const float* p = &samples[i * nc];
+    texels[i] = nc >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
+  }
   for (Rgb& c : texels) {
-    if (channels == 1) c = Rgb(c.r);
     if (d.gamma) c = {std::pow(c.r, 2.2f), std::pow(c.g, 2.2f), std::pow(c.b, 2.2f)};
     c = c * d.scale;
     // A float texture holds the image's luminance, as pbrt-v2 converts it.

@@ -1,5 +1,5 @@
-// Textures evaluated at a surface's (u, v): constant, 2D checkerboard and imagemap (read through
-// OpenImageIO, bilinear lookups with pbrt-v2's texel centres and wrap modes; t = 0 is the image's top row,
+// Textures evaluated at a surface's (u, v): constant, 2D checkerboard and imagemap (read by
+// <hfembree/image_file.h>, bilinear lookups with pbrt-v2's texel centres and wrap modes; t = 0 is the image's top row,
 // as pbrt-v2 stores it).
 #pragma once
 

@@ -11,7 +11,7 @@ target_compile_options(hfe_terrain PRIVATE -ffp-contract=off -Wall -Wextra)
 #   build/viewer_offline data/demo.pbrt -I build/data -o demo.png
 if(HFE_BUILD_TOOLS)
   add_executable(hf_terrain hf_terrain.cpp)
-  target_link_libraries(hf_terrain PRIVATE hfe_terrain hfe_util hfembree_io CLI11::CLI11 fmt::fmt)
+  target_link_libraries(hf_terrain PRIVATE hfe_terrain hfe_util hfembree_io hfembree_io_internal CLI11::CLI11 fmt::fmt)
   target_compile_options(hf_terrain PRIVATE -Wall -Wextra)
   set_target_properties(hf_terrain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})  # build/hf_terrain
   set(hfe_demo_dir ${PROJECT_BINARY_DIR}/data)

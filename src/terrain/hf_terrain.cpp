@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "io/file_names.h"
 #include "terrain/fbm.h"
 #include "terrain/presets.h"
-#include "util/file_names.h"
 
 namespace {
 
@@ -60,7 +60,7 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
                  "uint16 with --16bit)")
       ->required()
       ->check([](const std::string& path) {
-        const std::string ext = hfe::util::lowerExtension(path);
+        const std::string ext = hfe::io::lowerExtension(path);
         return ext == ".pbrt" || ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".hfe"
                    ? std::string()
                    : "the output must end in .pbrt, .png, .tif, .tiff or .hfe: " + path;
@@ -72,7 +72,7 @@ bool parseArgs(int argc, char** argv, Options* o, int* exitCode) {
   try {
     app.parse(argc, argv);
     if (o->sixteenBit) {
-      const std::string ext = hfe::util::lowerExtension(o->output);
+      const std::string ext = hfe::io::lowerExtension(o->output);
       if (ext == ".png")
         throw CLI::ValidationError("--16bit",
                                    "writes a uint16 .hfe only; a .png is already 16-bit, with its own "
@@ -137,7 +137,7 @@ float quantizeGrid(hfe::io::HeightGrid& grid, float* lo, float* hi) {
 int main(int argc, char** argv) {
   Options o;
   if (int code = 0; !parseArgs(argc, argv, &o, &code)) return code;
-  const std::string ext = hfe::util::lowerExtension(o.output);
+  const std::string ext = hfe::io::lowerExtension(o.output);
   try {
     hfe::io::HeightGrid grid;
     grid.nx = o.params.nx;

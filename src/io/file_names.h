@@ -1,11 +1,11 @@
-// File names the tools dispatch on.
+// File names the loaders, the writers and the tools dispatch on.
 #pragma once
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <string>
 
-namespace hfe::util {
+namespace hfe::io {
 
 // The extension with its dot, lower case: "x/Y.PNG" gives ".png".
 inline std::string lowerExtension(const std::filesystem::path& path) {
@@ -14,4 +14,4 @@ inline std::string lowerExtension(const std::filesystem::path& path) {
   return e;
 }
 
-}  // namespace hfe::util
+}  // namespace hfe::io
