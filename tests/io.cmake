@@ -9,3 +9,7 @@ hfe_add_test(test_io_raster SOURCES test_io_raster.cpp LIBS hfembree_io OpenImag
 hfe_add_test(test_io_mosaic SOURCES test_io_mosaic.cpp LIBS hfembree_io)
 hfe_add_test(test_io_binary SOURCES test_io_binary.cpp LIBS hfembree_io)
 hfe_add_test(test_io_16bit SOURCES test_io_16bit.cpp LIBS hfembree_io OpenImageIO::OpenImageIO)
+# The PNG and EXR readers and writers (libpng, OpenEXR) against OpenImageIO, the oracle; libpng and
+# OpenEXR directly for the files OpenImageIO does not write (palettes, sub-8-bit grey, absurd headers).
+hfe_add_test(test_image_files SOURCES test_image_files.cpp
+             LIBS hfembree_io hfembree_io_internal OpenImageIO::OpenImageIO PNG::PNG OpenEXR::OpenEXR)
