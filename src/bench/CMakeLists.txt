@@ -40,8 +40,7 @@ add_dependencies(hf_bench viewer_offline)
 set_target_properties(hf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})  # build/hf_bench
 
 # hf_profile: one ray set through one method, for callgrind (scripts/count-instructions.sh). Linked as
-# needed, so that what it does not call (the loaders, the tracer, OpenImageIO) is not loaded either:
-# valgrind cannot start a program that loads Debian's OpenImageIO.
+# needed, so that what it does not call (the tracer) is not loaded either.
 add_executable(hf_profile hf_profile.cpp)
 target_link_libraries(hf_profile PRIVATE hfe_bench hfe_util)
 target_link_options(hf_profile PRIVATE -Wl,--as-needed)

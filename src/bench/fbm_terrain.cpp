@@ -1,5 +1,4 @@
-// The bench's fBm terrains, in a file of their own: hf_profile links them without the loaders of files
-// and scenes (and so without OpenImageIO, which valgrind cannot start).
+// The fBm part of loadTerrain (terrains.cpp); terrain_files.cpp reads the terrain files.
 #include "bench/terrains.h"
 #include "terrain/fbm.h"
 
