@@ -50,7 +50,7 @@ ImageDifference compareImages(const Image& a, const Image& b, float offThreshold
 ImageError imageError(const Image& a, const Image& b) {
   requireSameSize(a, b);
   if (a.pixels.empty()) throw Error("empty image");
-  double se = 0, rel = 0;
+  double se = 0, rel = 0, abs = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const float p[3] = {a.pixels[i].r, a.pixels[i].g, a.pixels[i].b};
     const float q[3] = {b.pixels[i].r, b.pixels[i].g, b.pixels[i].b};
@@ -58,10 +58,11 @@ ImageError imageError(const Image& a, const Image& b) {
       const double d = double(p[c]) - double(q[c]);
       se += d * d;
       rel += d * d / (double(q[c]) * q[c] + 0.01);
+      abs += std::fabs(d);
     }
   }
   const double n = 3.0 * double(a.pixels.size());
-  return {std::sqrt(se / n), rel / n};
+  return {std::sqrt(se / n), rel / n, abs / n};
 }
 
 size_t countDifferingPixels(const Image& a, const Image& b) {

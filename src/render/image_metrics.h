@@ -20,11 +20,12 @@ struct ImageDifference {
 ImageDifference compareImages(const Image& a, const Image& b, float offThreshold = 0.05f,
                               const std::vector<uint8_t>& mask = {});
 
-// RMSE and relMSE over the pixels and channels of a against the reference b (same size, else hfe::Error;
-// unclamped values). relMSE is the mean of (a-b)^2 / (b^2 + 0.01), pbrt's and the denoising literature's
-// relative error.
+// RMSE, relMSE and the mean absolute error over the pixels and channels of a against the reference b (same
+// size, else hfe::Error; unclamped values). relMSE is the mean of (a-b)^2 / (b^2 + 0.01), pbrt's and the
+// denoising literature's relative error; the mean absolute error, |a-b| averaged, is idiff's "mean error",
+// the figure hf_bench --pbrt reports against the pbrt-v2 references.
 struct ImageError {
-  double rmse = 0, relMse = 0;
+  double rmse = 0, relMse = 0, meanAbs = 0;
 };
 ImageError imageError(const Image& a, const Image& b);
 
