@@ -20,12 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
 // Removes a folder it was given when it goes (empty: nothing).
 struct RemovedAfterwards {
   fs::path dir;
@@ -45,12 +39,26 @@ std::string tail(const std::string& text, const char* name) {
 
 std::string outputTails(const util::ChildResult& c) { return tail(c.err, "stderr") + tail(c.out, "stdout"); }
 
-// Runs args[0] with the rest as its arguments (util::runChild: stdin from /dev/null, stdout and stderr
-// captured, the wall clock from just before the spawn to the child's exit). A child that fails, or is
-// still running after timeoutSeconds and killed, throws.
-util::ChildResult runChild(const std::vector<std::string>& args, double timeoutSeconds) {
+const char* verdict(bool met) { return met ? "met" : "MISSED"; }
+
+}  // namespace
+
+bool isExecutable(const fs::path& p) {
+  std::error_code ec;
+  return !p.empty() && fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+util::ChildResult runMeasuredChild(const std::vector<std::string>& args, double timeoutSeconds,
+                                   const fs::path& workDir) {
   util::ChildOptions options;
   options.timeoutSeconds = timeoutSeconds;
+  options.workDir = workDir;
   util::ChildResult child = util::runChild(args, options);
   if (child.timedOut)
     throw Error(util::commandLine(args) + ": still running after " + fmt::format("{:g}", timeoutSeconds) +
@@ -59,8 +67,7 @@ util::ChildResult runChild(const std::vector<std::string>& args, double timeoutS
   return child;
 }
 
-// The one "time" line of a run's stdout.
-TracerPhases phasesOf(const util::ChildResult& child, const std::vector<std::string>& args) {
+TracerPhases tracerPhasesOf(const util::ChildResult& child, const std::vector<std::string>& args) {
   std::vector<std::string> lines;
   std::istringstream in(child.out);
   for (std::string line; std::getline(in, line);)
@@ -71,7 +78,7 @@ TracerPhases phasesOf(const util::ChildResult& child, const std::vector<std::str
   return parseTracerTimeLine(lines.front());
 }
 
-TracerFigures figuresOf(const std::vector<TracerRun>& runs, const std::string& accel) {
+TracerFigures tracerFiguresOf(const std::vector<TracerRun>& runs, const std::string& accel) {
   std::vector<double> wall, startup, parse, build, render, write, total;
   for (const TracerRun& r : runs) {
     if (r.accel != accel) continue;
@@ -84,15 +91,6 @@ TracerFigures figuresOf(const std::vector<TracerRun>& runs, const std::string& a
   f.render = median(render), f.write = median(write), f.total = median(total);
   return f;
 }
-
-bool isExecutable(const fs::path& p) {
-  std::error_code ec;
-  return !p.empty() && fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
-}
-
-const char* verdict(bool met) { return met ? "met" : "MISSED"; }
-
-}  // namespace
 
 TracerPhases parseTracerTimeLine(const std::string& line) {
   // viewer_offline's printf: "time     %.3f s: parse %.3f s (heightfield files %.3f s), build %.3f s, ..."
@@ -158,18 +156,18 @@ TracerTargetResult measureTracerTarget(const TracerTargetConfig& config) {
   std::vector<double> helpWalls, ratios;
   for (int round = 0; round < config.rounds; ++round) {
     config.log("  tracer round " + std::to_string(round + 1) + " of " + std::to_string(config.rounds));
-    helpWalls.push_back(runChild({config.viewer.string(), "--help"}, config.timeoutSeconds).wall);
+    helpWalls.push_back(runMeasuredChild({config.viewer.string(), "--help"}, config.timeoutSeconds).wall);
     for (const std::string accel : {"dda", "bvh"}) {
       const std::vector<std::string> args = tracerArgs(config, accel);
-      const util::ChildResult child = runChild(args, config.timeoutSeconds);
-      result.runs.push_back({accel, round, child.wall, phasesOf(child, args)});
+      const util::ChildResult child = runMeasuredChild(args, config.timeoutSeconds);
+      result.runs.push_back({accel, round, child.wall, tracerPhasesOf(child, args)});
     }
     const double ddaRender = result.runs.end()[-2].phases.render, bvhRender = result.runs.back().phases.render;
     if (ddaRender <= 0) throw Error("viewer_offline --accel dda printed a render phase of 0 s: no ratio to bvh");
     ratios.push_back(bvhRender / ddaRender);
   }
-  result.dda = figuresOf(result.runs, "dda");
-  result.bvh = figuresOf(result.runs, "bvh");
+  result.dda = tracerFiguresOf(result.runs, "dda");
+  result.bvh = tracerFiguresOf(result.runs, "bvh");
   result.helpWall = median(helpWalls);
   result.renderRatio = median(ratios);
   return result;

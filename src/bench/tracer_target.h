@@ -4,6 +4,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "util/child_process.h"
+
 #include <filesystem>
 #include <functional>
 #include <ostream>
@@ -16,6 +18,19 @@ namespace hfe::bench {
 struct TracerPhases {
   double total = 0, parse = 0, heightfieldFiles = 0, build = 0, render = 0, write = 0;
 };
+
+// A regular file this process may execute.
+bool isExecutable(const std::filesystem::path& p);
+
+// The median (of an even count, the mean of the middle two; of none, 0).
+double median(std::vector<double> v);
+
+// util::runChild as a measurement needs it: stdin from /dev/null, stdout and stderr captured, the wall
+// clock from just before the spawn to the exit, started in workDir (empty: this process's). A child that
+// fails, or is still running after timeoutSeconds and killed, throws hfe::Error with its exit status and
+// the tail of its output.
+util::ChildResult runMeasuredChild(const std::vector<std::string>& args, double timeoutSeconds,
+                                   const std::filesystem::path& workDir = {});
 
 // One "time" line of viewer_offline's stdout, exactly as it prints it:
 //   time     0.810 s: parse 0.147 s (heightfield files 0.000 s), build 0.166 s, render 0.440 s, write 0.057 s
@@ -34,6 +49,12 @@ struct TracerRun {
 struct TracerFigures {
   double wall = 0, startup = 0, parse = 0, build = 0, render = 0, write = 0, total = 0;
 };
+
+// The phases of the one time line a viewer_offline run (args) printed; none, or more than one, throws.
+TracerPhases tracerPhasesOf(const util::ChildResult& child, const std::vector<std::string>& args);
+
+// Medians of the runs with that accel.
+TracerFigures tracerFiguresOf(const std::vector<TracerRun>& runs, const std::string& accel);
 
 struct TracerTargetConfig {
   std::filesystem::path viewer;  // the viewer_offline executable
