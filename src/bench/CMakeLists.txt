@@ -9,6 +9,7 @@ add_library(hfe_bench STATIC
   grid_geometry.cpp
   machine.cpp
   methods.cpp
+  pbrt_compare.cpp
   plots.cpp
   process_memory.cpp
   rays.cpp
@@ -37,6 +38,17 @@ target_compile_definitions(hf_bench PRIVATE HFE_SHARED_DIR_DEFAULT="${HFE_SHARED
 # The tracer target (--targets, --report) runs the build's viewer_offline unless --viewer says otherwise.
 target_compile_definitions(hf_bench PRIVATE HFE_VIEWER_OFFLINE_DEFAULT="$<TARGET_FILE:viewer_offline>")
 add_dependencies(hf_bench viewer_offline)
+# --pbrt times `import hfembree` from the build's package (PYTHONPATH=build/python), with the interpreter
+# python/CMakeLists.txt builds it for: a pyenv shim first on PATH would add its own start-up of 0.2 s.
+if(DEFINED Python3_EXECUTABLE)
+  set(hfe_bench_python ${Python3_EXECUTABLE})
+elseif(EXISTS /usr/bin/python3)
+  set(hfe_bench_python /usr/bin/python3)
+else()
+  set(hfe_bench_python python3)
+endif()
+target_compile_definitions(hf_bench PRIVATE HFE_PYTHON_DIR_DEFAULT="${PROJECT_BINARY_DIR}/python"
+                                            HFE_PYTHON_DEFAULT="${hfe_bench_python}")
 set_target_properties(hf_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})  # build/hf_bench
 
 # hf_profile: one ray set through one method, for callgrind (scripts/count-instructions.sh). Linked as

@@ -20,15 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Removes a folder it was given when it goes (empty: nothing).
-struct RemovedAfterwards {
-  fs::path dir;
-  ~RemovedAfterwards() {
-    std::error_code ignored;
-    if (!dir.empty()) fs::remove_all(dir, ignored);
-  }
-};
-
 // The last few lines of a child's output, enough to see its error.
 std::string tail(const std::string& text, const char* name) {
   constexpr size_t kChars = 1500;

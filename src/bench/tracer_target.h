@@ -19,6 +19,15 @@ struct TracerPhases {
   double total = 0, parse = 0, heightfieldFiles = 0, build = 0, render = 0, write = 0;
 };
 
+// Removes a scratch folder it was given when it goes (empty: nothing), on the way out of a failed run too.
+struct RemovedAfterwards {
+  std::filesystem::path dir;
+  ~RemovedAfterwards() {
+    std::error_code ignored;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ignored);
+  }
+};
+
 // A regular file this process may execute.
 bool isExecutable(const std::filesystem::path& p);
 
