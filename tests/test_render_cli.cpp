@@ -2,6 +2,8 @@
 // good scenes write the image named by -o (or the Film filename inside a -o folder) and print the summary.
 #include "render/film.h"
 
+#include <hfembree/image_file.h>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -60,6 +62,32 @@ TEST(ViewerOffline, UnsupportedOutputFormatWritesNothing) {
   EXPECT_NE(r.exitCode(), 0);
   EXPECT_NE(r.err.find("out.jpg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.jpg"));
+}
+
+// A texture in a format only OpenImageIO reads, with its plugin out of reach: an error at the Texture's
+// file:line that names the format, and no image.
+TEST(ViewerOffline, ATiffTextureWithoutTheOpenImageIoPluginIsAnErrorNamingTheFormat) {
+  const fs::path dir = tempDir();
+  hfe::io::ImageFile tiff;
+  tiff.header = {2, 2, 1, hfe::io::PixelType::Float};
+  tiff.pixels.resize(4 * sizeof(float));
+  hfe::io::writeImageFile((dir / "t.tif").string(), tiff);  // this process finds the plugin
+  std::string scene = kSphereScene;
+  scene.insert(scene.find("Material"), "Texture \"t\" \"color\" \"imagemap\" \"string filename\" \"t.tif\"\n");
+  writeText(dir / "s.pbrt", scene);
+  hfe::util::ChildOptions options;
+  options.workDir = dir;
+  const hfe::util::ChildResult r =
+      hfe::util::runChild({"/usr/bin/env", "HFEMBREE_OIIO_PLUGIN=" + (dir / "absent.so").string(), HFE_VIEWER_OFFLINE,
+                           "s.pbrt", "-o", "out.png", "--quiet"},
+                          options);
+  EXPECT_NE(r.exitCode(), 0);
+  EXPECT_NE(r.err.find("s.pbrt:7: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reading TIFF images needs OpenImageIO"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+  // The control: with the plugin, the same scene renders.
+  EXPECT_EQ(viewer(dir, {"s.pbrt", "-o", "out.png", "--quiet"}).exitCode(), 0);
+  EXPECT_TRUE(fs::exists(dir / "out.png"));
 }
 
 TEST(ViewerOffline, BadOptionsAreRejected) {

@@ -1,8 +1,8 @@
 // Loads the OpenImageIO plugin (hfembree_oiio) on the first image that is neither PNG nor EXR, and reads
 // and writes through it. Why a plugin and not a lazily-bound link: the dynamic loader maps every library
 // a program links, and their ~260 dependencies, before main, however late their first call is.
-#include "io/image_codecs.h"
 #include "io/image_plugin.h"
+#include "io/image_codecs.h"
 
 #include <hfembree/hfembree.h>
 
