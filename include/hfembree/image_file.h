@@ -79,4 +79,9 @@ constexpr uint64_t kMaxImageBytes = uint64_t(1) << 34;
 // [-1, 1]), floats as they are. Textures and comparisons read images through this.
 std::vector<float> floatSamples(const ImageFile& image);
 
+// The image as Float RGB: 3 channels of floatSamples' values (a grey image's channel, or grey and alpha's
+// first, replicated; channels past the third dropped). A Float RGB image keeps its own buffer; others get
+// a new one. The text is kept.
+ImageFile floatRgbImage(ImageFile image);
+
 }  // namespace hfe::io

@@ -122,7 +122,7 @@ ImageFile readExrFile(const std::string& path, const HeaderCheck& check) {
                 std::to_string(channels.size()) + " channels is more than the 16 GiB an image may take");
   if (check) check(path, image.header);
 
-  image.pixels.resize(bytes);
+  resizePixels(image, bytes);
   const size_t pixelBytes = channels.size() * 4;
   Imf::FrameBuffer frame;
   for (size_t c = 0; c < channels.size(); ++c)

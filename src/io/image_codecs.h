@@ -10,6 +10,10 @@
 
 namespace hfe::io::detail {
 
+// image.pixels resized to bytes, on huge pages where large: a 2048 x 1024 float RGB sky is 25 MB, whose
+// 6,000 small-page faults cost more than its decoding on a VM.
+void resizePixels(ImageFile& image, size_t bytes);
+
 // PNG: 1 to 4 channels (grey, grey + alpha, RGB, RGBA) of 8 or 16 bits; palette and sub-8-bit images are
 // expanded to 8 bits, a tRNS chunk to an alpha channel, as OpenImageIO reads them. tEXt, zTXt and iTXt
 // chunks become the text entries.

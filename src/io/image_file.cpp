@@ -9,6 +9,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/large_array.h"
 #include "io/file_names.h"
 #include "io/image_codecs.h"
 
@@ -49,6 +50,16 @@ void appendAsFloat(const ImageFile& image, std::vector<float>& out) {
 }
 
 }  // namespace
+
+namespace detail {
+
+void resizePixels(ImageFile& image, size_t bytes) {
+  image.pixels.reserve(bytes);
+  hfe::detail::adviseHugePages(image.pixels.data(), bytes);  // before the first touch
+  image.pixels.resize(bytes);
+}
+
+}  // namespace detail
 
 const char* pixelTypeName(PixelType type) {
   switch (type) {
@@ -111,6 +122,22 @@ std::vector<float> floatSamples(const ImageFile& image) {
     case PixelType::Float: appendAsFloat<float>(image, out); break;
   }
   return out;
+}
+
+ImageFile floatRgbImage(ImageFile image) {
+  const ImageHeader h = image.header;
+  if (h.type == PixelType::Float && h.channels == 3) return image;
+  const std::vector<float> values = floatSamples(image);
+  ImageFile rgb{{h.width, h.height, 3, PixelType::Float}, {}, std::move(image.text)};
+  image.pixels = {};  // the source's memory back before the copy's is touched
+  const size_t n = size_t(h.width) * h.height;
+  detail::resizePixels(rgb, n * 3 * sizeof(float));
+  float* out = rgb.samples<float>();
+  for (size_t i = 0; i < n; ++i) {
+    const float* p = &values[i * h.channels];
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = h.channels >= 3 ? p[c] : p[0];
+  }
+  return rgb;
 }
 
 }  // namespace hfe::io

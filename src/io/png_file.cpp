@@ -180,7 +180,7 @@ ImageFile readPng(const std::string& path, const HeaderCheck& check) {
                 " bytes is more than the 16 GiB an image may take");
   if (check) check(path, image.header);
 
-  image.pixels.resize(rowBytes * layout.height);
+  resizePixels(image, rowBytes * layout.height);
   std::vector<png_bytep> rows(layout.height);
   for (png_uint_32 y = 0; y < layout.height; ++y)
     rows[y] = reinterpret_cast<png_bytep>(image.pixels.data()) + y * rowBytes;

@@ -48,15 +48,11 @@ void writeImage(const std::string& path, const Image& image) {
 }
 
 Image readImage(const std::string& path) {
-  const io::ImageFile file = io::readImageFile(path);
-  const std::vector<float> data = io::floatSamples(file);
-  const size_t nc = file.header.channels;
-  Image img{int(file.header.width), int(file.header.height),
-            std::vector<Rgb>(size_t(file.header.width) * file.header.height)};
-  for (size_t i = 0; i < img.pixels.size(); ++i) {
-    const float* p = &data[i * nc];
-    img.pixels[i] = nc >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
-  }
+  const io::ImageFile file = io::floatRgbImage(io::readImageFile(path));
+  const float* p = file.samples<float>();
+  Image img{int(file.header.width), int(file.header.height), {}};
+  img.pixels.resize(size_t(img.width) * size_t(img.height));
+  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = Rgb(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
   return img;
 }
 

@@ -42,8 +42,15 @@ class CheckerboardTexture final : public Texture {
 
 class ImageTexture final : public Texture {
  public:
-  ImageTexture(UvMapping mapping, TextureWrap wrap, int width, int height, std::vector<Rgb> texels)
-      : mapping_(mapping), wrap_(wrap), width_(width), height_(height), texels_(std::move(texels)) {}
+  // image: Float RGB (io::floatRgbImage), kept as read: a 2048 x 1024 sky is 25 MB, whose copy into
+  // memory of small pages cost more than reading it.
+  ImageTexture(UvMapping mapping, TextureWrap wrap, io::ImageFile image)
+      : mapping_(mapping),
+        wrap_(wrap),
+        width_(int(image.header.width)),
+        height_(int(image.header.height)),
+        image_(std::move(image)),
+        texels_(image_.samples<float>()) {}
 
   Rgb evaluate(float u, float v) const override {
     float s, t;
@@ -74,13 +81,15 @@ class ImageTexture final : public Texture {
         if (s < 0 || s >= width_ || t < 0 || t >= height_) return Rgb(0);
         break;
     }
-    return texels_[size_t(t) * size_t(width_) + size_t(s)];
+    const float* p = &texels_[3 * (size_t(t) * size_t(width_) + size_t(s))];
+    return Rgb(p[0], p[1], p[2]);
   }
 
   UvMapping mapping_;
   TextureWrap wrap_;
   int width_, height_;
-  std::vector<Rgb> texels_;
+  io::ImageFile image_;
+  const float* texels_;  // image_'s
 };
 
 [[noreturn]] void fail(const TextureDesc& d, const std::string& what) {
@@ -97,23 +106,20 @@ std::unique_ptr<Texture> loadImage(const TextureDesc& d, size_t* bytes) {
   } catch (const Error& e) {
     fail(d, std::string("cannot read image: ") + e.what());
   }
-  const int w = int(file.header.width), h = int(file.header.height);
-  const size_t nc = file.header.channels;
-  const std::vector<float> samples = io::floatSamples(file);
-  // RGB of a colour image, or its one channel replicated.
-  std::vector<Rgb> texels(size_t(w) * size_t(h));
-  for (size_t i = 0; i < texels.size(); ++i) {
-    const float* p = &samples[i * nc];
-    texels[i] = nc >= 3 ? Rgb(p[0], p[1], p[2]) : Rgb(p[0]);
-  }
-  for (Rgb& c : texels) {
+  io::ImageFile rgb = io::floatRgbImage(std::move(file));
+  float* texels = rgb.samples<float>();
+  const size_t n = size_t(rgb.header.width) * rgb.header.height;
+  for (size_t i = 0; i < n; ++i) {
+    float* p = &texels[3 * i];
+    Rgb c(p[0], p[1], p[2]);
     if (d.gamma) c = {std::pow(c.r, 2.2f), std::pow(c.g, 2.2f), std::pow(c.b, 2.2f)};
     c = c * d.scale;
     // A float texture holds the image's luminance, as pbrt-v2 converts it.
     if (d.isFloat) c = Rgb(c.luminance());
+    p[0] = c.r, p[1] = c.g, p[2] = c.b;
   }
-  *bytes += texels.size() * sizeof(Rgb);
-  return std::make_unique<ImageTexture>(UvMapping{d.su, d.sv, d.du, d.dv}, d.wrap, w, h, std::move(texels));
+  *bytes += n * sizeof(Rgb);
+  return std::make_unique<ImageTexture>(UvMapping{d.su, d.sv, d.du, d.dv}, d.wrap, std::move(rgb));
 }
 
 }  // namespace
