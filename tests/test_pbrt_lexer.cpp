@@ -234,6 +234,31 @@ TEST(PbrtLexer, MissingFile) {
   EXPECT_NE(msg.find("/nonexistent/x.pbrt: cannot open file"), std::string::npos) << msg;
 }
 
+// fromFile maps a regular file; a directory and an empty file take the read path, with its messages.
+TEST(PbrtLexer, FromFileAsFromText) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hfe_lexer_from_file";
+  std::filesystem::create_directories(dir);
+  const std::string text = "Shape \"heightfield\" \"float Pz\" [ 1 -2.5\r\n3e-2 ]\n";
+  std::ofstream(dir / "a.pbrt", std::ios::binary) << text;
+  std::ofstream(dir / "empty.pbrt", std::ios::binary).flush();
+  Lexer fromText(text, "a.pbrt"), fromFile = Lexer::fromFile((dir / "a.pbrt").string());
+  const std::vector<Token> a = tokens(fromText), b = tokens(fromFile);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].kind, b[k].kind);
+    EXPECT_EQ(a[k].text, b[k].text);
+    EXPECT_EQ(a[k].number, b[k].number);
+    EXPECT_EQ(a[k].line, b[k].line);
+  }
+  Lexer moved = std::move(fromFile);  // the mapping moves with it; the views stay valid
+  EXPECT_EQ(b[1].text, "heightfield");
+  Lexer empty = Lexer::fromFile((dir / "empty.pbrt").string());
+  EXPECT_EQ(empty.next().kind, TokenKind::End);
+  const std::string msg = errorOf([&] { Lexer::fromFile(dir.string()); });
+  EXPECT_NE(msg.find(": is a directory, not a file"), std::string::npos) << msg;
+  std::filesystem::remove_all(dir);
+}
+
 // The CS348B files, against an independent reading: whitespace-split words after the '[' of "float Pz".
 static std::vector<double> naivePz(const std::filesystem::path& path) {
   std::ifstream in(path);

@@ -3,6 +3,11 @@
 
 #include "io/read_file.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -41,10 +46,33 @@ const char* kindName(TokenKind kind) {
   return "?";
 }
 
-Lexer::Lexer(std::string text, std::string filename)
-    : text_(std::make_unique<const std::string>(std::move(text))), filename_(std::move(filename)) {}
+Lexer::Lexer(std::shared_ptr<const void> owner, std::string_view text, std::string filename)
+    : owner_(std::move(owner)), text_(text), filename_(std::move(filename)) {}
 
-Lexer Lexer::fromFile(const std::string& path) { return Lexer(io::detail::readFile(path), path); }
+Lexer::Lexer(std::string text, std::string filename) : filename_(std::move(filename)) {
+  auto owned = std::make_shared<const std::string>(std::move(text));
+  text_ = *owned;
+  owner_ = std::move(owned);
+}
+
+// A mapping instead of a read: reading landsea-big's 11 MB sea into a string zero-filled it, faulted in
+// fresh pages and copied the page cache into them, a third of the parse. Anything but a non-empty
+// regular file (a directory, a pipe, an empty file) goes through readFile and its messages.
+Lexer Lexer::fromFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error(path + ": cannot open file");
+  struct stat st {};
+  void* map = MAP_FAILED;
+  size_t size = 0;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    size = size_t(st.st_size);
+    map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  }
+  ::close(fd);  // the mapping outlives the descriptor
+  if (map == MAP_FAILED) return Lexer(io::detail::readFile(path), path);
+  std::shared_ptr<const void> owner(map, [size](const void* p) { ::munmap(const_cast<void*>(p), size); });
+  return Lexer(std::move(owner), std::string_view(static_cast<const char*>(map), size), path);
+}
 
 std::string Lexer::location(int line) const { return filename_ + ":" + std::to_string(line); }
 
@@ -73,7 +101,7 @@ Token Lexer::expect(TokenKind kind) {
 }
 
 Token Lexer::lex() {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
   // Skip white space and comments, counting lines.
   while (pos_ < n) {
@@ -97,7 +125,7 @@ Token Lexer::lex() {
   const char c = s[pos_];
   if (c == '[' || c == ']') {
     t.kind = c == '[' ? TokenKind::LeftBracket : TokenKind::RightBracket;
-    t.text = std::string_view(s).substr(start, 1);
+    t.text = s.substr(start, 1);
     ++pos_;
     return t;
   }
@@ -106,7 +134,7 @@ Token Lexer::lex() {
   if (isIdentStart(c)) {
     while (pos_ < n && isIdentChar(s[pos_])) ++pos_;
     t.kind = TokenKind::Identifier;
-    t.text = std::string_view(s).substr(start, pos_ - start);
+    t.text = s.substr(start, pos_ - start);
     return t;
   }
   if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127)
@@ -120,7 +148,7 @@ Token Lexer::lex() {
 }
 
 Token Lexer::lexString(size_t start) {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
   Token t;
   t.kind = TokenKind::String;
@@ -138,7 +166,7 @@ Token Lexer::lexString(size_t start) {
   }
   if (i >= n) error(t.line, "unterminated string at end of file");
   pos_ = i + 1;
-  const std::string_view raw = std::string_view(s).substr(start + 1, i - start - 1);
+  const std::string_view raw = s.substr(start + 1, i - start - 1);
   if (!escaped) {
     t.text = raw;
     return t;
@@ -167,13 +195,13 @@ Token Lexer::lexString(size_t start) {
 }
 
 Token Lexer::lexNumber(size_t start) {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
-  while (pos_ < n && !endsNumber(s[pos_])) ++pos_;
   Token t;
   t.kind = TokenKind::Number;
   t.line = line_;
-  t.text = std::string_view(s).substr(start, pos_ - start);
+  while (pos_ < n && !endsNumber(s[pos_])) ++pos_;
+  t.text = s.substr(start, pos_ - start);
   // from_chars takes no leading '+'; a second sign after it ("+-1") is then caught as malformed.
   const char* first = s.data() + start;
   const char* last = s.data() + pos_;

@@ -52,7 +52,8 @@ class Lexer {
  public:
   // Lexes text; filename is used only in messages (and by the caller to resolve Include paths).
   Lexer(std::string text, std::string filename);
-  // Reads the whole file. Throws hfe::Error "path: cannot open file" if it cannot be read.
+  // Lexes the whole file (mapped into memory when it is a regular file). Throws hfe::Error
+  // "path: cannot open file" if it cannot be read.
   static Lexer fromFile(const std::string& path);
 
   // The next token, without consuming it. At the end of the text: a token of kind End, for ever.
@@ -72,12 +73,16 @@ class Lexer {
   std::string location(int line) const;
 
  private:
+  Lexer(std::shared_ptr<const void> owner, std::string_view text, std::string filename);
   Token lex();
   Token lexString(size_t start);
   Token lexNumber(size_t start);
 
-  std::unique_ptr<const std::string> text_;  // on the heap, so tokens' views survive moving the Lexer
-  std::deque<std::string> unescaped_;        // strings that had escapes; deque: stable addresses
+  // The bytes lexed and what keeps them alive (a string on the heap or a file mapping): neither moves
+  // with the Lexer, so tokens' views survive moving it.
+  std::shared_ptr<const void> owner_;
+  std::string_view text_;
+  std::deque<std::string> unescaped_;  // strings that had escapes; deque: stable addresses
   std::string filename_;
   size_t pos_ = 0;
   int line_ = 1;
