@@ -133,6 +133,53 @@ TEST(PbrtLexer, OneMillionNumbersOnOneLine) {
   for (size_t k = 0; k < values.size(); ++k) ASSERT_EQ(float(p[0].numbers[k]), values[k]) << k;
 }
 
+// A heightfield-sized list in every way a number is written (digits past the fast path's 19, exponents
+// past its 22, leading zeros, signs, a point at either end) reads bit for bit as strtod reads each word,
+// and as float through it.
+TEST(PbrtLexer, BigArrayMatchesStrtod) {
+  hfe::util::SplitMix64 rng(11);
+  std::string text = "\"float Pz\" [";
+  std::vector<std::string> words;
+  char buf[64];
+  const char* formats[] = {"%.9g", "%.17g", "%.6f", "%.3e", "%+.4f", "%.0f.", "%.25f", "%.12e", "%.1f"};
+  for (int k = 0; k < 300000; ++k) {
+    const double scale = std::pow(10.0, double(int(rng.next() % 61) - 30));
+    const double v = (-1 + 2 * rng.uniform()) * (k % 2 ? 1.0 : scale);
+    std::snprintf(buf, sizeof buf, formats[k % 9], k % 9 == 5 ? std::fabs(v) : v);
+    std::string w = buf;
+    if (k % 7 == 0 && w.size() > 2 && w[0] == '0') w = w.substr(1);  // ".5"
+    if (k % 11 == 0) {                                               // leading zeros, after the sign
+      const size_t sign = w[0] == '-' || w[0] == '+';
+      w = w.substr(0, sign) + "000" + w.substr(sign);
+    }
+    words.push_back(w);
+    text += (k % 1000 == 999 ? "\n" : " ") + w;
+  }
+  text += " ]";
+  const auto p = paramsOf(text);
+  ASSERT_EQ(p.size(), 1u);
+  ASSERT_EQ(p[0].numbers.size(), words.size());
+  for (size_t k = 0; k < words.size(); ++k) {
+    const double d = std::strtod(words[k].c_str(), nullptr);
+    ASSERT_EQ(std::signbit(p[0].numbers[k]), std::signbit(d)) << words[k];
+    ASSERT_EQ(p[0].numbers[k], d) << words[k];
+    ASSERT_EQ(float(p[0].numbers[k]), float(d)) << words[k];
+  }
+}
+
+// A malformed value deep inside a long list is reported at its own line.
+TEST(PbrtParams, ErrorInTheMiddleOfALongListNamesItsLine) {
+  for (const char* bad : {"0.5x", "1.2.3", "--1", "1e", "1e99999", "nan"}) {
+    std::string text = "\"float Pz\" [\n";
+    for (int line = 2; line <= 6000; ++line)
+      text += line == 4321 ? std::string("0.25 ") + bad + " 1\n" : "0.25 -1.5 3e-2\n";
+    text += "]\n";
+    const std::string msg = paramError(text);
+    EXPECT_NE(msg.find("t.pbrt:4321: "), std::string::npos) << bad << ": " << msg;
+    EXPECT_NE(msg.find(bad), std::string::npos) << bad << ": " << msg;
+  }
+}
+
 TEST(PbrtParams, KindsAndBareValues) {
   const auto p = paramsOf(
       "\"integer nu\" [4] \"float fov\" 45 \"string filename\" \"sky.exr\" \"bool flip\" \"true\"\n"

@@ -10,6 +10,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace hfe::pbrt {
@@ -22,6 +23,50 @@ bool isIdentStart(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= '
 bool isIdentChar(char c) { return isIdentStart(c) || isDigit(c); }
 // Characters that end a number: anything that starts another token or separates tokens.
 bool endsNumber(char c) { return isSpace(c) || c == '[' || c == ']' || c == '"' || c == '#'; }
+
+// Clinger's fast path, for the plain decimals of heightfields: a number written as a sign, digits, a point,
+// digits and an exponent, of at most 19 significant digits, is w * 10^e exactly. With w <= 2^53 and
+// |e| <= 22 both w and 10^e are doubles, so one multiplication or division, correctly rounded, gives the
+// double from_chars gives, without its general algorithm (a third of the parse's instructions). Returns
+// the end of what it read, or nullptr for anything else (more digits, a larger exponent, no digit, "inf"),
+// which from_chars then reads, errors included.
+const char* fastDecimal(const char* p, const char* last, double* out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool negative = p < last && *p == '-';
+  if (p < last && (*p == '-' || *p == '+')) ++p;
+  uint64_t w = 0;
+  int digits = 0, exponent = 0;  // significant digits in w; the power of ten that scales it
+  bool any = false;
+  const auto digit = [&](char c) {
+    if (w == 0 && c == '0') return true;  // a leading zero adds no significant digit
+    if (++digits > 19) return false;      // w could overflow
+    w = w * 10 + uint64_t(c - '0');
+    return true;
+  };
+  for (; p < last && isDigit(*p); ++p, any = true)
+    if (!digit(*p)) return nullptr;
+  if (p < last && *p == '.')
+    for (++p; p < last && isDigit(*p); ++p, any = true, --exponent)
+      if (!digit(*p)) return nullptr;
+  if (!any) return nullptr;
+  if (p < last && (*p == 'e' || *p == 'E')) {
+    ++p;
+    const bool negativeExponent = p < last && *p == '-';
+    if (p < last && (*p == '-' || *p == '+')) ++p;
+    int e = 0, count = 0;
+    for (; p < last && isDigit(*p); ++p) {
+      if (++count > 4) return nullptr;
+      e = e * 10 + (*p - '0');
+    }
+    if (count == 0) return nullptr;
+    exponent += negativeExponent ? -e : e;
+  }
+  if (w > (uint64_t(1) << 53) || exponent < -22 || exponent > 22) return nullptr;
+  const double v = exponent < 0 ? double(w) / kPow10[-exponent] : double(w) * kPow10[exponent];
+  *out = negative ? -v : v;
+  return p;
+}
 
 std::string describe(const Token& t) {
   switch (t.kind) {
@@ -200,6 +245,14 @@ Token Lexer::lexNumber(size_t start) {
   Token t;
   t.kind = TokenKind::Number;
   t.line = line_;
+  // The fast path's number is the token when a separator (or the end) follows it; else the token runs to
+  // the next separator and from_chars judges it.
+  if (const char* end = fastDecimal(s.data() + start, s.data() + n, &t.number);
+      end && (end == s.data() + n || endsNumber(*end))) {
+    pos_ = size_t(end - s.data());
+    t.text = s.substr(start, pos_ - start);
+    return t;
+  }
   while (pos_ < n && !endsNumber(s[pos_])) ++pos_;
   t.text = s.substr(start, pos_ - start);
   // from_chars takes no leading '+'; a second sign after it ("+-1") is then caught as malformed.
