@@ -180,6 +180,15 @@ TEST(PbrtParams, ErrorInTheMiddleOfALongListNamesItsLine) {
   }
 }
 
+// The list's capacity hint counts words up to the first ']', here inside a comment: a guess, and the values
+// are the tokens' all the same.
+TEST(PbrtParams, CommentsInsideAListDoNotChangeItsValues) {
+  const auto p = paramsOf("\"float a\" [ 1 # 2 3 ] x\n 4 ] \"float b\" [ 5\n6 ]");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].numbers, (std::vector<double>{1, 4}));
+  EXPECT_EQ(p[1].numbers, (std::vector<double>{5, 6}));
+}
+
 TEST(PbrtParams, KindsAndBareValues) {
   const auto p = paramsOf(
       "\"integer nu\" [4] \"float fov\" 45 \"string filename\" \"sky.exr\" \"bool flip\" \"true\"\n"

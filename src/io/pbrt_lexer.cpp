@@ -145,6 +145,20 @@ Token Lexer::expect(TokenKind kind) {
   return t;
 }
 
+size_t Lexer::wordsBeforeBracket() const {
+  const std::string_view s = text_;
+  const size_t end = s.find(']', pos_);
+  if (end == std::string_view::npos) return 0;
+  size_t words = 0;
+  bool inWord = false;
+  for (size_t i = pos_; i < end; ++i) {
+    const bool space = isSpace(s[i]);
+    words += !space && !inWord;
+    inWord = !space;
+  }
+  return words;
+}
+
 Token Lexer::lex() {
   const std::string_view s = text_;
   const size_t n = s.size();
@@ -397,6 +411,9 @@ std::vector<Param> parseParams(Lexer& lexer) {
     const Token& first = lexer.peek();
     if (first.kind == TokenKind::LeftBracket) {
       const int open = lexer.next().line;
+      // Reserved, not grown: growing landsea-big's million heights copied them and faulted in twice the
+      // memory, two fifths of its parse.
+      if (info->kind == ValueKind::Numbers) p.numbers.reserve(lexer.wordsBeforeBracket());
       size_t count = 0;
       for (;;) {
         const Token v = lexer.next();

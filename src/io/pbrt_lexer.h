@@ -66,6 +66,10 @@ class Lexer {
   std::string_view expectString() { return expect(TokenKind::String).text; }
   double expectNumber() { return expect(TokenKind::Number).number; }
 
+  // A capacity hint for the [ ] list just opened: the words (runs of bytes other than white space) from
+  // here to the next ']', or 0 when no ']' follows. Comments and strings make it a guess, never an error.
+  size_t wordsBeforeBracket() const;
+
   const std::string& filename() const { return filename_; }
   // Throws hfe::Error("file:line: message").
   [[noreturn]] void error(int line, const std::string& message) const;
