@@ -52,8 +52,12 @@ bool nearestRoot(const LocalRay& r, double t0, double t1, Accept accept, float* 
   return false;
 }
 
+// The nearest hit; h null (an occlusion test) skips what only shading needs, the hit's (u, v) and normal.
+// A full circle skips the phi test: phiOf never exceeds 2 pi in float (atan2's pi, or a negative angle
+// plus 2 pi), so the test always passes; its atan2 was half of landsea-1's (a fifth of the quadrics' Ir).
 bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
   const Vec3f o = r.o, d = r.d;
+  const bool fullCircle = q.phiMax >= 2 * kPi;
   float t;
   Vec3f p;
   switch (q.kind) {
@@ -62,8 +66,9 @@ bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
       if (!quadratic(double(d.x) * d.x + double(d.y) * d.y, 2 * (double(d.x) * o.x + double(d.y) * o.y),
                      double(o.x) * o.x + double(o.y) * o.y - double(q.radius) * q.radius, &t0, &t1))
         return false;
-      auto accept = [&](Vec3f p) { return p.z >= q.zMin && p.z <= q.zMax && phiOf(p) <= q.phiMax; };
+      auto accept = [&](Vec3f p) { return p.z >= q.zMin && p.z <= q.zMax && (fullCircle || phiOf(p) <= q.phiMax); };
       if (!nearestRoot(r, t0, t1, accept, &t, &p)) return false;
+      if (!h) return true;
       *h = {t, phiOf(p) / q.phiMax, (p.z - q.zMin) / (q.zMax - q.zMin), {p.x, p.y, 0}};
       return true;
     }
@@ -75,9 +80,11 @@ bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
         return false;
       auto accept = [&](Vec3f p) {
         if (p.x == 0 && p.y == 0) p.x = 1e-5f * q.radius;
-        return !((q.zMin > -q.radius && p.z < q.zMin) || (q.zMax < q.radius && p.z > q.zMax) || phiOf(p) > q.phiMax);
+        return !((q.zMin > -q.radius && p.z < q.zMin) || (q.zMax < q.radius && p.z > q.zMax) ||
+                 (!fullCircle && phiOf(p) > q.phiMax));
       };
       if (!nearestRoot(r, t0, t1, accept, &t, &p)) return false;
+      if (!h) return true;
       Vec3f pp = p;
       if (pp.x == 0 && pp.y == 0) pp.x = 1e-5f * q.radius;
       const float theta = std::acos(std::clamp(p.z / q.radius, -1.0f, 1.0f));
@@ -91,6 +98,7 @@ bool intersect(const Quadric& q, const LocalRay& r, LocalHit* h) {
       p = o + d * t;
       const float dist2 = p.x * p.x + p.y * p.y;
       if (dist2 > q.radius * q.radius || dist2 < q.innerRadius * q.innerRadius) return false;
+      if (!h) return fullCircle || phiOf(p) <= q.phiMax;
       const float phi = phiOf(p);
       if (phi > q.phiMax) return false;
       const float v = 1 - (std::sqrt(dist2) - q.innerRadius) / (q.radius - q.innerRadius);
@@ -143,8 +151,7 @@ void occludedFunction(const RTCOccludedFunctionNArguments* args) {
   const Quadric& q = *static_cast<const Quadric*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    LocalHit h;
-    if (intersect(q, localRay(args->ray, args->N, i), &h))
+    if (intersect(q, localRay(args->ray, args->N, i), nullptr))
       RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
   }
 }
