@@ -52,6 +52,31 @@ void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToW
   *t = float(bt), *u = float(cu), *v = float(cv);
 }
 
+// The terms of instancedSpawnRay's bound (below) that depend on the instance's matrix alone, E_a's factor
+// gamma(64) * H and the rows |W_a|_1: computed once a shape, not once a ray.
+constexpr double kUnitRoundoff = 0x1p-24;  // float's
+
+struct SpawnBound {
+  double scale = 0;    // gamma(64) * H / |det|, H's numerator being the columns' lengths
+  double row[3] = {};  // |W_a|_1: the rows of the inverse's linear part
+};
+
+SpawnBound spawnBound(const Transform& objectToWorld) {
+  const auto& m = objectToWorld.matrix().m;
+  const auto& mi = objectToWorld.inverseMatrix().m;
+  double col[3] = {0, 0, 0};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) col[c] += double(m[r][c]) * m[r][c];
+  const double det = m[0][0] * (double(m[1][1]) * m[2][2] - double(m[1][2]) * m[2][1]) -
+                     m[0][1] * (double(m[1][0]) * m[2][2] - double(m[1][2]) * m[2][0]) +
+                     m[0][2] * (double(m[1][0]) * m[2][1] - double(m[1][1]) * m[2][0]);
+  constexpr double u = kUnitRoundoff, gamma64 = 64 * u / (1 - 64 * u);  // pbrt's gamma(64)
+  SpawnBound b;
+  b.scale = gamma64 * std::sqrt(col[0] * col[1] * col[2]) / std::fabs(det);
+  for (int a = 0; a < 3; ++a) b.row[a] = std::fabs(mi[a][0]) + std::fabs(mi[a][1]) + std::fabs(mi[a][2]);
+  return b;
+}
+
 // A ray leaving a heightfield hit in world direction dir. Its origin is offset in object space, where the
 // hit's error bound is (hfe::offsetRayOrigin), and mapped to world space in double, rounded once. Then
 // Embree maps it back with its own float inverse W of the matrix (an adjugate over the determinant),
@@ -65,7 +90,8 @@ void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToW
 // pbrt-v4 does for a ray mapped into an instance, that error is taken along the ray: tnear is where the
 // ray, rising by n.w a unit of t, has climbed past E's reach along n. A ray too close to the plane to
 // climb at all starts past twice the triangle's longest edge, beyond any point of it.
-Ray instancedSpawnRay(const Transform& objectToWorld, const SurfaceHit& hit, Vec3f dir, float tFar) {
+Ray instancedSpawnRay(const Transform& objectToWorld, const SpawnBound& bound, const SurfaceHit& hit, Vec3f dir,
+                      float tFar) {
   const auto& m = objectToWorld.matrix().m;
   const auto& mi = objectToWorld.inverseMatrix().m;
   double w[3];
@@ -73,18 +99,12 @@ Ray instancedSpawnRay(const Transform& objectToWorld, const SurfaceHit& hit, Vec
   const hfe::Vec3 o = hfe::offsetRayOrigin(hit.surfacePoint, hit.surfaceNg, {float(w[0]), float(w[1]), float(w[2])});
   const double q[3] = {o.x, o.y, o.z};
   float ow[3];
-  double col[3] = {0, 0, 0}, reach = 0, dirReach = 0;
+  double reach = 0, dirReach = 0;
   for (int r = 0; r < 3; ++r) {
     ow[r] = float(m[r][0] * q[0] + m[r][1] * q[1] + m[r][2] * q[2] + m[r][3]);
-    for (int c = 0; c < 3; ++c) col[c] += double(m[r][c]) * m[r][c];
     reach = std::max(reach, std::fabs(double(ow[r])) + std::fabs(m[r][3]));
     dirReach = std::max(dirReach, std::fabs(double(dir[r])));
   }
-  const double det = m[0][0] * (double(m[1][1]) * m[2][2] - double(m[1][2]) * m[2][1]) -
-                     m[0][1] * (double(m[1][0]) * m[2][2] - double(m[1][2]) * m[2][0]) +
-                     m[0][2] * (double(m[1][0]) * m[2][1] - double(m[1][1]) * m[2][0]);
-  constexpr double u = 0x1p-24, gamma64 = 64 * u / (1 - 64 * u);  // float's unit roundoff; pbrt's gamma(64)
-  const double scale = gamma64 * std::sqrt(col[0] * col[1] * col[2]) / std::fabs(det);
   // Along the unit normal: how far E reaches, how fast the ray climbs, and what the same rounding of the
   // direction Embree maps (no translation) may take from that.
   const hfe::Vec3& ng = hit.surfaceNg;
@@ -92,16 +112,15 @@ Ray instancedSpawnRay(const Transform& objectToWorld, const SurfaceHit& hit, Vec
   const double n[3] = {ng.x / len, ng.y / len, ng.z / len};
   double errReach = 0, dirErr = 0, climb = 0, wlen = 0;
   for (int a = 0; a < 3; ++a) {
-    const double row = std::fabs(mi[a][0]) + std::fabs(mi[a][1]) + std::fabs(mi[a][2]);
-    errReach += std::fabs(n[a]) * scale * row * reach;
-    dirErr += std::fabs(n[a]) * scale * row * dirReach;
+    errReach += std::fabs(n[a]) * bound.scale * bound.row[a] * reach;
+    dirErr += std::fabs(n[a]) * bound.scale * bound.row[a] * dirReach;
     climb += n[a] * w[a];
     wlen += w[a] * w[a];
   }
   climb = std::fabs(climb);  // the origin is on w's side: the ray climbs away from the plane
   const double cap = 2 * hit.surfaceExtent / std::sqrt(wlen);
   const double tNear = climb > dirErr ? std::min(errReach / (climb - dirErr), cap) : cap;
-  return {{ow[0], ow[1], ow[2]}, dir, float(tNear * (1 + 4 * u)), tFar};
+  return {{ow[0], ow[1], ow[2]}, dir, float(tNear * (1 + 4 * kUnitRoundoff)), tFar};
 }
 
 }  // namespace
@@ -111,6 +130,7 @@ struct RenderScene::ShapeData {
   Transform objectToWorld;
   // Heightfields
   const hfe::Heightfield* heightfield = nullptr;
+  SpawnBound spawn;                              // for the rays that leave it
   std::unique_ptr<hfe::ShadingNormals> normals;  // only when this heightfield is shaded smooth
   // Quadrics
   Quadric quadric{};
@@ -186,6 +206,7 @@ unsigned RenderScene::addInstance(RTCScene child, const Transform& objectToWorld
 void RenderScene::addHeightfield(const ShapeDesc& s, ShapeData* d) {
   const hfe::Heightfield& hf = *s.heightfield;
   d->heightfield = &hf;
+  d->spawn = spawnBound(s.objectToWorld);
   const bool smooth =
       options_.shading == ShadingMode::Smooth || (options_.shading == ShadingMode::Auto && s.smoothByDefault);
   const int64_t before = memory_->current();
@@ -257,7 +278,7 @@ Ray RenderScene::spawnRay(const SurfaceHit& hit, Vec3f dir, float tFar) const {
     const hfe::Vec3 o = hfe::offsetRayOrigin(hit.surfacePoint, hit.surfaceNg, {dir.x, dir.y, dir.z});
     return {{o.x, o.y, o.z}, dir, 0, tFar};
   }
-  return instancedSpawnRay(d.objectToWorld, hit, dir, tFar);
+  return instancedSpawnRay(d.objectToWorld, d.spawn, hit, dir, tFar);
 }
 
 bool RenderScene::occluded(const Ray& ray) const {
