@@ -29,15 +29,24 @@ void objectRay(const Transform& objectToWorld, const Ray& ray, Vec3d* o, Vec3d* 
   *d = {r[1][0], r[1][1], r[1][2]};
 }
 
-// Recomputes a heightfield hit's t and barycentrics from its primID alone (Moller-Trumbore in double),
+// A heightfield triangle's vertices in Embree's order (as newTriangleGeometry and hfe::hitPoint list them),
+// read once a hit for the refinement, the normal and the hit point alike.
+struct HeightfieldTriangle {
+  hfe::Vec3 a, b, e;
+};
+
+HeightfieldTriangle heightfieldTriangle(const hfe::Heightfield& hf, unsigned primID) {
+  const hfe::CellTriangle c = hfe::cellOfPrimitive(hf, primID);
+  if (c.k == 0) return {hf.vertex(c.i, c.j), hf.vertex(c.i + 1, c.j), hf.vertex(c.i + 1, c.j + 1)};
+  return {hf.vertex(c.i, c.j), hf.vertex(c.i + 1, c.j + 1), hf.vertex(c.i, c.j + 1)};
+}
+
+// Recomputes a heightfield hit's t and barycentrics from its triangle alone (Moller-Trumbore in double),
 // so that shading depends only on which triangle was hit, not on which accelerator reported it: the DDA
 // and Embree's triangle intersector round differently in the last bits.
-void refineHeightfieldHit(const hfe::Heightfield& hf, const Transform& objectToWorld, const Ray& ray, unsigned primID,
-                          float* t, float* u, float* v) {
-  const hfe::CellTriangle c = hfe::cellOfPrimitive(hf, primID);
-  const Vec3d a = toDouble(hf.vertex(c.i, c.j));
-  const Vec3d b = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1));
-  const Vec3d e = toDouble(c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1));
+void refineHeightfieldHit(const HeightfieldTriangle& tri, const Transform& objectToWorld, const Ray& ray, float* t,
+                          float* u, float* v) {
+  const Vec3d a = toDouble(tri.a), b = toDouble(tri.b), e = toDouble(tri.e);
   Vec3d o, d;
   objectRay(objectToWorld, ray, &o, &d);
   const Vec3d e1 = b - a, e2 = e - a;
@@ -311,8 +320,11 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
   const ShapeData& d = *shapes_[size_t(shapeOfTopGeometry_[top])];
   float t = r.tfar, u = rh.hit.u, v = rh.hit.v;
   const unsigned prim = rh.hit.primID;
-  if (d.desc->kind == ShapeKind::Heightfield)
-    refineHeightfieldHit(*d.heightfield, d.objectToWorld, ray, prim, &t, &u, &v);
+  HeightfieldTriangle tri{};
+  if (d.desc->kind == ShapeKind::Heightfield) {
+    tri = heightfieldTriangle(*d.heightfield, prim);
+    refineHeightfieldHit(tri, d.objectToWorld, ray, &t, &u, &v);
+  }
   ShadingPoint& sp = out->sp;
   sp.p = ray.org + ray.dir * t;
   out->material = d.desc->material;
@@ -325,15 +337,12 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
       // The normal and (s, t) come from the heightfield's own vertices and the hit's (primID, u, v), the
       // same for the DDA and the triangle mesh, so the two accelerators shade a shared hit identically.
       const hfe::Heightfield& hf = *d.heightfield;
-      const hfe::CellTriangle c = hfe::cellOfPrimitive(hf, prim);
-      const hfe::Vec3 a = hf.vertex(c.i, c.j);
-      const hfe::Vec3 b = c.k == 0 ? hf.vertex(c.i + 1, c.j) : hf.vertex(c.i + 1, c.j + 1);
-      const hfe::Vec3 e = c.k == 0 ? hf.vertex(c.i + 1, c.j + 1) : hf.vertex(c.i, c.j + 1);
+      const hfe::Vec3 &a = tri.a, &b = tri.b, &e = tri.e;
       const Vec3f e1{b.x - a.x, b.y - a.y, b.z - a.z}, e2{e.x - a.x, e.y - a.y, e.z - a.z};
       const Vec3f ng = cross(e1, e2);
       sp.ng = normalize(d.objectToWorld.normal(ng));
       out->hasSurfacePoint = true;
-      out->surfacePoint = hfe::hitPoint(hf, prim, u, v);
+      out->surfacePoint = hfe::hitPoint(a, b, e, u, v);  // hitPoint(hf, prim, u, v) without its vertex reads
       out->surfaceNg = {ng.x, ng.y, ng.z};
       out->surfaceExtent = std::sqrt(std::max({lengthSquared(e1), lengthSquared(e2), lengthSquared(e2 - e1)}));
       if (d.normals) {
