@@ -15,6 +15,7 @@ class Camera {
 
  private:
   Transform cameraToWorld_;
+  Vec3f origin_;                 // the eye in world space, the same for every ray
   std::array<float, 4> screen_;  // xmin xmax ymin ymax
   float tanHalfFov_;
   float xScale_, yScale_;  // screen units per raster unit
