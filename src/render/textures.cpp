@@ -55,6 +55,13 @@ class ImageTexture final : public Texture {
     if (!std::isfinite(fs) || !std::isfinite(ft) || std::fabs(fs) > 1e9f || std::fabs(ft) > 1e9f) return Rgb(0);
     const int s0 = int(fs), t0 = int(ft);
     const float ds = s - fs, dt = t - ft;
+    // Inside the image no texel needs its wrap mode, whose integer divisions were most of a lookup; the
+    // same sum of the same four texels.
+    if (s0 >= 0 && t0 >= 0 && s0 < width_ - 1 && t0 < height_ - 1) {
+      const Rgb* row0 = &texels_[size_t(t0) * size_t(width_) + size_t(s0)];
+      const Rgb* row1 = row0 + width_;
+      return (1 - ds) * (1 - dt) * row0[0] + (1 - ds) * dt * row1[0] + ds * (1 - dt) * row0[1] + ds * dt * row1[1];
+    }
     return (1 - ds) * (1 - dt) * texel(s0, t0) + (1 - ds) * dt * texel(s0, t0 + 1) + ds * (1 - dt) * texel(s0 + 1, t0) +
            ds * dt * texel(s0 + 1, t0 + 1);
   }
