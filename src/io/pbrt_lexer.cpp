@@ -149,13 +149,11 @@ size_t Lexer::wordsBeforeBracket() const {
   const std::string_view s = text_;
   const size_t end = s.find(']', pos_);
   if (end == std::string_view::npos) return 0;
-  size_t words = 0;
-  bool inWord = false;
-  for (size_t i = pos_; i < end; ++i) {
-    const bool space = isSpace(s[i]);
-    words += !space && !inWord;
-    inWord = !space;
-  }
+  // Word starts: a byte above ' ' after one at or below it (white space and control bytes alike, as a hint
+  // may). Branch-free so that it vectorizes: a per-byte isSpace cost as many instructions as the lexing.
+  const auto word = [&](size_t i) { return static_cast<unsigned char>(s[i]) > ' '; };
+  size_t words = pos_ < end && word(pos_);
+  for (size_t i = pos_ + 1; i < end; ++i) words += word(i) & !word(i - 1);
   return words;
 }
 
