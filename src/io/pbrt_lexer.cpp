@@ -3,8 +3,14 @@
 
 #include "io/read_file.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 namespace hfe::pbrt {
@@ -17,6 +23,50 @@ bool isIdentStart(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= '
 bool isIdentChar(char c) { return isIdentStart(c) || isDigit(c); }
 // Characters that end a number: anything that starts another token or separates tokens.
 bool endsNumber(char c) { return isSpace(c) || c == '[' || c == ']' || c == '"' || c == '#'; }
+
+// Clinger's fast path, for the plain decimals of heightfields: a number written as a sign, digits, a point,
+// digits and an exponent, of at most 19 significant digits, is w * 10^e exactly. With w <= 2^53 and
+// |e| <= 22 both w and 10^e are doubles, so one multiplication or division, correctly rounded, gives the
+// double from_chars gives, without its general algorithm (a third of the parse's instructions). Returns
+// the end of what it read, or nullptr for anything else (more digits, a larger exponent, no digit, "inf"),
+// which from_chars then reads, errors included.
+const char* fastDecimal(const char* p, const char* last, double* out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool negative = p < last && *p == '-';
+  if (p < last && (*p == '-' || *p == '+')) ++p;
+  uint64_t w = 0;
+  int digits = 0, exponent = 0;  // significant digits in w; the power of ten that scales it
+  bool any = false;
+  const auto digit = [&](char c) {
+    if (w == 0 && c == '0') return true;  // a leading zero adds no significant digit
+    if (++digits > 19) return false;      // w could overflow
+    w = w * 10 + uint64_t(c - '0');
+    return true;
+  };
+  for (; p < last && isDigit(*p); ++p, any = true)
+    if (!digit(*p)) return nullptr;
+  if (p < last && *p == '.')
+    for (++p; p < last && isDigit(*p); ++p, any = true, --exponent)
+      if (!digit(*p)) return nullptr;
+  if (!any) return nullptr;
+  if (p < last && (*p == 'e' || *p == 'E')) {
+    ++p;
+    const bool negativeExponent = p < last && *p == '-';
+    if (p < last && (*p == '-' || *p == '+')) ++p;
+    int e = 0, count = 0;
+    for (; p < last && isDigit(*p); ++p) {
+      if (++count > 4) return nullptr;
+      e = e * 10 + (*p - '0');
+    }
+    if (count == 0) return nullptr;
+    exponent += negativeExponent ? -e : e;
+  }
+  if (w > (uint64_t(1) << 53) || exponent < -22 || exponent > 22) return nullptr;
+  const double v = exponent < 0 ? double(w) / kPow10[-exponent] : double(w) * kPow10[exponent];
+  *out = negative ? -v : v;
+  return p;
+}
 
 std::string describe(const Token& t) {
   switch (t.kind) {
@@ -41,10 +91,33 @@ const char* kindName(TokenKind kind) {
   return "?";
 }
 
-Lexer::Lexer(std::string text, std::string filename)
-    : text_(std::make_unique<const std::string>(std::move(text))), filename_(std::move(filename)) {}
+Lexer::Lexer(std::shared_ptr<const void> owner, std::string_view text, std::string filename)
+    : owner_(std::move(owner)), text_(text), filename_(std::move(filename)) {}
 
-Lexer Lexer::fromFile(const std::string& path) { return Lexer(io::detail::readFile(path), path); }
+Lexer::Lexer(std::string text, std::string filename) : filename_(std::move(filename)) {
+  auto owned = std::make_shared<const std::string>(std::move(text));
+  text_ = *owned;
+  owner_ = std::move(owned);
+}
+
+// A mapping instead of a read: reading landsea-big's 11 MB sea into a string zero-filled it, faulted in
+// fresh pages and copied the page cache into them, a third of the parse. Anything but a non-empty
+// regular file (a directory, a pipe, an empty file) goes through readFile and its messages.
+Lexer Lexer::fromFile(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error(path + ": cannot open file");
+  struct stat st {};
+  void* map = MAP_FAILED;
+  size_t size = 0;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    size = size_t(st.st_size);
+    map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  }
+  ::close(fd);  // the mapping outlives the descriptor
+  if (map == MAP_FAILED) return Lexer(io::detail::readFile(path), path);
+  std::shared_ptr<const void> owner(map, [size](const void* p) { ::munmap(const_cast<void*>(p), size); });
+  return Lexer(std::move(owner), std::string_view(static_cast<const char*>(map), size), path);
+}
 
 std::string Lexer::location(int line) const { return filename_ + ":" + std::to_string(line); }
 
@@ -72,8 +145,20 @@ Token Lexer::expect(TokenKind kind) {
   return t;
 }
 
+size_t Lexer::wordsBeforeBracket() const {
+  const std::string_view s = text_;
+  const size_t end = s.find(']', pos_);
+  if (end == std::string_view::npos) return 0;
+  // Word starts: a byte above ' ' after one at or below it (white space and control bytes alike, as a hint
+  // may). Branch-free so that it vectorizes: a per-byte isSpace cost as many instructions as the lexing.
+  const auto word = [&](size_t i) { return static_cast<unsigned char>(s[i]) > ' '; };
+  size_t words = pos_ < end && word(pos_);
+  for (size_t i = pos_ + 1; i < end; ++i) words += word(i) & !word(i - 1);
+  return words;
+}
+
 Token Lexer::lex() {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
   // Skip white space and comments, counting lines.
   while (pos_ < n) {
@@ -97,7 +182,7 @@ Token Lexer::lex() {
   const char c = s[pos_];
   if (c == '[' || c == ']') {
     t.kind = c == '[' ? TokenKind::LeftBracket : TokenKind::RightBracket;
-    t.text = std::string_view(s).substr(start, 1);
+    t.text = s.substr(start, 1);
     ++pos_;
     return t;
   }
@@ -106,7 +191,7 @@ Token Lexer::lex() {
   if (isIdentStart(c)) {
     while (pos_ < n && isIdentChar(s[pos_])) ++pos_;
     t.kind = TokenKind::Identifier;
-    t.text = std::string_view(s).substr(start, pos_ - start);
+    t.text = s.substr(start, pos_ - start);
     return t;
   }
   if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127)
@@ -120,7 +205,7 @@ Token Lexer::lex() {
 }
 
 Token Lexer::lexString(size_t start) {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
   Token t;
   t.kind = TokenKind::String;
@@ -138,7 +223,7 @@ Token Lexer::lexString(size_t start) {
   }
   if (i >= n) error(t.line, "unterminated string at end of file");
   pos_ = i + 1;
-  const std::string_view raw = std::string_view(s).substr(start + 1, i - start - 1);
+  const std::string_view raw = s.substr(start + 1, i - start - 1);
   if (!escaped) {
     t.text = raw;
     return t;
@@ -167,13 +252,21 @@ Token Lexer::lexString(size_t start) {
 }
 
 Token Lexer::lexNumber(size_t start) {
-  const std::string& s = *text_;
+  const std::string_view s = text_;
   const size_t n = s.size();
-  while (pos_ < n && !endsNumber(s[pos_])) ++pos_;
   Token t;
   t.kind = TokenKind::Number;
   t.line = line_;
-  t.text = std::string_view(s).substr(start, pos_ - start);
+  // The fast path's number is the token when a separator (or the end) follows it; else the token runs to
+  // the next separator and from_chars judges it.
+  if (const char* end = fastDecimal(s.data() + start, s.data() + n, &t.number);
+      end && (end == s.data() + n || endsNumber(*end))) {
+    pos_ = size_t(end - s.data());
+    t.text = s.substr(start, pos_ - start);
+    return t;
+  }
+  while (pos_ < n && !endsNumber(s[pos_])) ++pos_;
+  t.text = s.substr(start, pos_ - start);
   // from_chars takes no leading '+'; a second sign after it ("+-1") is then caught as malformed.
   const char* first = s.data() + start;
   const char* last = s.data() + pos_;
@@ -316,6 +409,9 @@ std::vector<Param> parseParams(Lexer& lexer) {
     const Token& first = lexer.peek();
     if (first.kind == TokenKind::LeftBracket) {
       const int open = lexer.next().line;
+      // Reserved, not grown: growing landsea-big's million heights copied them and faulted in twice the
+      // memory, two fifths of its parse.
+      if (info->kind == ValueKind::Numbers) p.numbers.reserve(lexer.wordsBeforeBracket());
       size_t count = 0;
       for (;;) {
         const Token v = lexer.next();
