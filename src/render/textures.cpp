@@ -65,9 +65,10 @@ class ImageTexture final : public Texture {
     // Inside the image no texel needs its wrap mode, whose integer divisions were most of a lookup; the
     // same sum of the same four texels.
     if (s0 >= 0 && t0 >= 0 && s0 < width_ - 1 && t0 < height_ - 1) {
-      const Rgb* row0 = &texels_[size_t(t0) * size_t(width_) + size_t(s0)];
-      const Rgb* row1 = row0 + width_;
-      return (1 - ds) * (1 - dt) * row0[0] + (1 - ds) * dt * row1[0] + ds * (1 - dt) * row0[1] + ds * dt * row1[1];
+      const float* row0 = &texels_[3 * (size_t(t0) * size_t(width_) + size_t(s0))];
+      const float* row1 = row0 + 3 * size_t(width_);
+      return (1 - ds) * (1 - dt) * rgbAt(row0) + (1 - ds) * dt * rgbAt(row1) + ds * (1 - dt) * rgbAt(row0 + 3) +
+             ds * dt * rgbAt(row1 + 3);
     }
     return (1 - ds) * (1 - dt) * texel(s0, t0) + (1 - ds) * dt * texel(s0, t0 + 1) + ds * (1 - dt) * texel(s0 + 1, t0) +
            ds * dt * texel(s0 + 1, t0 + 1);
@@ -88,9 +89,9 @@ class ImageTexture final : public Texture {
         if (s < 0 || s >= width_ || t < 0 || t >= height_) return Rgb(0);
         break;
     }
-    const float* p = &texels_[3 * (size_t(t) * size_t(width_) + size_t(s))];
-    return Rgb(p[0], p[1], p[2]);
+    return rgbAt(&texels_[3 * (size_t(t) * size_t(width_) + size_t(s))]);
   }
+  static Rgb rgbAt(const float* p) { return Rgb(p[0], p[1], p[2]); }
 
   UvMapping mapping_;
   TextureWrap wrap_;
