@@ -10,6 +10,7 @@
 #include "render/tile_renderer.h"
 
 #include <fmt/format.h>
+#include <hfembree/image_file.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <CLI/CLI.hpp>
@@ -115,6 +116,8 @@ int main(int argc, char** argv) {
     const int cores = tbb::info::default_concurrency();
     tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
                                     size_t(threads > 0 ? threads : cores));
+    // The textures are read before the render and the image written after it: OpenEXR may use its cores.
+    hfe::io::setImageThreads(unsigned(threads > 0 ? threads : cores));
     const auto t0 = Clock::now();
     std::vector<fs::path> dirs(includeDirs.begin(), includeDirs.end());
     const SceneDesc scene = parseScene(scenePath, dirs);

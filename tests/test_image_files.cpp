@@ -285,6 +285,25 @@ TEST(ImageFiles, ExrWrittenIsReadByOiioBitForBit) {
   }
 }
 
+// OpenEXR's pool compresses and decompresses blocks of rows in parallel: the same file, the same pixels.
+TEST(ImageFiles, ExrThreadsWriteTheSameFileAndReadTheSamePixels) {
+  const fs::path dir = tempDir();
+  const ImageFile image = makeImage(300, 257, 3, PixelType::Float, 7);  // many 16-row blocks, a partial last
+  const std::string one = (dir / "one.exr").string(), two = (dir / "two.exr").string();
+  setImageThreads(0);
+  writeImageFile(one, image);
+  setImageThreads(2);
+  writeImageFile(two, image);
+  const ImageFile back = readImageFile(two);
+  setImageThreads(0);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(one), bytes(two));
+  expectSameImage(back, image);
+}
+
 // --- What OpenImageIO writes, we read as it does ---
 
 TEST(ImageFiles, PngWrittenByOiioIsReadAsOiioReadsIt) {

@@ -72,6 +72,12 @@ ImageFile readImageFile(const std::string& path, const HeaderCheck& check = {});
 // Text entries are written as the format's text metadata. A failed write leaves no file.
 void writeImageFile(const std::string& path, const ImageFile& image);
 
+// Threads that may decode and encode EXR files beside the caller: OpenEXR's process-wide pool, which
+// compresses blocks of rows in parallel (a 600 x 600 float film: 55 ms on one core, 30 ms on two). 0, the
+// default, does it all on the calling thread. An application that renders with every core sets it to
+// them: the image is read before and written after the render.
+void setImageThreads(unsigned threads);
+
 // No reader allocates more than this for one image's pixels (16 GiB).
 constexpr uint64_t kMaxImageBytes = uint64_t(1) << 34;
 

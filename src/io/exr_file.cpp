@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStdIO.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 #include <hfembree/hfembree.h>
 #include <strings.h>
 
@@ -214,5 +215,7 @@ void writeExr(const std::string& path, const ImageFile& image) {
   stream.close();
   if (!stream) failWrite(path, "write error (disk full?)");
 }
+
+void setExrThreads(unsigned threads) { Imf::setGlobalThreadCount(int(std::min(threads, 256u))); }
 
 }  // namespace hfe::io::detail

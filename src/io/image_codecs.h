@@ -25,6 +25,7 @@ void writePng(const std::string& path, const ImageFile& image);
 // text entries.
 ImageFile readExr(const std::string& path, const HeaderCheck& check);
 void writeExr(const std::string& path, const ImageFile& image);
+void setExrThreads(unsigned threads);
 
 // Any format OpenImageIO has, through the plugin; "path: <what> needs OpenImageIO ..." naming the format
 // where the plugin cannot be loaded.

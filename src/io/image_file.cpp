@@ -110,6 +110,8 @@ void writeImageFile(const std::string& path, const ImageFile& image) {
   detail::writeWithOpenImageIO(path, image);
 }
 
+void setImageThreads(unsigned threads) { detail::setExrThreads(threads); }
+
 std::vector<float> floatSamples(const ImageFile& image) {
   std::vector<float> out;
   switch (image.header.type) {
