@@ -305,6 +305,14 @@ TEST_F(Agreement, TiledSamplesAgree) {
   }
 }
 
+// Two traces' results bit for bit (a NaN is the same as itself, -0 is not +0).
+bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameResult(const TraceResult& a, const TraceResult& b) {
+  return a.active == b.active && a.untouched == b.untouched && a.hit == b.hit && sameBits(a.t, b.t) &&
+         sameBits(a.u, b.u) && sameBits(a.v, b.v) && sameBits(a.ng[0], b.ng[0]) && sameBits(a.ng[1], b.ng[1]) &&
+         sameBits(a.ng[2], b.ng[2]) && a.primID == b.primID && a.geomID == b.geomID && a.instID == b.instID;
+}
+
 // The tiles hold the very samples: the tiled walk's results are the row-major walk's, bit for bit.
 TEST_F(Agreement, TiledSamplesGiveTheRowMajorWalksResults) {
   const Heightfield tall = fbmHeightfield(170, 233, 33, 30, 0.4f, Placement{0, 0, 1, 1});
@@ -319,9 +327,7 @@ TEST_F(Agreement, TiledSamplesGiveTheRowMajorWalksResults) {
       for (Path p : {Path::Intersect1, Path::Occluded1, Path::Intersect16}) {
         const auto ra = trace(a.dda(), set.rays, p), rb = trace(b.dda(), set.rays, p);
         size_t differ = 0;
-        for (size_t k = 0; k < ra.size(); ++k)
-          differ += ra[k].hit != rb[k].hit || ra[k].t != rb[k].t || ra[k].u != rb[k].u || ra[k].v != rb[k].v ||
-                    ra[k].ng != rb[k].ng || ra[k].primID != rb[k].primID;
+        for (size_t k = 0; k < ra.size(); ++k) differ += !sameResult(ra[k], rb[k]);
         EXPECT_EQ(differ, 0u) << set.name << " " << pathName(p) << (hf->isQuantized() ? " 16-bit" : " float");
       }
   }
@@ -390,13 +396,6 @@ std::vector<Ray> planeRays(const Heightfield& hf, int n, uint64_t seed) {
     rays.push_back(r);
   }
   return rays;
-}
-
-bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool sameResult(const TraceResult& a, const TraceResult& b) {
-  return a.active == b.active && a.untouched == b.untouched && a.hit == b.hit && sameBits(a.t, b.t) &&
-         sameBits(a.u, b.u) && sameBits(a.v, b.v) && sameBits(a.ng[0], b.ng[0]) && sameBits(a.ng[1], b.ng[1]) &&
-         sameBits(a.ng[2], b.ng[2]) && a.primID == b.primID && a.geomID == b.geomID && a.instID == b.instID;
 }
 
 // The wide walk with flat nodes met as planes (WalkConfig::flatNodes) against the mesh, and against the
