@@ -17,6 +17,5 @@ add_library(hfembree_render STATIC
   tile_renderer.cpp
   transform.cpp)
 hfe_internal_headers(hfembree_render render)
-target_link_libraries(hfembree_render PUBLIC hfembree hfembree_io hfembree_io_internal hfe_util embree TBB::tbb
-                                             OpenImageIO::OpenImageIO)
+target_link_libraries(hfembree_render PUBLIC hfembree hfembree_io hfembree_io_internal hfe_util embree TBB::tbb)
 target_compile_options(hfembree_render PRIVATE -Wall -Wextra)
