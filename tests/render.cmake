@@ -21,6 +21,7 @@ add_dependencies(test_render_cli viewer_offline)
 if(TARGET demo_data)
   add_dependencies(test_render_cli demo_data)
 endif()
-hfe_add_test(test_render_shading SOURCES test_render_shading.cpp LIBS hfembree_render)
+# Both write some of their oracle images with OpenImageIO directly.
+hfe_add_test(test_render_shading SOURCES test_render_shading.cpp LIBS hfembree_render OpenImageIO::OpenImageIO)
 # The DEM shape (Shape "heightfield" "string filename"), against the same terrain given as Pz.
-hfe_add_test(test_render_dem SOURCES test_render_dem.cpp LIBS hfembree_render)
+hfe_add_test(test_render_dem SOURCES test_render_dem.cpp LIBS hfembree_render OpenImageIO::OpenImageIO)

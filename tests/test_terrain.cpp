@@ -255,7 +255,7 @@ TEST(HfTerrain, SeaLPresetIsAGentleThousandSquareField) {
 TEST(HfTerrain, UsageErrorsExitNonZeroAndWriteNothing) {
   const auto dir = toolDir();
   const std::string out = (dir / "x.pbrt").string();
-  // Each run loads OpenImageIO's many shared libraries (about a second): a few representative cases.
+  // Each case is a process of its own: a few representative ones.
   const Args bad[] = {
       {}, {"--nx", "abc", "-o", out}, {"--preset", "nosuch", "-o", out}, {"--sea-fraction", "1", "-o", out}};
   for (const Args& args : bad) {
