@@ -281,7 +281,7 @@ TEST(ImageFiles, ExrWrittenIsReadByOiioBitForBit) {
       EXPECT_NE(std::find(back.text.begin(), back.text.end(), entry), back.text.end()) << entry.first;
     OIIO::ImageSpec config;
     auto in = OIIO::ImageInput::open(path, &config);
-    EXPECT_EQ(in->spec().get_string_attribute("compression"), "zips");
+    EXPECT_EQ(in->spec().get_string_attribute("compression"), "zip");
   }
 }
 

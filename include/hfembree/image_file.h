@@ -67,8 +67,7 @@ ImageFile readImageFile(const std::string& path, const HeaderCheck& check = {});
 // Writes the image, the format from the extension:
 //   .png: UInt8 or UInt16 samples, 1 to 4 channels; Float samples are clamped to [0, 1] and rounded to 8
 //         bits, as OpenImageIO does;
-//   .exr: float channels Y, YA, RGB or RGBA, ZIPS-compressed; integer samples are written as their
-//         floatSamples();
+//   .exr: float channels Y, YA, RGB or RGBA; integer samples are written as their floatSamples();
 //   anything else through OpenImageIO.
 // Text entries are written as the format's text metadata. A failed write leaves no file.
 void writeImageFile(const std::string& path, const ImageFile& image);

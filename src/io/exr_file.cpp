@@ -149,12 +149,10 @@ ImageFile readExrFile(const std::string& path, const HeaderCheck& check) {
   return image;
 }
 
-// ZIPS (zlib a row at a time): the tracer writes one film a render, and its write was a tenth of a course
-// scene's wall. On a rendered 400x400 float film (landsea-0), one core: ZIPS 30.5 ms and 1.80 MB; ZIP (16
-// rows a block, OpenImageIO's default) 55 ms and 1.71 MB; PIZ 107 ms and 1.72 MB; RLE 5.7 ms but 1.93 MB,
-// and on a noisier 600x600 film RLE and no compression 16 % more than ZIP, ZIPS 7 %. Every EXR reader
-// reads all four.
-constexpr Imf::Compression kExrCompression = Imf::ZIPS_COMPRESSION;
+// ZIP (zlib on blocks of 16 rows, OpenEXR's level 4), OpenImageIO's default: the same files as before.
+// On a rendered 600x600 RGB float film no compression writes 16 % more bytes, ZIPS 7 % more; PIZ 4 % fewer
+// in 1.5 times as long. ZIP's cost (0.1 s of one core for that film) is paid once a render.
+constexpr Imf::Compression kExrCompression = Imf::ZIP_COMPRESSION;
 
 void writeExrFile(const std::string& path, const ImageFile& image, std::ofstream& stream) {
   static constexpr const char* kChannelNames[4][4] = {{"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
