@@ -51,6 +51,8 @@ class ImageTexture final : public Texture {
         height_(int(image.header.height)),
         image_(std::move(image)),
         texels_(image_.samples<float>()) {}
+  ImageTexture(const ImageTexture&) = delete;  // texels_ points into image_
+  ImageTexture& operator=(const ImageTexture&) = delete;
 
   Rgb evaluate(float u, float v) const override {
     float s, t;
