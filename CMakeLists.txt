@@ -43,7 +43,23 @@ endif()
 
 # Dependencies, each looked up only when the part that uses it is built. OpenImageIO and TBB are found here
 # because both src/ and tests/ use their targets; CLI11, nlohmann-json and GoogleTest by their folders.
-find_package(embree 3 REQUIRED)  # the core
+# The core: Embree 4 where it is found, else Embree 3; HFE_EMBREE_VERSION=3|4 asks for one (embree_DIR names
+# a copy outside the system's, e.g. ../shared/embree4/lib/cmake/embree-4.3.3). The differences of the two APIs
+# live in cmake/embree.h.in (hfembree/embree.h: the headers, for everyone) and src/core/embree_api.h (the glue of the
+# core, the tools and the tests).
+set(HFE_EMBREE_VERSION "" CACHE STRING "Embree major version to build against: 3 or 4 (empty: 4 if found, else 3)")
+if(HFE_EMBREE_VERSION STREQUAL "")
+  find_package(embree 4 QUIET)
+  if(NOT embree_FOUND)
+    find_package(embree 3 REQUIRED)
+  endif()
+elseif(HFE_EMBREE_VERSION MATCHES "^[34]$")
+  find_package(embree ${HFE_EMBREE_VERSION} REQUIRED)
+else()
+  message(FATAL_ERROR "HFE_EMBREE_VERSION must be 3, 4 or empty, not '${HFE_EMBREE_VERSION}'")
+endif()
+set(hfe_embree_major ${embree_VERSION_MAJOR})
+message(STATUS "hfembree: Embree ${embree_VERSION} (${embree_DIR})")
 if(HFE_BUILD_IO)
   find_package(PNG REQUIRED)  # hfembree_io's PNG files (Debian libpng-dev)
   find_package(OpenEXR CONFIG REQUIRED)  # hfembree_io's EXR files (Debian libopenexr-dev)

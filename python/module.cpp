@@ -235,9 +235,9 @@ class PyHeightfield {
     float* normal = h.normal.mutable_data();
     float* point = h.point.mutable_data();
     float* pointError = h.pointError.mutable_data();
-    forEachRay(b, [&](RTCIntersectContext* context, const RTCRay& ray, size_t k) {
+    forEachRay(b, [&](hfe::rtc::Query& query, const RTCRay& ray, size_t k) {
       RTCRayHit rh = hfe::util::makeRayHit(ray);
-      if (rh.ray.tnear <= rh.ray.tfar) rtcIntersect1(scene_, context, &rh);
+      if (rh.ray.tnear <= rh.ray.tfar) query.intersect(scene_, rh);
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         t[k] = kInf;
         prim[k] = RTC_INVALID_GEOMETRY_ID;
@@ -266,13 +266,13 @@ class PyHeightfield {
   py::array_t<bool> occluded(const RayBatch& b) {
     py::array_t<bool> out{py::ssize_t(b.n)};
     bool* o = out.mutable_data();
-    forEachRay(b, [&](RTCIntersectContext* context, RTCRay ray, size_t k) {
+    forEachRay(b, [&](hfe::rtc::Query& query, RTCRay ray, size_t k) {
       // An empty segment is never occluded (and its tfar may already be -inf, Embree's mark).
       if (!(ray.tnear <= ray.tfar)) {
         o[k] = false;
         return;
       }
-      rtcOccluded1(scene_, context, &ray);
+      query.occluded(scene_, ray);
       o[k] = ray.tfar == -kInf;
     });
     device_.check("occluded");
@@ -280,15 +280,15 @@ class PyHeightfield {
   }
 
  private:
-  // Calls perRay(context, ray, k) for every ray k of the batch, on all cores (util::forEachRay) with the
+  // Calls perRay(query, ray, k) for every ray k of the batch, on all cores (util::forEachRay) with the
   // GIL released; the rays are shared by intersect and occluded.
   template <class PerRay>
   static void forEachRay(const RayBatch& b, PerRay&& perRay) {
     const float* org = b.origins.data();
     const float* dir = b.directions.data();
     py::gil_scoped_release release;
-    hfe::util::forEachRay(b.n, [&](RTCIntersectContext* context, size_t k) {
-      perRay(context, hfe::util::makeRay(org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]), k);
+    hfe::util::forEachRay(b.n, [&](hfe::rtc::Query& query, size_t k) {
+      perRay(query, hfe::util::makeRay(org + 3 * k, dir + 3 * k, b.tnear[k], b.tfar[k]), k);
     });
   }
   void release() {

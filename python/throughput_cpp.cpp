@@ -50,16 +50,16 @@ int main(int argc, char** argv) {
     std::vector<unsigned> prim(n);
     std::vector<char> blockedBytes(n);
     auto pass = [&] {
-      hfe::util::forEachRay(n, [&](RTCIntersectContext* context, size_t k) {
+      hfe::util::forEachRay(n, [&](hfe::rtc::Query& query, size_t k) {
         const float* p = &rays[8 * k];
         RTCRay ray = hfe::util::makeRay(p, p + 3, p[6], p[7]);
         if (occluded) {
-          rtcOccluded1(scene, context, &ray);
+          query.occluded(scene, ray);
           blockedBytes[k] = ray.tfar < 0;
           return;
         }
         RTCRayHit rh = hfe::util::makeRayHit(ray);
-        rtcIntersect1(scene, context, &rh);
+        query.intersect(scene, rh);
         const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         t[k] = hit ? rh.ray.tfar : 1.0f / 0.0f;
         prim[k] = rh.hit.primID;

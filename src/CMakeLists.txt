@@ -18,8 +18,11 @@ add_library(hfembree
   core/wide_walk_sse2.cpp
   hf_usergeom.cpp)
 add_library(hfembree::hfembree ALIAS hfembree)
+# <hfembree/embree.h>, generated: which Embree's headers the public header includes (CMakeLists.txt).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/embree.h.in ${PROJECT_BINARY_DIR}/include/hfembree/embree.h @ONLY)
 target_include_directories(hfembree PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(hfembree PUBLIC cxx_std_17)
 target_link_libraries(hfembree PUBLIC embree)
@@ -67,7 +70,7 @@ if(HFE_BUILD_TOOLS)
   set_target_properties(viewer_offline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
-# The installed package: hfembree::hfembree (needs Embree), and the component io, hfembree::io (needs
+# The installed package: hfembree::hfembree (needs the Embree it was built against), and the component io, hfembree::io (needs
 # libpng, OpenEXR and fmt; its plugin hfembree_oiio, which links OpenImageIO, in <libdir>/hfembree), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
 # install component "hfembree" (cmake --install build --component hfembree: the C++ package alone).
 if(HFE_INSTALL)
@@ -85,6 +88,8 @@ if(HFE_INSTALL)
     install(EXPORT ${export} NAMESPACE hfembree:: DESTINATION ${hfe_cmake_dir} COMPONENT hfembree)
   endfunction()
   hfe_install_library(hfembree hfembree.h hfembreeTargets)
+  install(FILES ${PROJECT_BINARY_DIR}/include/hfembree/embree.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree
+    COMPONENT hfembree)
   if(TARGET hfembree_io)
     hfe_install_library(hfembree_io io.h hfembreeIoTargets)
     install(FILES ${PROJECT_SOURCE_DIR}/include/hfembree/image_file.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfembree

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/embree_api.h"
 #include "core/walk_config.h"
 #include "support/agreement.h"
 #include "support/terrains.h"
@@ -335,12 +336,10 @@ TEST_F(EmbreeApi, MaskDisableAndDetach) {
   auto countHits = [&](RTCScene scene, unsigned mask) {
     int hits = 0;
     for (const Ray& r : rays) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
       RTCRayHit rh{};
       rh.ray = {r.org.x, r.org.y, r.org.z, r.tnear, r.dir.x, r.dir.y, r.dir.z, 0, r.tfar, mask, 0, 0};
       rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(scene, &ctx, &rh);
+      hfe::rtc::Query().intersect(scene, rh);
       hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }
     return hits;

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/embree_api.h"
 #include "support/device.h"
 #include "support/shared_data.h"
 #include "terrain/fbm.h"
@@ -58,15 +59,13 @@ struct Hit {
   Vec3 Ng;
 };
 Hit intersect(RTCScene scene, const Vec3& o, const Vec3& d) {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
   RTCRayHit rh{};
   rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
   rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
   rh.ray.tnear = 0, rh.ray.tfar = std::numeric_limits<float>::infinity();
   rh.ray.mask = 0xffffffffu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene, &ctx, &rh);
+  hfe::rtc::Query().intersect(scene, rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
   return {true, rh.hit.primID, rh.hit.u, rh.hit.v, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z}};
 }

@@ -4,6 +4,7 @@
 // ray it spawns may find the triangle it leaves (the same shape and primID), while rays from the shading
 // point itself with tnear = 0 do. On the course scenes (heightfields scaled, rotated and translated) and on
 // fBm heightfields far from the origin under a rotation with shear.
+#include "core/embree_api.h"
 #include "render/camera.h"
 #include "render/lights.h"
 #include "render/render_scene.h"
@@ -197,8 +198,6 @@ double worstMappingError(const Transform& objectToWorld) {
     const double p[3] = {rng.uniform(), rng.uniform(), rng.uniform()};
     float o[3];
     for (int r = 0; r < 3; ++r) o[r] = float(m[r][0] * p[0] + m[r][1] * p[1] + m[r][2] * p[2] + m[r][3]);
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
     RTCRayHit rh{};
     rh.ray.org_x = o[0], rh.ray.org_y = o[1], rh.ray.org_z = o[2];
     rh.ray.dir_x = 0.3f, rh.ray.dir_y = 0.2f, rh.ray.dir_z = 1;
@@ -206,7 +205,7 @@ double worstMappingError(const Transform& objectToWorld) {
     rh.ray.mask = 0xffffffffu;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     gProbeOrigin[0] = gProbeOrigin[1] = gProbeOrigin[2] = std::numeric_limits<float>::quiet_NaN();
-    rtcIntersect1(top, &ctx, &rh);
+    hfe::rtc::Query().intersect(top, rh);
     for (int a = 0; a < 3; ++a) {
       long double exact = 0, terms = 0;
       for (int j = 0; j < 3; ++j) {

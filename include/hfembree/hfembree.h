@@ -1,10 +1,11 @@
-// hfembree: a terrain heightfield as an Embree 3 user geometry, traced with a 2D-DDA over its cells,
-// and the same surface as a native Embree triangle mesh (the reference the DDA agrees with).
+// hfembree: a terrain heightfield as an Embree user geometry, traced with a 2D-DDA over its cells, and
+// the same surface as a native Embree triangle mesh (the reference the DDA agrees with). Embree 3 or 4,
+// whichever hfembree was built against (<hfembree/embree.h>: HFE_EMBREE_VERSION).
 //
 // The core knows only Embree. It prints nothing, keeps no global state and does no file I/O.
 #pragma once
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -134,12 +135,36 @@ struct GeometryOptions {
   // Count cells visited, cells whose range passed and triangle tests (see traversalStats()). Costs atomic
   // increments on every ray; for measurement only.
   bool collectStats = false;
+#if HFE_EMBREE_VERSION >= 4
+  // Also run the filter of each query's QueryContext (below) on the geometry's hits, after its own filter
+  // (rtcSetGeometryIntersectFilterFunction), as Embree runs the filter of RTCIntersectArguments on its own
+  // geometries. On: every query of a scene holding the geometry must pass a QueryContext.
+  bool filterFromContext = false;
+#endif
 };
+
+#if HFE_EMBREE_VERSION >= 4
+// Embree 4 hands a user geometry's callbacks the query's context but not its arguments, and
+// rtcInvokeIntersectFilterFromGeometry runs the geometry's own filter alone: the filter of
+// RTCIntersectArguments / RTCOccludedArguments never reaches a heightfield's hits by itself. For a geometry
+// built with filterFromContext, pass it in this context as well:
+//   hfe::QueryContext context(filter);
+//   RTCIntersectArguments args;
+//   rtcInitIntersectArguments(&args);
+//   args.context = &context.embree;
+//   args.filter = filter;  // for Embree's own geometries (with RTC_SCENE_FLAG_FILTER_FUNCTION_IN_ARGUMENTS)
+// (Embree 3's rtcFilterIntersection runs both filters, the context's included: nothing to do there.)
+struct QueryContext {
+  RTCRayQueryContext embree;  // first: the callbacks find the rest of the struct from its address
+  RTCFilterFunctionN filter;
+  explicit QueryContext(RTCFilterFunctionN filter_ = nullptr) : filter(filter_) { rtcInitRayQueryContext(&embree); }
+};
+#endif
 
 // A committed Embree user geometry that traces hf with the 2D-DDA. It holds its own reference to the
 // heights, so hf may be destroyed afterwards. The caller attaches it to scenes as any geometry.
 //
-// Embree 3 has no destruction callback for user geometries, so the traversal data cannot die with the
+// Embree has no destruction callback for user geometries, so the traversal data cannot die with the
 // Embree handle by itself: release the geometry with releaseHeightfieldGeometry() (which also drops the
 // caller's Embree reference) once no scene uses it any more, i.e. after rtcReleaseScene, or after
 // rtcDetachGeometry and rtcCommitScene.

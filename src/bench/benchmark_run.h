@@ -4,7 +4,7 @@
 #include "bench/record.h"
 #include "bench/terrains.h"
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <functional>
 #include <string>

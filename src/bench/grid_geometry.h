@@ -5,7 +5,7 @@
 
 #include <hfembree/hfembree.h>
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <vector>
 

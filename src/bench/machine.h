@@ -1,6 +1,6 @@
 // The machine a benchmark ran on, written next to every set of figures.
 #pragma once
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <string>
 

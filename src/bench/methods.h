@@ -10,7 +10,7 @@
 
 #include <hfembree/hfembree.h>
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <cstdint>
 #include <memory>

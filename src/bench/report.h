@@ -4,7 +4,7 @@
 #include "bench/machine.h"
 #include "util/memory_monitor.h"
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <filesystem>
 #include <string>

@@ -12,27 +12,11 @@
 namespace hfe::bench {
 namespace {
 
-// Embree's packet types and calls for N = 4, 8 or 16 lanes.
+// Embree's packet types for N = 4, 8 or 16 lanes.
 template <int N>
 struct Packet {
   using RayHit = std::conditional_t<N == 4, RTCRayHit4, std::conditional_t<N == 8, RTCRayHit8, RTCRayHit16>>;
   using RayOnly = std::conditional_t<N == 4, RTCRay4, std::conditional_t<N == 8, RTCRay8, RTCRay16>>;
-  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
-    if constexpr (N == 4)
-      rtcIntersect4(valid, s, c, r);
-    else if constexpr (N == 8)
-      rtcIntersect8(valid, s, c, r);
-    else
-      rtcIntersect16(valid, s, c, r);
-  }
-  static void occluded(const int* valid, RTCScene s, RTCIntersectContext* c, RayOnly* r) {
-    if constexpr (N == 4)
-      rtcOccluded4(valid, s, c, r);
-    else if constexpr (N == 8)
-      rtcOccluded8(valid, s, c, r);
-    else
-      rtcOccluded16(valid, s, c, r);
-  }
 };
 
 template <class RayN>
@@ -51,8 +35,7 @@ void tracePackets(RTCScene scene, const RaySet& set, Hit* out) {
   const size_t count = set.rays.size();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, count, util::kRayChunk),
                     [&](const tbb::blocked_range<size_t>& range) {
-                      RTCIntersectContext context;
-                      rtcInitIntersectContext(&context);
+                      rtc::Query query;
                       for (size_t base = range.begin(); base < range.end(); base += N) {
                         const int n = int(std::min<size_t>(N, count - base));
                         alignas(64) int valid[N];
@@ -60,7 +43,7 @@ void tracePackets(RTCScene scene, const RaySet& set, Hit* out) {
                         if (set.occlusion) {
                           alignas(64) typename Packet<N>::RayOnly p;
                           for (int k = 0; k < n; ++k) setLane(p, k, rays[base + k]);
-                          Packet<N>::occluded(valid, scene, &context, &p);
+                          query.occluded(valid, scene, p);
                           for (int k = 0; k < n; ++k)
                             out[base + k] = {p.tfar[k] < 0 ? 0.0f : Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID};
                           continue;
@@ -70,7 +53,7 @@ void tracePackets(RTCScene scene, const RaySet& set, Hit* out) {
                           setLane(p.ray, k, rays[base + k]);
                           p.hit.geomID[k] = p.hit.primID[k] = p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
                         }
-                        Packet<N>::intersect(valid, scene, &context, &p);
+                        query.intersect(valid, scene, p);
                         for (int k = 0; k < n; ++k)
                           out[base + k] = p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID
                                               ? Hit{Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID}
@@ -99,18 +82,18 @@ double traceRays(RTCScene scene, const RaySet& set, int threads, std::vector<Hit
       default: break;
     }
     if (set.occlusion) {
-      util::forEachRay(set.rays.size(), [&](RTCIntersectContext* context, size_t n) {
+      util::forEachRay(set.rays.size(), [&](rtc::Query& query, size_t n) {
         const Ray& r = rays[n];
         RTCRay ray = util::makeRay(r.org, r.dir, r.tnear, r.tfar);
-        rtcOccluded1(scene, context, &ray);
+        query.occluded(scene, ray);
         out[n] = {ray.tfar < 0 ? 0.0f : Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID};
       });
       return;
     }
-    util::forEachRay(set.rays.size(), [&](RTCIntersectContext* context, size_t n) {
+    util::forEachRay(set.rays.size(), [&](rtc::Query& query, size_t n) {
       const Ray& r = rays[n];
       RTCRayHit rh = util::makeRayHit(util::makeRay(r.org, r.dir, r.tnear, r.tfar));
-      rtcIntersect1(scene, context, &rh);
+      query.intersect(scene, rh);
       out[n] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? Hit{Hit::kMiss, 0, 0, RTC_INVALID_GEOMETRY_ID}
                                                         : Hit{rh.ray.tfar, rh.hit.u, rh.hit.v, rh.hit.primID};
     });

@@ -2,7 +2,7 @@
 #pragma once
 #include "bench/rays.h"
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <vector>
 

@@ -28,10 +28,11 @@ struct GeometryData {
   std::shared_ptr<const uint16_t[]> tiledSamples16;
   TiledFloatSamples tiledFloatSamples{};
   TiledUint16Samples tiledUint16Samples{};
-  Hierarchy hierarchy;        // the scalar walk's blocks; for the wide walk, the cell axes alone
-  WideTree wide;              // the wide walk's nodes; empty for the scalar walk
-  bool widePrefetch = false;  // WalkConfig::prefetchSamples, for the wide walk on this grid
-  bool wideFastStart = true;  // WalkConfig::fastStart
+  Hierarchy hierarchy;             // the scalar walk's blocks; for the wide walk, the cell axes alone
+  WideTree wide;                   // the wide walk's nodes; empty for the scalar walk
+  bool widePrefetch = false;       // WalkConfig::prefetchSamples, for the wide walk on this grid
+  bool wideFastStart = true;       // WalkConfig::fastStart
+  bool filterFromContext = false;  // GeometryOptions::filterFromContext (Embree 4; always off on Embree 3)
   Bounds bounds;
   std::unique_ptr<ShadingNormals> normals;
   size_t bytes = 0;

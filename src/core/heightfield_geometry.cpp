@@ -1,5 +1,6 @@
 // A heightfield geometry: its data built from a Heightfield and a walk configuration, its callbacks chosen
 // once (core/geometry_data.h), and the public calls that read it back.
+#include "core/embree_api.h"
 #include "core/geometry_data.h"
 #include "core/traversal.h"
 #include "core/walk_config.h"
@@ -108,6 +109,7 @@ RTCGeometry detail::newHeightfieldGeometry(RTCDevice device, const Heightfield& 
   d->wideFastStart = config.fastStart;
   d->bounds = hf.bounds();
   if (options.shadingNormals) d->normals = std::make_unique<ShadingNormals>(hf);
+  d->filterFromContext = rtc::filterFromContext(options);
   const bool tiled = wide && config.tiledSamples;
   const size_t sampleBytes = tiled ? useTiledSamples(*d, hf) : hf.sampleBytes();
   d->bytes = sizeof(GeometryData) + sampleBytes + d->hierarchy.bytes + d->wide.bytes +

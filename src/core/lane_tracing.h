@@ -4,6 +4,7 @@
 // nor written.
 #pragma once
 
+#include "core/embree_api.h"
 #include "core/geometry_data.h"
 #include "core/traversal.h"
 
@@ -12,15 +13,13 @@
 
 namespace hfe::detail {
 
-// Embree's packets are at most 16 wide; a hit packet of that width for the filter callbacks.
+// Embree's packets are at most 16 wide; the filter callbacks get a hit packet of that width (RTCHit16).
 constexpr unsigned kMaxPacket = 16;
-struct alignas(64) HitPacket {
-  uint32_t words[kMaxPacket * (7 + RTC_MAX_INSTANCE_LEVEL_COUNT)];
-};
 
 // Lane i's way out of the walk, as Embree's own epilogs (Intersect1Epilog1, Occluded1Epilog1) take it, in
-// three steps: the candidate, an RTCHit of the walk's hit; the filters, the geometry's and the context's;
-// the commit of an accepted hit into the lane. The HitPolicy of core/traversal.h: occlusion is any-hit.
+// three steps: the candidate, an RTCHit of the walk's hit; the filters, the geometry's and the query's;
+// the commit of an accepted hit into the lane, noted in `committed`. The HitPolicy of core/traversal.h:
+// occlusion is any-hit.
 // Every member always inline: the wide walk instantiates it inside each ISA's namespace, where an
 // out-of-line copy would be a weak symbol built for that ISA and shared with the others (isa.object_symbols).
 template <class Args, bool kOcclusion>
@@ -30,12 +29,13 @@ struct LaneEpilog {
   RTCRayN* ray;
   unsigned N, i;
   const LaneRay& lane;
+  bool& committed;
 
   // hit.t is the walk's, in the lane's rescaled units; a t that is not finite in the ray's is no hit.
   HFE_INLINE bool accept(const TriangleHit& hit, unsigned primID) const {
     const float t = lane.toRay(hit.t);
     if (!(t < kInf)) return false;
-    HitPacket packet;
+    RTCHit16 packet;
     RTCHitN* candidate = reinterpret_cast<RTCHitN*>(&packet);
     const RTCHit h = candidateHit(hit, primID);
     rtcCopyHitToHitN(candidate, &h, N, i);
@@ -49,7 +49,7 @@ struct LaneEpilog {
     h.Ng_x = hit.Ng.x, h.Ng_y = hit.Ng.y, h.Ng_z = hit.Ng.z;
     h.u = hit.u, h.v = hit.v;
     h.primID = primID, h.geomID = args->geomID;
-    for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) h.instID[l] = args->context->instID[l];
+    rtc::copyInstanceStack(args->context, h);
     return h;
   }
 
@@ -63,16 +63,14 @@ struct LaneEpilog {
     float& tfar = RTCRayN_tfar(ray, N, i);
     const float saved = tfar;
     tfar = t;
-    if constexpr (kOcclusion)
-      rtcFilterOcclusion(args, &filter);
-    else
-      rtcFilterIntersection(args, &filter);
+    rtc::runFilters(args, &filter, static_cast<const GeometryData*>(args->geometryUserPtr)->filterFromContext);
     if (valid[i] != 0) return true;
     tfar = saved;
     return false;
   }
 
   HFE_INLINE void commit(RTCHitN* candidate) const {
+    committed = true;
     if constexpr (kOcclusion) {
       RTCRayN_tfar(ray, N, i) = -kInf;  // Embree's mark of an occluded ray
     } else {
@@ -107,7 +105,8 @@ const Samples& samplesOf(const GeometryData* d) {
 }
 
 // Walks every active lane of a callback's packet, each through its own epilog: Walk::trace<kStats>(data,
-// samples, ray, tnear, tfar, counters, epilog) is the walk of one lane.
+// samples, ray, tnear, tfar, counters, epilog) is the walk of one lane. A lane that found no hit leaves
+// with valid 0, as Embree 4 asks (Embree 3 does not read it back).
 template <class Walk, bool kStats, class Samples, bool kOcclusion, class Args>
 void traceLanes(const Args* args, RTCRayN* ray) {
   auto* d = static_cast<GeometryData*>(args->geometryUserPtr);
@@ -116,8 +115,10 @@ void traceLanes(const Args* args, RTCRayN* ray) {
   for (unsigned i = 0; i < N; ++i) {
     if (args->valid[i] == 0) continue;
     const LaneRay lane = laneRay(ray, N, i);
-    const LaneEpilog<Args, kOcclusion> epilog{args, ray, N, i, lane};
+    bool committed = false;
+    const LaneEpilog<Args, kOcclusion> epilog{args, ray, N, i, lane, committed};
     Walk::template trace<kStats>(*d, samplesOf<Samples>(d), lane.geom, lane.tnear, lane.tfar, counters, epilog);
+    if (!committed) args->valid[i] = 0;
   }
   addCounters(d, counters);
 }

@@ -2,7 +2,7 @@
 // each walk core/wide_walk.inc built for its set), for row-major or tiled samples (core/sample_tiles.h).
 #pragma once
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 namespace hfe::detail {
 

@@ -1,5 +1,7 @@
 #include "render/quadrics.h"
 
+#include "core/embree_api.h"
+
 #include <cmath>
 #include <limits>
 
@@ -133,7 +135,10 @@ void intersectFunction(const RTCIntersectFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     LocalHit h;
-    if (!intersect(q, localRay(ray, args->N, i), &h)) continue;
+    if (!intersect(q, localRay(ray, args->N, i), &h)) {
+      args->valid[i] = 0;  // no hit, as Embree 4 asks to be told (Embree 3 does not read it back)
+      continue;
+    }
     RTCRayN_tfar(ray, args->N, i) = h.t;
     RTCHitN_u(hit, args->N, i) = h.u;
     RTCHitN_v(hit, args->N, i) = h.v;
@@ -142,8 +147,7 @@ void intersectFunction(const RTCIntersectFunctionNArguments* args) {
     RTCHitN_Ng_z(hit, args->N, i) = h.n.z;
     RTCHitN_primID(hit, args->N, i) = args->primID;
     RTCHitN_geomID(hit, args->N, i) = q.geomID;
-    for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l)
-      RTCHitN_instID(hit, args->N, i, l) = args->context->instID[l];
+    rtc::copyInstanceStack(args->context, hit, args->N, i);
   }
 }
 
@@ -153,6 +157,8 @@ void occludedFunction(const RTCOccludedFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     if (intersect(q, localRay(args->ray, args->N, i), nullptr))
       RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
+    else
+      args->valid[i] = 0;
   }
 }
 

@@ -5,7 +5,7 @@
 
 #include "render/scene.h"
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 namespace hfe::render {
 

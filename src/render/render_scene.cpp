@@ -1,5 +1,6 @@
 #include "render/render_scene.h"
 
+#include "core/embree_api.h"
 #include "util/embree_error.h"
 #include "util/memory_monitor.h"
 #include "util/vec3d.h"
@@ -291,20 +292,16 @@ Ray RenderScene::spawnRay(const SurfaceHit& hit, Vec3f dir, float tFar) const {
 }
 
 bool RenderScene::occluded(const Ray& ray) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
   RTCRay r;
   r.org_x = ray.org.x, r.org_y = ray.org.y, r.org_z = ray.org.z;
   r.dir_x = ray.dir.x, r.dir_y = ray.dir.y, r.dir_z = ray.dir.z;
   r.tnear = ray.tNear, r.tfar = ray.tFar;
   r.time = 0, r.mask = 0xffffffffu, r.id = 0, r.flags = 0;
-  rtcOccluded1(scene_, &ctx, &r);
+  rtc::Query().occluded(scene_, r);
   return r.tfar < 0;
 }
 
 bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
   RTCRay& r = rh.ray;
   r.org_x = ray.org.x, r.org_y = ray.org.y, r.org_z = ray.org.z;
@@ -313,7 +310,7 @@ bool RenderScene::intersect(const Ray& ray, SurfaceHit* out) const {
   r.time = 0, r.mask = 0xffffffffu, r.id = 0, r.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) rh.hit.instID[l] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(scene_, &ctx, &rh);
+  rtc::Query().intersect(scene_, rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
   const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;

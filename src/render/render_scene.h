@@ -9,7 +9,7 @@
 #include "render/scene.h"
 #include "render/textures.h"
 
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <memory>
 #include <vector>

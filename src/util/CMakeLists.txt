@@ -8,7 +8,8 @@ add_library(hfe_util STATIC
   memory_monitor.cpp
   shared_data.cpp)
 hfe_internal_headers(hfe_util util)
-target_link_libraries(hfe_util PUBLIC hfembree embree TBB::tbb)  # TBB: the batch loop of ray_batch.h
+# hfembree_internal: the Embree glue of core/embree_api.h; TBB: the batch loop of ray_batch.h.
+target_link_libraries(hfe_util PUBLIC hfembree hfembree_internal embree TBB::tbb)
 # Linked into the Python extension module, a shared object.
 set_target_properties(hfe_util PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_features(hfe_util PUBLIC cxx_std_17)

@@ -1,6 +1,6 @@
 // Embree's error codes by name, for messages.
 #pragma once
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <string>
 

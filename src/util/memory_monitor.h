@@ -1,6 +1,6 @@
 // Embree's own allocations for a device, through rtcSetDeviceMemoryMonitorFunction.
 #pragma once
-#include <embree3/rtcore.h>
+#include <hfembree/embree.h>
 
 #include <atomic>
 #include <cstdint>

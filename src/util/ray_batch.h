@@ -4,7 +4,8 @@
 #pragma once
 #include <hfembree/hfembree.h>
 
-#include <embree3/rtcore.h>
+#include "core/embree_api.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -34,15 +35,15 @@ inline RTCRayHit makeRayHit(const RTCRay& ray) {
 // a chunk costs nothing next to tracing it.
 constexpr size_t kRayChunk = 256;
 
-// perRay(context, k) for every k in [0, count), in a tbb::parallel_for on the threads of the calling task
-// arena. Each chunk has an RTCIntersectContext of its own: Embree writes to it during traversal (the
+// perRay(query, k) for every k in [0, count), in a tbb::parallel_for on the threads of the calling task
+// arena; query is an rtc::Query (core/embree_api.h), which traces with query.intersect(scene, rayhit) or
+// query.occluded(scene, ray). Each chunk has one of its own: Embree writes to it during traversal (the
 // instance stack), so threads cannot share one.
 template <class PerRay>
 void forEachRay(size_t count, PerRay&& perRay) {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, count, kRayChunk), [&](const tbb::blocked_range<size_t>& range) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    for (size_t k = range.begin(); k < range.end(); ++k) perRay(&context, k);
+    rtc::Query query;
+    for (size_t k = range.begin(); k < range.end(); ++k) perRay(query, k);
   });
 }
 

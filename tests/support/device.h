@@ -1,8 +1,8 @@
 // An Embree device for the tests that records every error Embree reports, and the fixture that fails a
 // test on any of them.
 #pragma once
-#include <embree3/rtcore.h>
 #include <gtest/gtest.h>
+#include <hfembree/embree.h>
 
 #include <string>
 #include <vector>

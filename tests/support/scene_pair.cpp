@@ -1,5 +1,6 @@
 #include "support/scene_pair.h"
 
+#include "core/embree_api.h"
 #include "support/device.h"
 #include "support/tracing.h"
 #include "util/embree_error.h"
@@ -40,14 +41,20 @@ ScenePair::ScenePair(RTCDevice device, SceneSetup setup) : setup_(std::move(setu
   // Embree's default traversal loses box hits far from the origin (x0 = 1e6 misses interior hits): the
   // oracle must be the exact one.
   const RTCSceneFlags flags =
-      RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | (setup_.filterInContext ? RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION : 0));
+      RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | (setup_.filterInContext ? rtc::kSceneFlagQueryFilter : 0));
   rtcSetSceneFlags(ddaScene_, flags);
   rtcSetSceneFlags(bvhScene_, flags);
   for (size_t k = 0; k < setup_.heightfields.size(); ++k) {
     const Heightfield& hf = *setup_.heightfields[k];
-    RTCGeometry g = detail::newHeightfieldGeometry(device, hf, setup_.options, setup_.walk);
+    GeometryOptions options = setup_.options;
+    if (setup_.filterInContext) rtc::enableQueryFilter(options);
+    RTCGeometry g = detail::newHeightfieldGeometry(device, hf, options, setup_.walk);
     ddaGeoms_.push_back(g);
     RTCGeometry t = newTriangleGeometry(device, hf);
+    if (setup_.filterInContext) {
+      rtc::enableQueryFilter(t);
+      rtcCommitGeometry(t);
+    }
     bvhGeoms_.push_back(t);
     if (setup_.rejectOddPrimIDs && !setup_.filterInContext) {
       setRejectOdd(g);

@@ -19,7 +19,7 @@ struct SceneSetup {
   GeometryOptions options;
   detail::WalkConfig walk;  // the shipped walk unless a test turns a lever off
   bool rejectOddPrimIDs = false;
-  // Pass the reject-odd filter in the intersect context (RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) instead
+  // Pass the reject-odd filter in the query (rtc::Query, with rtc::kSceneFlagQueryFilter) instead
   // of on the geometries.
   bool filterInContext = false;
   bool instanced = false;

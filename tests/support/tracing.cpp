@@ -45,25 +45,11 @@ bool laneActive(size_t rayIndex, int width) {
 
 constexpr uint32_t sentinel(int field) { return 0x7FA0BEEFu + uint32_t(field); }
 
-// Of the three, the one for N = 4, 8 or 16 lanes.
-template <int N, class A, class B, class C>
-constexpr auto forWidth(A a, B b, C c) {
-  static_assert(N == 4 || N == 8 || N == 16);
-  if constexpr (N == 4)
-    return a;
-  else if constexpr (N == 8)
-    return b;
-  else
-    return c;
-}
-
-// Embree's packet types and calls for N lanes.
+// Embree's packet types for N lanes.
 template <int N>
 struct Packet {
   using RayHit = std::conditional_t<N == 4, RTCRayHit4, std::conditional_t<N == 8, RTCRayHit8, RTCRayHit16>>;
   using RayOnly = std::conditional_t<N == 4, RTCRay4, std::conditional_t<N == 8, RTCRay8, RTCRay16>>;
-  static constexpr auto intersect = forWidth<N>(rtcIntersect4, rtcIntersect8, rtcIntersect16);
-  static constexpr auto occluded = forWidth<N>(rtcOccluded4, rtcOccluded8, rtcOccluded16);
 };
 
 template <class RayT>
@@ -119,13 +105,11 @@ void tracePackets(RTCScene scene, const std::vector<Ray>& rays, bool occlusion, 
       setRayLane(occlusion ? r : rh.ray, k, rays[i]);
       rh.hit.geomID[k] = rh.hit.primID[k] = rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.filter = filter;
+    rtc::Query query(filter);
     if (occlusion)
-      P::occluded(valid, scene, &ctx, &r);
+      query.occluded(valid, scene, r);
     else
-      P::intersect(valid, scene, &ctx, &rh);
+      query.intersect(valid, scene, rh);
     for (int k = 0; k < N && base + k < rays.size(); ++k) {
       TraceResult& res = out[base + k];
       if (!valid[k]) {
@@ -164,21 +148,19 @@ std::vector<TraceResult> trace(RTCScene scene, const std::vector<Ray>& rays, Pat
     default: break;
   }
   for (size_t i = 0; i < rays.size(); ++i) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.filter = filter;
+    rtc::Query query(filter);
     RTCRayHit rh;
     std::memset(&rh, 0, sizeof(rh));
     rh.ray = util::makeRay(rays[i].org, rays[i].dir, rays[i].tnear, rays[i].tfar);
     TraceResult& res = out[i];
     if (path == Path::Occluded1) {
-      rtcOccluded1(scene, &ctx, &rh.ray);
+      query.occluded(scene, rh.ray);
       res.hit = rh.ray.tfar == -std::numeric_limits<float>::infinity();
       res.t = rh.ray.tfar;
       continue;
     }
     rh.hit.geomID = rh.hit.primID = rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &ctx, &rh);
+    query.intersect(scene, rh);
     res.hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
     res.t = rh.ray.tfar;
     res.u = rh.hit.u;
