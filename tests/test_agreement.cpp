@@ -243,9 +243,21 @@ TEST_F(Agreement, FilterInTheIntersectContext) {
   setup.filterInContext = true;
   const ScenePair scenes(device_.get(), setup);
   Tally tally("contextfilter");
-  for (const RaySet& set : raySets(hf, 8000, 850))
-    if (set.generic)
-      for (Path p : kAllPaths) tally.run(scenes, set, p);
+  uint64_t hits = 0, oddHits = 0;
+  for (const RaySet& set : raySets(hf, 8000, 850)) {
+    if (!set.generic) continue;
+    for (Path p : kAllPaths) tally.run(scenes, set, p);
+    // Agreement alone would also hold if neither geometry ran the query's filter (Embree 4 runs it only
+    // where asked): every hit of both must have passed it.
+    for (RTCScene scene : {scenes.dda(), scenes.bvh()})
+      for (Path p : {Path::Intersect1, Path::Intersect8})
+        for (const TraceResult& r : trace(scene, set.rays, p, rejectOddFilter)) {
+          hits += r.hit;
+          oddHits += r.hit && (r.primID & 1u);
+        }
+  }
+  EXPECT_GT(hits, 10000u);
+  EXPECT_EQ(oddHits, 0u);
 }
 
 // The scalar walk (hf_bench's dda-scalar), which the levers below belong to.
