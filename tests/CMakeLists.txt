@@ -46,8 +46,11 @@ endif()
 # against the library's geometries). Only meaningful for an unsanitized build, whose flags a consumer
 # does not share.
 if(NOT HFE_SANITIZE)
+  # EMBREE_MAJOR: the consumer must get the Embree this build used (its package finds it by itself; the
+  # subproject is told where it is, as a parent project would tell it).
   set(hfe_consumer ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix)
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer/prefix
+                   -DEMBREE_MAJOR=${hfe_embree_major} -DEMBREE_DIR=${embree_DIR})
   set(hfe_consumer_run -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   # add_subdirectory of the source tree: the core alone, built with the consumer's (default) flags.
   add_test(NAME consumer.add_subdirectory

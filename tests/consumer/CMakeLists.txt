@@ -30,8 +30,14 @@ else()
   message(FATAL_ERROR "HFE_CONSUMER_VIA must be package or subdirectory, not '${HFE_CONSUMER_VIA}'")
 endif()
 
+# The Embree major version the programs must have been built with and run against (main.cpp checks).
+set(HFE_CONSUMER_EMBREE "" CACHE STRING "Embree major version hfembree must bring: 3 or 4 (empty: any)")
+
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE hfembree::hfembree)
+if(HFE_CONSUMER_EMBREE)
+  target_compile_definitions(consumer PRIVATE HFE_CONSUMER_EMBREE=${HFE_CONSUMER_EMBREE})
+endif()
 add_executable(consumer_vertices vertices.cpp)
 target_link_libraries(consumer_vertices PRIVATE hfembree::hfembree)
 if(HFE_CONSUMER_IO)

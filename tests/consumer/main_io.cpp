@@ -49,14 +49,18 @@ int main(int argc, char** argv) try {
   RTCScene scene = rtcNewScene(device);
   rtcAttachGeometry(scene, g);
   rtcCommitScene(scene);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
   RTCRayHit rh{};
   // Straight down onto sample (1, 1) = raster row 1, column 1: height 11.
   const hfe::Vec3 v = hf.vertex(1, 1);
   rh.ray = {v.x, v.y, 100.0f, 0.0f, 0.0f, 0.0f, -1.0f, 0.0f, INFINITY, ~0u, 0, 0};
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+#if HFE_EMBREE_VERSION >= 4
+  rtcIntersect1(scene, &rh);  // Embree 4: no context, the arguments are optional
+#else
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
   rtcIntersect1(scene, &context, &rh);
+#endif
   const float z = 100.0f - rh.ray.tfar;
   rtcReleaseScene(scene);
   hfe::releaseHeightfieldGeometry(g);

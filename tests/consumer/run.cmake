@@ -2,7 +2,8 @@
 #   -DMODE=install       install the C++ package of the build tree BUILD_DIR to PREFIX
 #   -DMODE=package       configure, build and run the consumer against PREFIX (find_package)
 #   -DMODE=subdirectory  configure, build and run the consumer with add_subdirectory(HFE_SOURCE_DIR)
-# Also: -DSOURCE_DIR= (tests/consumer) -DWORK_DIR= (scratch) [-DCXX= -DCXX_FLAGS=] [-DIO=ON]
+# Also: -DSOURCE_DIR= (tests/consumer) -DWORK_DIR= (scratch) -DEMBREE_MAJOR= (the Embree the consumer must
+# get: 3 or 4) -DEMBREE_DIR= (its CMake package, for the subdirectory) [-DCXX= -DCXX_FLAGS=] [-DIO=ON]
 # [-DREQUIRE_CXX=1: skip, exit 0 with "SKIPPED:" as ctest's SKIP_REGULAR_EXPRESSION, if CXX is not found]
 # [-DRUN=consumer,consumer_vertices: the programs to run, comma-separated].
 function(step)
@@ -24,7 +25,7 @@ if(MODE STREQUAL "install")
   return()
 endif()
 
-set(configure ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build)
+set(configure ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -DHFE_CONSUMER_EMBREE=${EMBREE_MAJOR})
 if(CXX)
   find_program(cxx_path NAMES ${CXX})
   if(NOT cxx_path)
@@ -42,7 +43,8 @@ endif()
 if(MODE STREQUAL "package")
   list(APPEND configure -DHFE_CONSUMER_VIA=package -DCMAKE_PREFIX_PATH=${PREFIX} -DHFE_CONSUMER_IO=${IO})
 elseif(MODE STREQUAL "subdirectory")
-  list(APPEND configure -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=${HFE_SOURCE_DIR})
+  list(APPEND configure -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=${HFE_SOURCE_DIR}
+       -DHFE_EMBREE_VERSION=${EMBREE_MAJOR} -Dembree_DIR=${EMBREE_DIR})
 else()
   message(FATAL_ERROR "MODE must be install, package or subdirectory")
 endif()

@@ -87,12 +87,16 @@ long checkCase(RTCDevice device, const Case& c) {
   for (uint32_t j = 0; j < c.ny; ++j)
     for (uint32_t i = 0; i < c.nx; ++i) {
       const hfe::Vec3 v = hf.vertex(i, j);
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
       RTCRayHit rh{};
       rh.ray = {v.x, v.y, top, 0.0f, 0.0f, 0.0f, -1.0f, 0.0f, INFINITY, ~0u, 0, 0};
       rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+#if HFE_EMBREE_VERSION >= 4
+      rtcIntersect1(scene, &rh);  // Embree 4: no context, the arguments are optional
+#else
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
       rtcIntersect1(scene, &context, &rh);
+#endif
       if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
         report("the DDA misses a ray down through", i, j, "no hit");
         continue;
