@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The format check (scripts/check-format.sh), then the whole test suite: a Release build and an
-# AddressSanitizer + UndefinedBehaviorSanitizer build, each with all its ctest tests. Public data is looked
-# for in HFE_SHARED_DIR (default: ../shared).
+# The format check (scripts/check-format.sh), then the whole test suite: a Release build, the same against
+# Embree 4, and an AddressSanitizer + UndefinedBehaviorSanitizer build, each with all its ctest tests.
+# Public data (and Embree 4) is looked for in HFE_SHARED_DIR (default: ../shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -14,6 +14,17 @@ scripts/check-format.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
+
+# The same Release suite against Embree 4, so that neither API rots: Debian 12 has none, so it is the copy
+# in the shared folder (../shared/embree4, see its README), skipped with a message where it is absent.
+embree4=$(ls -d "$HFE_SHARED_DIR"/embree4/lib/cmake/embree-4.* 2>/dev/null | head -n 1 || true)
+if [ -n "$embree4" ] && [ -f "$embree4/embree-config.cmake" ]; then
+  cmake -S . -B build-embree4 -DCMAKE_BUILD_TYPE=Release -DHFE_EMBREE_VERSION=4 -Dembree_DIR="$embree4"
+  cmake --build build-embree4 -j"$jobs"
+  (cd build-embree4 && ctest --output-on-failure -j"$jobs")
+else
+  echo "SKIPPED: the Embree 4 build and tests: no Embree 4 CMake package in $HFE_SHARED_DIR/embree4/lib/cmake"
+fi
 
 # halt_on_error: a sanitizer report fails the test that triggered it.
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1"
