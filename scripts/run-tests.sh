@@ -19,7 +19,9 @@ cmake --build build -j"$jobs"
 # in the shared folder (../shared/embree4, see its README), skipped with a message where it is absent.
 embree4=$(ls -d "$HFE_SHARED_DIR"/embree4/lib/cmake/embree-4.* 2>/dev/null | head -n 1 || true)
 if [ -n "$embree4" ] && [ -f "$embree4/embree-config.cmake" ]; then
-  cmake -S . -B build-embree4 -DCMAKE_BUILD_TYPE=Release -DHFE_EMBREE_VERSION=4 -Dembree_DIR="$embree4"
+  # HFE_BENCH_PEER: hf_bench --embree-peer's test runs this build's hf_bench against the Embree 3 one.
+  cmake -S . -B build-embree4 -DCMAKE_BUILD_TYPE=Release -DHFE_EMBREE_VERSION=4 -Dembree_DIR="$embree4" \
+    -DHFE_BENCH_PEER="$PWD/build/hf_bench"
   cmake --build build-embree4 -j"$jobs"
   (cd build-embree4 && ctest --output-on-failure -j"$jobs")
 else

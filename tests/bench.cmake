@@ -20,6 +20,9 @@ if(TARGET hfe_bench)
   target_compile_definitions(test_bench_quick PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
   add_dependencies(test_bench_quick hf_bench)
   hfe_add_test(test_bench_cli SOURCES test_bench_cli.cpp LIBS hfembree_io nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_bench_cli PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>")
+  # --embree-peer's real case needs another build's hf_bench, on the other Embree (scripts/run-tests.sh).
+  set(HFE_BENCH_PEER "" CACHE FILEPATH "An hf_bench built against the other Embree, for hf_bench --embree-peer's test")
+  target_compile_definitions(test_bench_cli PRIVATE HF_BENCH_EXE="$<TARGET_FILE:hf_bench>"
+                                                    HF_BENCH_PEER="${HFE_BENCH_PEER}")
   add_dependencies(test_bench_cli hf_bench)
 endif()

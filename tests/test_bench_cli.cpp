@@ -1,6 +1,6 @@
 // hf_bench end to end on small cases: dda16 on a terrain of integer samples (exact, its hits the float
 // terrain's), the memory check (a method past --memory-limit is skipped with its estimate, the others
-// measured, exit 0), and --fbm sizes, non-square ones and bad ones. Speed is never judged here.
+// measured, exit 0), --fbm sizes, non-square ones and bad ones, and --embree-peer. Speed is never judged here.
 #include <hfembree/io.h>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,52 @@ TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
     EXPECT_NE(out.find("--fbm"), std::string::npos) << bad << ": " << out;
     EXPECT_NE(out.find(bad), std::string::npos) << bad << ": " << out;
   }
+}
+
+// --embree-peer runs two hf_bench builds against each other: a peer that is not there, or that uses this
+// one's Embree, is a clear error and a non-zero exit.
+TEST_F(BenchCommandLine, AnEmbreePeerThatIsAbsentOrOnTheSameEmbreeIsAnError) {
+  const std::vector<std::string> small{"--fbm", "64", "--rays", "64", "--repeats", "1", "--threads", "1",
+                                       "--ray-sets", "camera"};
+  std::vector<std::string> absent{"--embree-peer", (dir_ / "no-hf_bench").string()};
+  absent.insert(absent.end(), small.begin(), small.end());
+  hfe::util::ChildResult r = run(absent);
+  EXPECT_TRUE(r.exited() && r.exitCode() != 0) << r.describe();
+  EXPECT_NE(output().find("no executable hf_bench at " + (dir_ / "no-hf_bench").string()), std::string::npos)
+      << output();
+  std::vector<std::string> same{"--embree-peer", HF_BENCH_EXE};
+  same.insert(same.end(), small.begin(), small.end());
+  r = run(same);
+  EXPECT_TRUE(r.exited() && r.exitCode() != 0) << r.describe();
+  EXPECT_NE(output().find("both hf_bench executables use Embree"), std::string::npos) << output();
+}
+
+// With the other build's hf_bench (HFE_BENCH_PEER, which scripts/run-tests.sh gives the Embree 4 build):
+// the table has both Embrees, a row for each method, and dda's hits agree with each Embree's bvh.
+TEST_F(BenchCommandLine, AnEmbreePeerGivesBothEmbreesSideBySide) {
+  const std::string peer = HF_BENCH_PEER;
+  if (peer.empty()) GTEST_SKIP() << "no peer hf_bench on the other Embree (configure with -DHFE_BENCH_PEER=PATH)";
+  const hfe::util::ChildResult r = run({"--embree-peer", peer, "--fbm", "64", "--rays", "512", "--repeats", "2",
+                                        "--threads", "1", "--ray-sets", "camera,shadow"});
+  ASSERT_TRUE(r.succeeded()) << r.describe() << "\n" << output();
+  EXPECT_NE(r.out.find("## hfembree on Embree 3."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" and Embree 4."), std::string::npos) << r.out;
+  int rows = 0;
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| fbm64 |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream row(line.substr(1));
+    for (std::string cell; std::getline(row, cell, '|');) cells.push_back(cell.substr(1, cell.size() - 2));
+    ASSERT_EQ(cells.size(), 13u) << line;
+    ++rows;
+    EXPECT_GT(std::stod(cells[4]), 0) << line;  // ns/ray on each
+    EXPECT_GT(std::stod(cells[5]), 0) << line;
+    if (cells[2] != "dda") continue;
+    EXPECT_EQ(cells[9].rfind("0/", 0), 0u) << "dda against Embree 3's bvh: " << line;
+    EXPECT_EQ(cells[10].rfind("0/", 0), 0u) << "dda against Embree 4's bvh: " << line;
+  }
+  EXPECT_EQ(rows, 6) << r.out;  // dda, bvh and floor on two ray sets
 }
 
 }  // namespace

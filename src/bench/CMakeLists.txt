@@ -9,6 +9,7 @@ add_library(hfe_bench STATIC
   grid_geometry.cpp
   machine.cpp
   methods.cpp
+  embree_compare.cpp
   pbrt_compare.cpp
   plots.cpp
   process_memory.cpp
