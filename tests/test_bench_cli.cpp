@@ -151,8 +151,8 @@ TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
 // --embree-peer runs two hf_bench builds against each other: a peer that is not there, or that uses this
 // one's Embree, is a clear error and a non-zero exit.
 TEST_F(BenchCommandLine, AnEmbreePeerThatIsAbsentOrOnTheSameEmbreeIsAnError) {
-  const std::vector<std::string> small{"--fbm", "64", "--rays", "64", "--repeats", "1", "--threads", "1",
-                                       "--ray-sets", "camera"};
+  const std::vector<std::string> small{"--fbm", "64",        "--rays", "64",         "--repeats",
+                                       "1",     "--threads", "1",      "--ray-sets", "camera"};
   std::vector<std::string> absent{"--embree-peer", (dir_ / "no-hf_bench").string()};
   absent.insert(absent.end(), small.begin(), small.end());
   hfe::util::ChildResult r = run(absent);

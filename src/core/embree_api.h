@@ -91,9 +91,7 @@ class Query {
   }
   void occluded(const int* valid, RTCScene scene, RTCRay4& ray) { rtcOccluded4(valid, scene, &ray, &occludedArgs_); }
   void occluded(const int* valid, RTCScene scene, RTCRay8& ray) { rtcOccluded8(valid, scene, &ray, &occludedArgs_); }
-  void occluded(const int* valid, RTCScene scene, RTCRay16& ray) {
-    rtcOccluded16(valid, scene, &ray, &occludedArgs_);
-  }
+  void occluded(const int* valid, RTCScene scene, RTCRay16& ray) { rtcOccluded16(valid, scene, &ray, &occludedArgs_); }
 #else
   void intersect(RTCScene scene, RTCRayHit& rayhit) { rtcIntersect1(scene, &context_, &rayhit); }
   void occluded(RTCScene scene, RTCRay& ray) { rtcOccluded1(scene, &context_, &ray); }
@@ -126,7 +124,8 @@ class Query {
 // geometries, the geometry's filter and then the query's (Embree 4: that of an hfe::QueryContext, if
 // contextFilter says the context is one). The caller reads filterArgs->valid after.
 template <class CallbackArgs>
-HFE_INLINE void runFilters(const CallbackArgs* args, const RTCFilterFunctionNArguments* filterArgs, bool contextFilter) {
+HFE_INLINE void runFilters(const CallbackArgs* args, const RTCFilterFunctionNArguments* filterArgs,
+                           bool contextFilter) {
   constexpr bool kOcclusion = std::is_same_v<CallbackArgs, RTCOccludedFunctionNArguments>;
 #if HFE_EMBREE_VERSION >= 4
   if constexpr (kOcclusion)
