@@ -146,16 +146,16 @@ void writeEmbreeCompareMarkdown(std::ostream& out, const EmbreeCompareResult& r)
   out << "## hfembree on Embree " << a << " and Embree " << b << "\n\n"
       << r.rounds << " alternating rounds of `hf_bench";
   for (const std::string& s : r.childArgs) out << ' ' << s;
-  out << " --repeats 1`, one run of each a round:\n- Embree " << a << ": " << r.firstTool << "\n- Embree " << b
-      << ": " << r.secondTool << "\n\n"
-      << "ns/ray and dda/bvh (the speed-up of dda over that Embree's bvh) are medians over the rounds; "
-      << b << "/" << a << " is the median, round by round, of a method's speed on Embree " << b
-      << " over Embree " << a << " (above 1: faster on " << b
+  out << " --repeats 1`, one run of each a round:\n- Embree " << a << ": " << r.firstTool << "\n- Embree " << b << ": "
+      << r.secondTool << "\n\n"
+      << "ns/ray and dda/bvh (the speed-up of dda over that Embree's bvh) are medians over the rounds; " << b << "/"
+      << a << " is the median, round by round, of a method's speed on Embree " << b << " over Embree " << a
+      << " (above 1: faster on " << b
       << "). Hit/miss: rays where dda and that Embree's bvh disagree, of all rays; max |dt|/t where both hit. "
          "floor: the DDA geometry's callbacks reduced to the box clip, Embree's own user-geometry path.\n\n"
       << "| terrain | rays | method | thr | ns/ray " << a << " | ns/ray " << b << " | " << b << "/" << a
-      << " | dda/bvh " << a << " | dda/bvh " << b << " | hit/miss " << a << " | hit/miss " << b << " | max |dt|/t "
-      << a << " | max |dt|/t " << b << " |\n"
+      << " | dda/bvh " << a << " | dda/bvh " << b << " | hit/miss " << a << " | hit/miss " << b << " | max |dt|/t " << a
+      << " | max |dt|/t " << b << " |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   auto ratio = [](double v) { return v > 0 ? fmt::format("{:.2f}", v) : std::string("—"); };
   auto hitMiss = [](const EmbreeMethodFigures& f) {
@@ -169,8 +169,8 @@ void writeEmbreeCompareMarkdown(std::ostream& out, const EmbreeCompareResult& r)
     out << fmt::format("| {} | {} | {} | {} | {:.1f} | {:.1f} | {:.2f} | {} | {} | {} | {} | {} | {} |\n", row.terrain,
                        row.raySet, row.method, row.threads, row.first.nsPerRay(), row.second.nsPerRay(), row.speedup,
                        vsBvh ? ratio(row.first.ratioToBvh) : "—", vsBvh ? ratio(row.second.ratioToBvh) : "—",
-                       vsBvh ? hitMiss(row.first) : "—", vsBvh ? hitMiss(row.second) : "—",
-                       vsBvh ? dt(row.first) : "—", vsBvh ? dt(row.second) : "—");
+                       vsBvh ? hitMiss(row.first) : "—", vsBvh ? hitMiss(row.second) : "—", vsBvh ? dt(row.first) : "—",
+                       vsBvh ? dt(row.second) : "—");
   }
 }
 
