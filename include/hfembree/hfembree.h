@@ -37,6 +37,10 @@ struct Bounds {
 // below 2^30 so that primIDs (2 per cell) fit in 31 bits and the heights in 4 GiB.
 constexpr uint32_t kMaxSide = (1u << 24) - 1;
 constexpr uint64_t kMaxSamples = uint64_t(1) << 30;
+// Largest |coordinate| of a vertex (placement and heights alike). Embree's builders drop a primitive whose
+// bounds reach 1.844e18 (its FLT_LARGE): past it the triangle mesh would lose triangles and the heightfield
+// geometry vanish whole, so the constructors refuse it (hfe::Error) rather than build what nothing can hit.
+constexpr float kMaxCoordinate = 1e18f;
 
 // 16-bit heights: sample q (0..65535) is the height offset + scale * q, that float expression evaluated
 // exactly so (a product rounded, then a sum rounded; never an FMA) by the library alone, for both

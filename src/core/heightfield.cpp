@@ -39,6 +39,10 @@ void validateGrid(uint32_t nx, uint32_t ny, const void* heights, const Placement
   if (!std::isfinite(x1) || !std::isfinite(y1))
     throw Error("heightfield extent overflows float: far corner (" + describeFloat(x1) + ", " + describeFloat(y1) +
                 ")");
+  for (const float c : {p.x0, x1, p.y0, y1})
+    if (!(std::fabs(c) <= kMaxCoordinate))
+      throw Error("heightfield placement reaches " + describeFloat(c) + ", past +-" + describeFloat(kMaxCoordinate) +
+                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
   // Neighbouring vertices must differ, or cells have zero width and the walk cannot advance.
   if (!(p.x0 + p.dx > p.x0) || !(x1 - p.dx < x1) || !(p.y0 + p.dy > p.y0) || !(y1 - p.dy < y1))
     throw Error("heightfield spacing below float resolution at this placement: dx=" + describeFloat(p.dx) +
@@ -68,6 +72,10 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
     if (!std::isfinite(h))
       throw Error("heightfield sample (" + std::to_string(k % nx) + ", " + std::to_string(k / nx) +
                   ") is not finite: " + describeFloat(h));
+    if (!(std::fabs(h) <= kMaxCoordinate))
+      throw Error("heightfield sample (" + std::to_string(k % nx) + ", " + std::to_string(k / nx) + ") is " +
+                  describeFloat(h) + ", past +-" + describeFloat(kMaxCoordinate) +
+                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
     copy[k] = h;
     // Finite here, so plain compares (single instructions) do what std::fmin/fmax (library calls) would.
     lo = h < lo ? h : lo;
@@ -103,6 +111,11 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, cons
   // The decoding is monotonic in q (scale > 0, both roundings monotonic).
   zmin_ = q.offset + q.scale * float(lo);
   zmax_ = q.offset + q.scale * float(hi);
+  for (const float z : {zmin_, zmax_})
+    if (!(std::fabs(z) <= kMaxCoordinate))
+      throw Error("heightfield 16-bit heights reach " + describeFloat(z) + " (offset=" + describeFloat(q.offset) +
+                  " scale=" + describeFloat(q.scale) + "), past +-" + describeFloat(kMaxCoordinate) +
+                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
 }
 
 // The one place a 16-bit sample becomes a height (traversal.h's Uint16Samples is the same expression,
