@@ -83,7 +83,8 @@ std::string originalText(const py::array& a, size_t r, size_t c, float converted
   return floatText(given) + " (" + floatText(converted) + " in float32)";
 }
 
-// (N, 3) real array as float32, every value finite.
+// (N, 3) real array as float32, every value finite and within Embree's ray limit (rtc::kMaxRayComponent:
+// Embree asserts past it, which would abort the interpreter).
 FloatArray vectors(py::handle obj, const std::string& name) {
   const py::array a = realArray(obj, name);
   if (a.ndim() != 2 || a.shape(1) != 3) argError(name, "expected shape (N, 3), got " + shapeText(a));
@@ -91,9 +92,10 @@ FloatArray vectors(py::handle obj, const std::string& name) {
   const float* p = f.data();
   const size_t n = size_t(f.shape(0));
   for (size_t k = 0; k < 3 * n; ++k)
-    if (!std::isfinite(p[k]))
+    if (!(std::abs(p[k]) <= hfe::rtc::kMaxRayComponent))
       argError(name, "[" + std::to_string(k / 3) + ", " + std::to_string(k % 3) + "] is " +
-                         originalText(a, k / 3, k % 3, p[k]) + ", values must be finite");
+                         originalText(a, k / 3, k % 3, p[k]) +
+                         ", values must be finite and within +-1.844e18 (Embree's limit for rays)");
   return f;
 }
 

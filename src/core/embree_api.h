@@ -10,9 +10,21 @@
 
 #include "core/base.h"
 
+#include <cmath>
 #include <type_traits>
 
 namespace hfe::rtc {
+
+// Embree's contract for a ray, the same in Embree 3 and 4 (RTCRay: a segment in [0, inf]): every origin
+// and direction component at most this in magnitude, as Embree's ray.valid() asserts in its debug builds
+// (Debian 12's Embree 3 among them: a ray past it aborts the process), and tnear >= 0. An application
+// refuses such rays before tracing; no geometry ever sees one.
+constexpr float kMaxRayComponent = 1.844e18f;  // Embree's FLT_LARGE
+inline bool embreeTakesRay(const float org[3], const float dir[3], float tnear, float tfar) {
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(org[k]) <= kMaxRayComponent && std::abs(dir[k]) <= kMaxRayComponent)) return false;
+  return tnear >= 0 && tnear <= INFINITY && !std::isnan(tfar);
+}
 
 #if HFE_EMBREE_VERSION >= 4
 using CallbackContext = RTCRayQueryContext;

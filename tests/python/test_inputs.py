@@ -156,6 +156,20 @@ def test_rays_not_finite_names_the_ray(arg, value):
             f(**kw)
 
 
+@pytest.mark.parametrize("arg", ["origins", "directions"])
+@pytest.mark.parametrize("value", [1e30, -2e18, 3.0e38])
+def test_rays_past_embrees_limit_are_refused(arg, value):
+    """Embree asserts on a ray component past 1.844e18 (its debug builds abort the interpreter): refused first."""
+    o, d = _rays()
+    kw = {"origins": o.copy(), "directions": d.copy()}
+    kw[arg][3, 0] = value
+    for f in (_hf().intersect, _hf().occluded):
+        with _raises(ValueError, arg, "[3, 0]", "1.844e18"):
+            f(**kw)
+    kw[arg][3, 0] = 1.8e18  # within the limit: traced (a miss, so far away)
+    assert not _hf().occluded(**kw)[3]
+
+
 def test_mismatched_lengths():
     o, d = _rays(32)
     hf = _hf()
