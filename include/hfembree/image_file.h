@@ -61,7 +61,9 @@ using HeaderCheck = std::function<void(const std::string& path, const ImageHeade
 
 // Reads the whole image, the format from the file's first bytes (PNG and EXR signatures; anything else is
 // OpenImageIO's). Throws hfe::Error naming the file: missing, unreadable, truncated, a size past
-// kMaxImageBytes, a format with no reader (naming it, where OpenImageIO's plugin cannot be loaded).
+// kMaxImageBytes or past what the file's bytes can decode to (4096 times its size, whatever the format;
+// any file may hold 64 MiB of pixels), a format with no reader (naming it, where OpenImageIO's plugin
+// cannot be loaded). Sizes are checked from the header, before any pixel is allocated.
 ImageFile readImageFile(const std::string& path, const HeaderCheck& check = {});
 
 // Writes the image, the format from the extension:

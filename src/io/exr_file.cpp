@@ -97,7 +97,78 @@ std::vector<ChannelPlace> channelsInOrder(const Imf::ChannelList& list) {
 // OpenImageIO's uint32 to float, for a uint channel among float ones: scaled to [0, 1].
 float uintToFloat(uint32_t value) { return float(value) * (1.0f / 4294967295.0f); }
 
+// The header's attributes (EXR's layout: magic, version, then name\0 type\0 int32 size and size bytes of
+// value, a header ended by an empty name; a multi-part file has several, ended by an empty one), each
+// size checked against the bytes left in the file. OpenEXR 3.1 sizes a string attribute's buffer from its
+// claimed size before reading it: a 506-byte file claimed 1.9 GB (fuzz_image). Refused here first.
+void checkExrAttributeSizes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw Error(path + ": cannot open");
+  const int64_t fileBytes = int64_t(in.tellg());
+  in.seekg(0);
+  auto corrupt = [&](const std::string& what) { return Error(path + ": corrupt EXR header: " + what); };
+  unsigned char start[8];
+  if (!in.read(reinterpret_cast<char*>(start), 8)) throw corrupt("shorter than its 8-byte start");
+  const bool multiPart = start[5] & 0x10;  // version flags, bit 12
+  const auto readName = [&](std::string& name) {
+    name.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (name.size() >= 255) throw corrupt("an attribute name or type longer than 255 bytes");
+      name += c;
+    }
+    throw corrupt("ends inside an attribute name");
+  };
+  const auto int32At = [](const unsigned char* b) {
+    return int32_t(uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24);
+  };
+  std::string name, type;
+  for (int headers = 0;; ++headers) {
+    bool empty = true;
+    // What the first part's chunk table needs: its data window, compression and tile size.
+    int64_t width = 0, height = 0, tileX = 0, tileY = 0;
+    int compression = 0;
+    while (readName(name) && !name.empty()) {
+      empty = false;
+      readName(type);
+      unsigned char b[4];
+      if (!in.read(reinterpret_cast<char*>(b), 4)) throw corrupt("ends inside attribute " + name + "'s size");
+      const int32_t size = int32At(b);
+      const int64_t left = fileBytes - int64_t(in.tellg());
+      if (size < 0 || size > left)
+        throw corrupt("attribute " + name + " claims " + std::to_string(size) + " bytes, the file has " +
+                      std::to_string(left) + " left");
+      unsigned char v[16] = {};
+      const auto at = in.tellg();
+      if (size <= 16) in.read(reinterpret_cast<char*>(v), size);
+      if (name == "dataWindow" && type == "box2i" && size == 16) {
+        width = int64_t(int32At(v + 8)) - int32At(v) + 1;
+        height = int64_t(int32At(v + 12)) - int32At(v + 4) + 1;
+      } else if (name == "compression" && size == 1) {
+        compression = v[0];
+      } else if (name == "tiles" && type == "tiledesc" && size == 9) {
+        tileX = int32At(v), tileY = int32At(v + 4);
+      }
+      in.seekg(at + std::streamoff(size));
+    }
+    // OpenEXR reads the table of chunk offsets (8 bytes a chunk) into memory before any pixel: a file
+    // shorter than its table is refused before it is allocated. Rows a chunk by compression (OpenEXR's
+    // layout): 1 for none, RLE and ZIPS; 16 for ZIP and PXR24; 32 for PIZ, B44, B44A and DWAA; 256 for DWAB.
+    if (headers == 0 && width > 0 && height > 0) {
+      static constexpr int64_t kRows[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+      const int64_t rows = compression < 10 ? kRows[compression] : 1;
+      const int64_t chunks = tileX > 0 && tileY > 0 ? ((width + tileX - 1) / tileX) * ((height + tileY - 1) / tileY)
+                                                    : (height + rows - 1) / rows;
+      if (chunks > fileBytes / 8)
+        throw corrupt(std::to_string(width) + " x " + std::to_string(height) + " pixels need " +
+                      std::to_string(chunks) + " chunks, more than its " + std::to_string(fileBytes) + " bytes hold");
+    }
+    if (!multiPart || empty) return;
+  }
+}
+
 ImageFile readExrFile(const std::string& path, const HeaderCheck& check) {
+  checkExrAttributeSizes(path);
   Imf::InputFile file(path.c_str());
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();

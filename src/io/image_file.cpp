@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <type_traits>
 
@@ -80,13 +81,36 @@ const std::string* ImageFile::textValue(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+// No file decodes to more than kMaxExpansion times its own bytes: deflate (PNG, EXR's ZIP, TIFF's) expands at
+// most about 1032 times, LZW about 2730, RLE and PackBits 128. An image whose header claims more is corrupt
+// or hostile (a 506-byte EXR claimed 1.9 GB of pixels: fuzz_image), and is refused before its pixels are
+// allocated; a file of any size may claim up to kAnyFileBytes.
+constexpr uint64_t kMaxExpansion = 4096;
+constexpr uint64_t kAnyFileBytes = uint64_t(64) << 20;
+
+void checkPlausibleSize(const std::string& path, const ImageHeader& h, uint64_t fileBytes) {
+  const uint64_t pixelBytes = uint64_t(h.width) * h.height * h.channels * pixelTypeSize(h.type);
+  if (pixelBytes > std::max(kAnyFileBytes, fileBytes * kMaxExpansion))
+    throw Error(path + ": corrupt image: its header claims " + std::to_string(h.width) + " x " +
+                std::to_string(h.height) + " pixels of " + std::to_string(h.channels) + " channels (" +
+                std::to_string(pixelBytes) + " bytes), more than its " + std::to_string(fileBytes) + " bytes can hold");
+}
+}  // namespace
+
 ImageFile readImageFile(const std::string& path, const HeaderCheck& check) {
+  std::error_code ec;
+  const uint64_t fileBytes = std::filesystem::file_size(path, ec);
+  const HeaderCheck checks = [&](const std::string& p, const ImageHeader& h) {
+    if (!ec) checkPlausibleSize(p, h, fileBytes);
+    if (check) check(p, h);
+  };
   switch (formatOfFile(path)) {
-    case Format::Png: return detail::readPng(path, check);
-    case Format::Exr: return detail::readExr(path, check);
+    case Format::Png: return detail::readPng(path, checks);
+    case Format::Exr: return detail::readExr(path, checks);
     case Format::Other: break;
   }
-  return detail::readWithOpenImageIO(path, check);
+  return detail::readWithOpenImageIO(path, checks);
 }
 
 void writeImageFile(const std::string& path, const ImageFile& image) {

@@ -81,6 +81,30 @@ struct PngLayout {
 
 // The header, with the transforms OpenImageIO asks for: palette to RGB, grey below 8 bits to 8 bits, tRNS
 // to an alpha channel, and 16-bit samples in the machine's byte order.
+// Every chunk's length against the bytes left in the file, before libpng reads any: libpng 1.6.39 allocates
+// what a chunk's length field claims before reading it, and its own check of that length is a benign error,
+// a warning when reading (a 480-byte file's tEXt claimed 1.9 GB: fuzz_image). The file is left at the
+// first chunk, where libpng starts after the signature.
+void checkPngChunkLengths(const std::string& path, std::FILE* file) {
+  const long start = std::ftell(file);
+  std::fseek(file, 0, SEEK_END);
+  const int64_t fileBytes = std::ftell(file);
+  int64_t pos = start;
+  while (pos + 8 <= fileBytes) {
+    std::fseek(file, long(pos), SEEK_SET);
+    unsigned char h[8];
+    if (std::fread(h, 1, 8, file) != 8) break;
+    const int64_t length = int64_t(png_get_uint_32(h));
+    if (length > fileBytes - pos - 12)
+      throw Error(path + ": corrupt PNG: chunk " + std::string(reinterpret_cast<const char*>(h + 4), 4) + " claims " +
+                  std::to_string(length) + " bytes, the file has " +
+                  std::to_string(std::max<int64_t>(0, fileBytes - pos - 12)) + " left");
+    if (std::memcmp(h + 4, "IEND", 4) == 0) break;
+    pos += 12 + length;
+  }
+  std::fseek(file, start, SEEK_SET);
+}
+
 bool readPngLayout(png_structp png, png_infop info, std::FILE* file, PngLayout* layout) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_init_io(png, file);
@@ -160,6 +184,7 @@ ImageFile readPng(const std::string& path, const HeaderCheck& check) {
   if (std::fread(signature, 1, sizeof signature, file.get()) != sizeof signature ||
       png_sig_cmp(signature, 0, sizeof signature) != 0)
     throw Error(path + ": not a PNG file (no PNG signature)");
+  checkPngChunkLengths(path, file.get());
 
   PngErrorState error;
   PngReadStructs s;
