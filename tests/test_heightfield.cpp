@@ -100,30 +100,29 @@ TEST(HeightfieldValidation, NonFinitePlacement) {
   errorOf([&] { Heightfield(5, 5, h.data(), Placement{3e38f, 0, 1e38f, 1}); });
 }
 
-// Past hfe::kMaxCoordinate Embree's builders drop geometry (found by fuzz_geometry: a heightfield with a
-// height of 3e38 traced nothing at all): such placements and heights are errors naming the value; just
-// inside, both geometries build and agree on a ray.
-TEST(HeightfieldValidation, CoordinatesPastEmbreesLimitAreRefused) {
+// Past hfe::kMaxCoordinate the triangle test overflows float and Embree's builders may drop the geometry
+// (found by fuzz_geometry: a heightfield with a height of 3e38 traced nothing, one at a scale of 1e16
+// missed): such placements and heights are errors naming the value; inside, both geometries hit.
+TEST(HeightfieldValidation, CoordinatesPastTheLimitAreRefused) {
   auto h = ramp(5, 5);
-  h[7] = 2e18f;
+  h[7] = 2e12f;
   std::string m = errorOf([&] { Heightfield(5, 5, h.data()); });
   EXPECT_NE(m.find("sample (2, 1)"), std::string::npos) << m;
   EXPECT_NE(m.find("kMaxCoordinate"), std::string::npos) << m;
   h[7] = -3e38f;
   EXPECT_NE(errorOf([&] { Heightfield(5, 5, h.data()); }).find("sample (2, 1)"), std::string::npos);
   h[7] = 0;
-  m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{-1e19f, 0, 1, 1}); });
+  m = errorOf([&] { Heightfield(5, 5, h.data(), Placement{-1e13f, 0, 1, 1}); });
   EXPECT_NE(m.find("placement reaches"), std::string::npos) << m;
-  errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, 9e17f, 1, 1e17f}); });  // the far corner, 1.3e18
+  errorOf([&] { Heightfield(5, 5, h.data(), Placement{0, 9e11f, 1, 1e11f}); });  // the far corner, 1.3e12
   const std::vector<uint16_t> q(25, 65535);
-  m = errorOf([&] { Heightfield(5, 5, q.data(), Quantization{0, 2e14f}); });  // 65535 * 2e14 = 1.3e19
+  m = errorOf([&] { Heightfield(5, 5, q.data(), Quantization{0, 2e8f}); });  // 65535 * 2e8 = 1.3e13
   EXPECT_NE(m.find("16-bit heights reach"), std::string::npos) << m;
 
-  // Inside, the heightfield is traced: straight down onto the spike's flank from 1.5x its height, the DDA
-  // agrees with the double-precision brute force at 9e17, and with Embree's mesh at 1e16 (from an origin
-  // past about 9e16 Embree 3's own triangle mesh misses such rays: its traversal's limit, not the build's).
+  // Inside, both geometries agree with the double-precision brute force straight down onto the spike's
+  // flank from 1.5x its height, up to 9e11.
   RTCDevice device = rtcNewDevice(nullptr);
-  for (const float spike : {1e16f, 9e17f}) {
+  for (const float spike : {1e6f, 9e11f}) {
     h[7] = spike;
     const Heightfield hf(5, 5, h.data());
     const Vec3 org{0.48f, 0.235f, 1.5f * spike}, dir{0, 0, -1};
@@ -150,10 +149,8 @@ TEST(HeightfieldValidation, CoordinatesPastEmbreesLimitAreRefused) {
     ASSERT_TRUE(bf.hit) << spike;
     EXPECT_NEAR(t[0], bf.t, 1e-6 * bf.t) << "dda, spike " << spike;
     EXPECT_EQ(prim[0], bf.primID) << spike;
-    if (spike <= 1e16f) {
-      EXPECT_NEAR(t[1], bf.t, 1e-6 * bf.t) << "bvh, spike " << spike;
-      EXPECT_EQ(prim[1], bf.primID) << spike;
-    }
+    EXPECT_NEAR(t[1], bf.t, 1e-6 * bf.t) << "bvh, spike " << spike;
+    EXPECT_EQ(prim[1], bf.primID) << spike;
   }
   rtcReleaseDevice(device);
 }

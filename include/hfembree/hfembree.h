@@ -37,10 +37,13 @@ struct Bounds {
 // below 2^30 so that primIDs (2 per cell) fit in 31 bits and the heights in 4 GiB.
 constexpr uint32_t kMaxSide = (1u << 24) - 1;
 constexpr uint64_t kMaxSamples = uint64_t(1) << 30;
-// Largest |coordinate| of a vertex (placement and heights alike). Embree's builders drop a primitive whose
-// bounds reach 1.844e18 (its FLT_LARGE): past it the triangle mesh would lose triangles and the heightfield
-// geometry vanish whole, so the constructors refuse it (hfe::Error) rather than build what nothing can hit.
-constexpr float kMaxCoordinate = 1e18f;
+// Largest |coordinate| of a vertex (placement and heights alike); the constructors refuse more (hfe::Error)
+// rather than build what no ray can hit. The triangle test, Embree's mesh and the DDA alike, multiplies
+// three coordinate differences in float: (2e12)^3 = 8e36 stays below FLT_MAX = 3.4e38, while at a uniform
+// scale of 1e13 both geometries miss every ray (measured; the differential fuzz target found it). A ray's
+// origin must be as near for its hits to be found: the same products take its distance to the triangle.
+// (Past 1.844e18 Embree's builders would also drop the geometry whole.)
+constexpr float kMaxCoordinate = 1e12f;
 
 // 16-bit heights: sample q (0..65535) is the height offset + scale * q, that float expression evaluated
 // exactly so (a product rounded, then a sum rounded; never an FMA) by the library alone, for both

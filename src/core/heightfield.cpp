@@ -42,7 +42,7 @@ void validateGrid(uint32_t nx, uint32_t ny, const void* heights, const Placement
   for (const float c : {p.x0, x1, p.y0, y1})
     if (!(std::fabs(c) <= kMaxCoordinate))
       throw Error("heightfield placement reaches " + describeFloat(c) + ", past +-" + describeFloat(kMaxCoordinate) +
-                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
+                  " (hfe::kMaxCoordinate: past it the triangle test overflows float)");
   // Neighbouring vertices must differ, or cells have zero width and the walk cannot advance.
   if (!(p.x0 + p.dx > p.x0) || !(x1 - p.dx < x1) || !(p.y0 + p.dy > p.y0) || !(y1 - p.dy < y1))
     throw Error("heightfield spacing below float resolution at this placement: dx=" + describeFloat(p.dx) +
@@ -75,7 +75,7 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const float* heights, const P
     if (!(std::fabs(h) <= kMaxCoordinate))
       throw Error("heightfield sample (" + std::to_string(k % nx) + ", " + std::to_string(k / nx) + ") is " +
                   describeFloat(h) + ", past +-" + describeFloat(kMaxCoordinate) +
-                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
+                  " (hfe::kMaxCoordinate: past it the triangle test overflows float)");
     copy[k] = h;
     // Finite here, so plain compares (single instructions) do what std::fmin/fmax (library calls) would.
     lo = h < lo ? h : lo;
@@ -115,7 +115,7 @@ Heightfield::Heightfield(uint32_t nx, uint32_t ny, const uint16_t* samples, cons
     if (!(std::fabs(z) <= kMaxCoordinate))
       throw Error("heightfield 16-bit heights reach " + describeFloat(z) + " (offset=" + describeFloat(q.offset) +
                   " scale=" + describeFloat(q.scale) + "), past +-" + describeFloat(kMaxCoordinate) +
-                  " (hfe::kMaxCoordinate: Embree drops geometry past 1.844e18)");
+                  " (hfe::kMaxCoordinate: past it the triangle test overflows float)");
 }
 
 // The one place a 16-bit sample becomes a height (traversal.h's Uint16Samples is the same expression,
