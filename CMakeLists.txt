@@ -21,13 +21,16 @@ option(HFE_BUILD_TOOLS "Build viewer_offline, hf_terrain and hf_bench; needs HFE
 option(HFE_BUILD_TESTS "Build the GoogleTest suite; needs GoogleTest and TBB" ${PROJECT_IS_TOP_LEVEL})
 option(HFE_INSTALL "Generate install rules and the CMake package (hfembreeConfig.cmake)" ${PROJECT_IS_TOP_LEVEL})
 option(HFE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of tests/fuzz/ (clang only): everything is then instrumented for libFuzzer, ASan and
+# UBSan, and the Python module is not built. scripts/fuzz.sh configures such a build (build-fuzz/).
+option(HFE_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; needs clang)" OFF)
 # The Python module hfembree (python/; pybind11, Python 3 and numpy from Debian). Not under the sanitizers:
 # an instrumented extension cannot be loaded into the uninstrumented interpreter. Defaults to HFE_BUILD_TOOLS,
 # so that the core-only build (-DHFE_BUILD_IO=OFF -DHFE_BUILD_TOOLS=OFF -DHFE_BUILD_TESTS=OFF) needs Embree alone.
 option(HFE_BUILD_PYTHON "Build the Python module hfembree (needs pybind11, python3-dev, numpy)" ${HFE_BUILD_TOOLS})
 set(hfe_build_python ${HFE_BUILD_PYTHON})
-if(HFE_BUILD_PYTHON AND HFE_SANITIZE)
-  message(STATUS "hfembree: HFE_SANITIZE is on, so the Python module (HFE_BUILD_PYTHON) is not built")
+if(HFE_BUILD_PYTHON AND (HFE_SANITIZE OR HFE_BUILD_FUZZERS))
+  message(STATUS "hfembree: HFE_SANITIZE or HFE_BUILD_FUZZERS is on, so the Python module (HFE_BUILD_PYTHON) is not built")
   set(hfe_build_python OFF)
 endif()
 if(HFE_BUILD_TOOLS AND NOT HFE_BUILD_IO)
@@ -38,6 +41,17 @@ set(HFE_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 
 if(HFE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(HFE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HFE_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT HFE_BUILD_TOOLS)
+    message(FATAL_ERROR "HFE_BUILD_FUZZERS needs HFE_BUILD_TOOLS (the scene parser's target)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -77,6 +91,9 @@ add_subdirectory(src)
 if(HFE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HFE_BUILD_TESTS OR HFE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(hfe_build_python)

@@ -64,7 +64,7 @@ if(HFE_BUILD_TESTS)
   set(hfe_py_test_dir ${PROJECT_SOURCE_DIR}/tests/python)
   set(hfe_py_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "HFE_SHARED_DIR_DEFAULT=${HFE_SHARED_DIR}"
                       "HFE_PYTHON_BUILD_DIR=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1")
-  foreach(name agreement inputs io startup example_shadows hit_point)
+  foreach(name agreement inputs io startup example_shadows hit_point fuzz)
     add_test(NAME python.${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${hfe_py_test_dir}/test_${name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

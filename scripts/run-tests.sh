@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The format check (scripts/check-format.sh), then the whole test suite: a Release build, the same against
-# Embree 4, and an AddressSanitizer + UndefinedBehaviorSanitizer build, each with all its ctest tests.
+# Embree 4, and an AddressSanitizer + UndefinedBehaviorSanitizer build, each with all its ctest tests; then
+# the fuzz targets for 30 s each.
 # Public data (and Embree 4) is looked for in HFE_SHARED_DIR (default: ../shared).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,3 +35,9 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFE_SANITIZE=ON
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ctest --output-on-failure -j"$jobs")
+
+# The fuzz targets (tests/fuzz/) built with clang under libFuzzer, ASan and UBSan, 30 s each from the
+# committed seeds: a crash, sanitizer report, hang (5 s) or out-of-memory (2 GB) fails the run. Not yet
+# the differential target (geometry), run by hand until its long runs are clean (docs/STABILITY.md,
+# "Fuzzing"): its corpus still replays in every build (fuzz_replay.geometry).
+HFE_FUZZ_BUILD=build-fuzz scripts/fuzz.sh scene,hgt,hfe,image,mosaic 30

@@ -34,7 +34,9 @@ target_compile_options(hfembree PRIVATE -ffp-contract=off -Wall -Wextra)
 set_target_properties(hfembree PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # GCC 12's AVX-512 headers pass _mm512_undefined_ps() through the unmasked intrinsics, which
 # -Wmaybe-uninitialized reports at -O2 as hundreds of false warnings (GCC bug 105593, fixed in GCC 13).
-set_source_files_properties(core/wide_walk_avx512.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(core/wide_walk_avx512.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # The core's own parts include each other as "core/header.h". hfembree_internal gives the same headers
 # (the walk configuration that hf_bench's ablations and the tests set, the tolerances) to the tools and tests
 # of this tree; it is never installed, and the public API does not depend on it.

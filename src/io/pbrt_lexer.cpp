@@ -153,7 +153,7 @@ size_t Lexer::wordsBeforeBracket() const {
   // may). Branch-free so that it vectorizes: a per-byte isSpace cost as many instructions as the lexing.
   const auto word = [&](size_t i) { return static_cast<unsigned char>(s[i]) > ' '; };
   size_t words = pos_ < end && word(pos_);
-  for (size_t i = pos_ + 1; i < end; ++i) words += word(i) & !word(i - 1);
+  for (size_t i = pos_ + 1; i < end; ++i) words += int(word(i)) & int(!word(i - 1));
   return words;
 }
 

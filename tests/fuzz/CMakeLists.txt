@@ -1,0 +1,41 @@
+# The fuzz targets (one entry point from outside each; fuzz_*.cpp), built two ways from the same sources:
+# - HFE_BUILD_FUZZERS (clang): libFuzzer executables build/tests/fuzz/fuzz_<name>, everything instrumented
+#   for libFuzzer, ASan and UBSan (CMakeLists.txt); scripts/fuzz.sh runs them, CI 30 s each;
+# - HFE_BUILD_TESTS: replay_<name>, the same entry point under replay_main.cpp, and the ctest
+#   fuzz_replay.<name>, which runs the committed corpus (every input that found a bug is in it) through it,
+#   under the sanitizer build too.
+set(hfe_fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+set(hfe_fuzz_targets scene hgt hfe image mosaic geometry)
+set(hfe_fuzz_libs_scene hfembree_render)
+set(hfe_fuzz_libs_hgt hfembree_io)
+set(hfe_fuzz_libs_hfe hfembree_io)
+set(hfe_fuzz_libs_image hfembree_io)
+set(hfe_fuzz_libs_mosaic hfembree_io)
+set(hfe_fuzz_libs_geometry hfembree_internal hfe_util)
+
+if(HFE_BUILD_FUZZERS)
+  add_custom_target(hfe_fuzzers)
+endif()
+foreach(name IN LISTS hfe_fuzz_targets)
+  set(kinds "")
+  if(HFE_BUILD_FUZZERS)
+    list(APPEND kinds fuzz)
+  endif()
+  if(HFE_BUILD_TESTS)
+    list(APPEND kinds replay)
+  endif()
+  foreach(kind IN LISTS kinds)
+    set(exe ${kind}_${name})
+    if(kind STREQUAL "fuzz")
+      add_executable(${exe} fuzz_${name}.cpp)
+      target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+      add_dependencies(hfe_fuzzers ${exe})
+    else()
+      add_executable(${exe} fuzz_${name}.cpp replay_main.cpp)
+      add_test(NAME fuzz_replay.${name} COMMAND ${exe} ${hfe_fuzz_corpus}/${name})
+    endif()
+    target_link_libraries(${exe} PRIVATE ${hfe_fuzz_libs_${name}})
+    target_include_directories(${exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+    target_compile_options(${exe} PRIVATE -Wall -Wextra)
+  endforeach()
+endforeach()
