@@ -55,11 +55,18 @@ void checkRay(RTCScene scene, const Heightfield& hf, const float* r) {
   if (hit != occluded) fail("occluded and intersect disagree", r, t, rh.hit.primID, 0);
 
   const test::DRay ray{test::toDouble(Vec3{r[0], r[1], r[2]}), test::toDouble(Vec3{r[3], r[4], r[5]}), r[6], r[7]};
+  if (hit && (!std::isfinite(t) || t < r[6] || t > r[7]))
+    fail("t not finite or outside [tnear, tfar]", r, t, rh.hit.primID, 0);
+  // Where the hit is, the library promises for rays from within hfe::kMaxCoordinate (as for the grid):
+  // from farther, the rounding of the origin alone moves the ray by more than a cell of a small grid.
+  for (int k = 0; k < 3; ++k)
+    if (!(std::abs(r[k]) <= kMaxCoordinate)) return;
   if (hit) {
-    if (!std::isfinite(t) || t < r[6] || t > r[7]) fail("t not finite or outside [tnear, tfar]", r, t, rh.hit.primID, 0);
     if (rh.hit.primID >= hf.triangleCount()) fail("primID past the grid", r, t, rh.hit.primID, 0);
     const test::PlaneHit own = test::intersectPlane(test::triangleVertices(hf, rh.hit.primID), ray);
-    const double tt = kTol * own.tRounding, tb = kTol * own.baryRounding;
+    // t is itself a float: its own rounding (an ulp or two) on top of the arithmetic's bound, which a
+    // far origin makes smaller than that.
+    const double tt = kTol * own.tRounding + 4 * test::kFloatEps * std::abs(own.t), tb = kTol * own.baryRounding;
     if (!own.valid || own.minBary() < -tb || std::abs(own.t - t) > tt)
       fail("a hit on no triangle", r, t, rh.hit.primID, own.t);
   }
@@ -75,7 +82,8 @@ void checkRay(RTCScene scene, const Heightfield& hf, const float* r) {
   if (length(tri[0] - ray.org) * length(tri[1] - tri[0]) * length(tri[2] - tri[0]) > 1e37) return;
   if (!hit) fail("a robust hit missed", r, t, rh.hit.primID, bf.t);
   const test::PlaneHit own = test::intersectPlane(test::triangleVertices(hf, rh.hit.primID), ray);
-  if (own.t > bf.t + kTol * (bf.plane.tRounding + own.tRounding)) fail("a robust nearer hit skipped", r, t, rh.hit.primID, bf.t);
+  if (own.t > bf.t + kTol * (bf.plane.tRounding + own.tRounding) + 4 * test::kFloatEps * std::abs(bf.t))
+    fail("a robust nearer hit skipped", r, t, rh.hit.primID, bf.t);
 }
 
 }  // namespace
