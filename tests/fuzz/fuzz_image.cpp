@@ -12,8 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const hfe::io::RasterOptions options = hfe::fuzz::rasterOptions(in);
   const uint8_t kind = in.byte();
   static const char* const kNames[] = {"image.png", "image.exr", "image.tif"};
-  const std::string path =
-      hfe::fuzz::writeScratch(kNames[kind % 3], data + (size - in.remaining()), in.remaining());
+  const std::string path = hfe::fuzz::writeScratch(kNames[kind % 3], data + (size - in.remaining()), in.remaining());
   try {
     hfe::fuzz::useGrid(hfe::io::loadImageHeightfield(path, options), kind / 3);
   } catch (const hfe::Error&) {

@@ -52,8 +52,8 @@ class ByteReader {
   // A float: one of a few chosen values (0, ±1, the grid's own scale, extremes) for a selector byte below
   // 64, else the next four bytes as they are (NaN, ±inf and denormals included).
   float number() {
-    static constexpr float kChosen[] = {0.0f, 1.0f, -1.0f, 0.5f, 2.0f, 1e-3f, 1e3f, 1e-30f, 1e30f, -1e30f,
-                                        1.17549435e-38f, 1e-45f, 3.40282347e38f, 1e6f, -0.0f, 0.1f};
+    static constexpr float kChosen[] = {0.0f,  1.0f,   -1.0f,           0.5f,   2.0f,           1e-3f, 1e3f,  1e-30f,
+                                        1e30f, -1e30f, 1.17549435e-38f, 1e-45f, 3.40282347e38f, 1e6f,  -0.0f, 0.1f};
     const uint8_t s = byte();
     if (s < 64) return kChosen[s % std::size(kChosen)];
     return raw<float>();
