@@ -19,6 +19,7 @@
 #include <exception>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/image_codecs.h"
@@ -138,6 +139,32 @@ void checkExrAttributeSizes(const std::string& path) {
       if (size < 0 || size > left)
         throw corrupt("attribute " + name + " claims " + std::to_string(size) + " bytes, the file has " +
                       std::to_string(left) + " left");
+      // OpenEXR reads a value of a fixed-size type by its type, whatever its size field says: a wrong one
+      // misaligns every attribute after it (a v2f of 1 byte led to a string of 2 GB: fuzz_image).
+      static const std::pair<const char*, int32_t> kFixedSizes[] = {{"box2i", 16},
+                                                                    {"box2f", 16},
+                                                                    {"v2i", 8},
+                                                                    {"v2f", 8},
+                                                                    {"v3i", 12},
+                                                                    {"v3f", 12},
+                                                                    {"int", 4},
+                                                                    {"float", 4},
+                                                                    {"double", 8},
+                                                                    {"compression", 1},
+                                                                    {"lineOrder", 1},
+                                                                    {"envmap", 1},
+                                                                    {"m33f", 36},
+                                                                    {"m44f", 64},
+                                                                    {"tiledesc", 9},
+                                                                    {"rational", 8},
+                                                                    {"timecode", 8},
+                                                                    {"keycode", 28},
+                                                                    {"chromaticities", 32},
+                                                                    {"deepImageState", 1}};
+      for (const auto& [fixedType, fixedSize] : kFixedSizes)
+        if (type == fixedType && size != fixedSize)
+          throw corrupt("attribute " + name + " of type " + type + " has " + std::to_string(size) + " bytes, not " +
+                        std::to_string(fixedSize));
       unsigned char v[16] = {};
       const auto at = in.tellg();
       if (size <= 16) in.read(reinterpret_cast<char*>(v), size);
