@@ -42,8 +42,7 @@ std::string hex(float f) {
 void score(const Heightfield& hf, const Ray& r, const BruteHit& bf, const TraceResult& g, Accuracy& acc) {
   ++acc.rays;
   const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
-  const bool robust = bf.hit && bf.plane.minBary() > kTol * bf.plane.baryRounding &&
-                      bf.t > ray.tnear + kTol * bf.plane.tRounding && bf.t < ray.tfar - kTol * bf.plane.tRounding;
+  const bool robust = robustHit(bf, ray, kTol);
   acc.robustHits += robust;
   auto note = [&](const char* what) {
     if (acc.examples.size() >= 6) return;
@@ -63,19 +62,12 @@ void score(const Heightfield& hf, const Ray& r, const BruteHit& bf, const TraceR
     }
     return;
   }
-  if (g.primID >= hf.triangleCount()) {
-    ++acc.impossible;
-    note("primID out of range");
-    return;
-  }
-  const PlaneHit own = intersectPlane(triangleVertices(hf, g.primID), ray);
-  const double tt = kTol * own.tRounding, tb = kTol * own.baryRounding;
-  if (!own.valid || own.minBary() < -tb || own.t < ray.tnear - tt || own.t > ray.tfar + tt ||
-      std::abs(own.t - g.t) > tt) {
+  if (!hitOnTriangle(hf, ray, g.primID, g.t, kTol)) {
     ++acc.impossible;
     note("no such hit");
     return;
   }
+  const PlaneHit own = intersectPlane(triangleVertices(hf, g.primID), ray);
   if (robust && own.t > bf.t + kTol * (bf.plane.tRounding + own.tRounding)) {
     ++acc.robustMissed;
     note("robust nearer hit skipped");

@@ -99,13 +99,9 @@ class Scenes {
   RTCGeometry geometries_[2][2];
 };
 
-// A reported hit that no triangle has: primID out of range, t not finite or outside [tnear, tfar], or
-// the point not on the reported triangle within float rounding (against the exact ray-plane hit).
+// A reported hit that no triangle has (hitOnTriangle).
 bool impossibleHit(const Heightfield& hf, const Ray& r, const TraceResult& g) {
-  if (!std::isfinite(g.t) || g.t < r.tnear || g.t > r.tfar || g.primID >= hf.triangleCount()) return true;
-  const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
-  const PlaneHit own = intersectPlane(triangleVertices(hf, g.primID), ray);
-  return !own.valid || own.minBary() < -kTol * own.baryRounding || std::abs(own.t - g.t) > kTol * own.tRounding;
+  return !hitOnTriangle(hf, {toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar}, g.primID, g.t, kTol);
 }
 
 // ---- watertightness ----
@@ -453,8 +449,7 @@ TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
     const Ray& r = rays[k];
     const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
     const BruteHit bf = bruteForceNearest(*hf, ray);
-    const bool robust = bf.hit && bf.t <= FLT_MAX && bf.plane.minBary() > kTol * bf.plane.baryRounding &&
-                        bf.t > ray.tnear + kTol * bf.plane.tRounding;
+    const bool robust = robustHit(bf, ray, kTol);
     robustHits += robust;
     if (hits[k].hit && !std::isfinite(hits[k].t)) {
       ++nonFinite;
@@ -493,6 +488,56 @@ TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
   EXPECT_EQ(occlusionMissed, 0u);
   EXPECT_EQ(falseOcclusion, 0u);
   EXPECT_GT(robustHits, rays.size() / 4) << "too few hits to say anything";
+}
+
+// Rays whose origin and direction are both subnormal, at a grid corner at the origin (found by
+// fuzz_geometry): the triangle test's products underflow, so t carries an absolute rounding of the
+// subnormal spacing on top of the relative one (PlaneHit's underflow term). Every hit must still be
+// finite and on its triangle within that rounding, and occluded must agree. No such hit is robust (the
+// barycentrics are as small as the ray), so the test asks for hits the brute force also has. Embree's
+// triangle mesh is traced beside it for the record: it reports some of these hits with t = NaN.
+TEST_F(Watertight, SubnormalRaysGiveHitsWithinUnderflowRounding) {
+  const std::vector<float> heights{0, 3, 1, 0, 0.5f, 0.53125f};
+  const Heightfield hf(2, 3, heights.data(), Placement{0, 0, 1, 0.5f});
+  util::SplitMix64 rng(21);
+  std::vector<Ray> rays;
+  for (const float scale : {0x1p-110f, 0x1p-126f, 0x1p-134f, 0x1p-140f}) {
+    for (int k = 0; k < 200; ++k) {
+      // A target on the surface and an origin above it, both within `scale` of the corner.
+      const double tx = scale * rng.uniform(), ty = scale * rng.uniform();
+      const double ox = scale * rng.uniform(), oy = scale * rng.uniform();
+      const double oz = surfaceHeight(hf, ox, oy) + scale * (0.05 + 2 * rng.uniform());
+      Ray r;
+      r.org = {float(ox), float(oy), float(oz)};
+      r.dir = {float(tx - ox), float(ty - oy), float(surfaceHeight(hf, tx, ty) - oz)};
+      if (k % 5 == 0) r.dir = {r.dir.x, 0, 0};  // along x, as the fuzzer's ray
+      rays.push_back(r);
+    }
+  }
+  const Scenes scenes(device_.get(), hf);
+  const auto hits = trace(scenes.dda(false), rays, Path::Intersect1);
+  const auto occluded = trace(scenes.dda(false), rays, Path::Occluded1);
+  const auto mesh = trace(scenes.mesh(false), rays, Path::Intersect1);
+  uint64_t sharedHits = 0, impossible = 0, occlusionDisagrees = 0, meshNonFinite = 0;
+  std::string ex;
+  for (size_t k = 0; k < rays.size(); ++k) {
+    const Ray& r = rays[k];
+    const BruteHit bf = bruteForceNearest(hf, {toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar});
+    sharedHits += bf.hit && hits[k].hit;
+    meshNonFinite += mesh[k].hit && !std::isfinite(mesh[k].t);
+    occlusionDisagrees += occluded[k].hit != hits[k].hit;
+    if (hits[k].hit && impossibleHit(hf, r, hits[k])) {
+      ++impossible;
+      if (ex.size() < 2000) ex += "impossible hit: " + describe(r) + "; got t " + hex(hits[k].t) + "\n";
+    }
+  }
+  std::printf("[subnormal] rays %zu hits the brute force has %" PRIu64 ": impossible %" PRIu64
+              ", occluded disagrees %" PRIu64 "; Embree's mesh: %" PRIu64 " hits with a non-finite t\n",
+              rays.size(), sharedHits, impossible, occlusionDisagrees, meshNonFinite);
+  std::fputs(ex.c_str(), stdout);
+  EXPECT_EQ(impossible, 0u);
+  EXPECT_EQ(occlusionDisagrees, 0u);
+  EXPECT_GT(sharedHits, rays.size() / 2) << "too few hits to say anything";
 }
 
 }  // namespace

@@ -61,20 +61,11 @@ void checkRay(RTCScene scene, const Heightfield& hf, const float* r) {
   // from farther, the rounding of the origin alone moves the ray by more than a cell of a small grid.
   for (int k = 0; k < 3; ++k)
     if (!(std::abs(r[k]) <= kMaxCoordinate)) return;
-  if (hit) {
-    if (rh.hit.primID >= hf.triangleCount()) fail("primID past the grid", r, t, rh.hit.primID, 0);
-    const test::PlaneHit own = test::intersectPlane(test::triangleVertices(hf, rh.hit.primID), ray);
-    // t is itself a float: its own rounding (an ulp or two) on top of the arithmetic's bound, which a
-    // far origin makes smaller than that.
-    const double tt = kTol * own.tRounding + 4 * test::kFloatEps * std::abs(own.t), tb = kTol * own.baryRounding;
-    if (!own.valid || own.minBary() < -tb || std::abs(own.t - t) > tt)
-      fail("a hit on no triangle", r, t, rh.hit.primID, own.t);
-  }
+  if (hit && !test::hitOnTriangle(hf, ray, rh.hit.primID, t, kTol))
+    fail("a hit on no triangle", r, t, rh.hit.primID, 0);
   if (!(r[6] <= r[7])) return;  // an empty segment: nothing for the oracle to say
   const test::BruteHit bf = test::bruteForceNearest(hf, ray);
-  const bool robust = bf.hit && std::isfinite(bf.t) && bf.plane.minBary() > kTol * bf.plane.baryRounding &&
-                      bf.t > ray.tnear + kTol * bf.plane.tRounding && bf.t < ray.tfar - kTol * bf.plane.tRounding;
-  if (!robust) return;
+  if (!test::robustHit(bf, ray, kTol)) return;
   // The float triangle test multiplies the ray's distance to the triangle by two of its edges: past float's
   // range no float test finds the hit (Embree's mesh neither), and the library promises none (a ray from
   // that far; hfe::kMaxCoordinate keeps the grid itself inside).

@@ -61,6 +61,7 @@ struct PlaneHit {
   double minBary() const { return std::min({u, v, 1 - u - v}); }
 };
 constexpr double kFloatEps = 1.0 / (1 << 24);
+constexpr double kSubnormalHalfUlp = 0x1p-150;  // half the spacing of float's subnormals
 
 // originError: an absolute error already present in the float ray origin (e.g. from an instance
 // transform), added to |C| in the bounds.
@@ -83,6 +84,14 @@ inline PlaneHit intersectPlane(const std::array<DVec, 3>& tri, const DRay& ray, 
   // origin by originError moves t by up to originError * |n| / |den|, and u, v as a move of c would.
   h.tRounding = (kFloatEps * (cl + std::abs(h.t) * dl) + originError) * length(n) / std::abs(den);
   h.baryRounding = kFloatEps * (1 + dl * cl * emax / std::abs(den)) + dl * originError * emax / std::abs(den);
+  // Gradual underflow: a float product below float's normal range (2^-126) is rounded to a multiple of
+  // 2^-149, an absolute error no relative bound covers. A test may first take the direction to float's
+  // normal range by a power of two (exact; the library's walk does), so only the products with C, which
+  // no scale of the ray changes, are counted: a few of kSubnormalHalfUlp in each numerator, times up to
+  // (1 + |e|max) for the edge factor after them (an origin within a subnormal distance of a vertex).
+  const double underflow = 8 * kSubnormalHalfUlp * (1 + emax) / std::abs(den);
+  h.tRounding += underflow;
+  h.baryRounding += underflow * (1 + emax) * dl;
   return h;
 }
 
@@ -107,6 +116,23 @@ inline BruteHit bruteForceNearest(const Heightfield& hf, const DRay& ray) {
     best.plane = h;
   }
   return best;
+}
+
+// The brute force's nearest hit is robust when it lies inside its triangle and the segment by more than
+// tol times its rounding bounds, at a t that float holds: every float test of the ray must find it.
+inline bool robustHit(const BruteHit& bf, const DRay& ray, double tol) {
+  return bf.hit && bf.t <= std::numeric_limits<float>::max() && bf.plane.minBary() > tol * bf.plane.baryRounding &&
+         bf.t > ray.tnear + tol * bf.plane.tRounding && bf.t < ray.tfar - tol * bf.plane.tRounding;
+}
+
+// A reported hit lies on a triangle of the grid: primID in range, t finite and inside [tnear, tfar], and
+// the point on that triangle within tol times the rounding bounds of the exact ray-plane hit; t, itself a
+// float, also within its own rounding (4 ulp), which a far origin makes larger than the bound.
+inline bool hitOnTriangle(const Heightfield& hf, const DRay& ray, unsigned primID, double t, double tol) {
+  if (!std::isfinite(t) || t < ray.tnear || t > ray.tfar || primID >= hf.triangleCount()) return false;
+  const PlaneHit own = intersectPlane(triangleVertices(hf, primID), ray);
+  return own.valid && own.minBary() >= -tol * own.baryRounding &&
+         std::abs(own.t - t) <= tol * own.tRounding + 4 * kFloatEps * std::abs(own.t);
 }
 
 // Calls visit(primID) for every triangle whose cell the ray segment can touch: the cells of each row
