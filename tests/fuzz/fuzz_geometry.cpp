@@ -73,7 +73,7 @@ void checkRay(RTCScene scene, const Heightfield& hf, const float* r) {
   if (length(tri[0] - ray.org) * length(tri[1] - tri[0]) * length(tri[2] - tri[0]) > 1e37) return;
   if (!hit) fail("a robust hit missed", r, t, rh.hit.primID, bf.t);
   const test::PlaneHit own = test::intersectPlane(test::triangleVertices(hf, rh.hit.primID), ray);
-  if (own.t > bf.t + kTol * (bf.plane.tRounding + own.tRounding) + 4 * test::kFloatEps * std::abs(bf.t))
+  if (own.t > bf.t + kTol * (bf.plane.tRounding + own.tRounding) + test::floatTRounding(bf.t))
     fail("a robust nearer hit skipped", r, t, rh.hit.primID, bf.t);
 }
 

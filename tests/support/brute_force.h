@@ -125,14 +125,18 @@ inline bool robustHit(const BruteHit& bf, const DRay& ray, double tol) {
          bf.t > ray.tnear + tol * bf.plane.tRounding && bf.t < ray.tfar - tol * bf.plane.tRounding;
 }
 
+// The rounding of a t held as a float: 4 of its ulps, relative, or of the subnormal spacing 2^-149 (a t of
+// 1e-54 is a float 0).
+inline double floatTRounding(double t) { return 4 * std::max(kFloatEps * std::abs(t), 0x1p-149); }
+
 // A reported hit lies on a triangle of the grid: primID in range, t finite and inside [tnear, tfar], and
 // the point on that triangle within tol times the rounding bounds of the exact ray-plane hit; t, itself a
-// float, also within its own rounding (4 ulp), which a far origin makes larger than the bound.
+// float, also within its own rounding (floatTRounding), which a far origin makes larger than the bound.
 inline bool hitOnTriangle(const Heightfield& hf, const DRay& ray, unsigned primID, double t, double tol) {
   if (!std::isfinite(t) || t < ray.tnear || t > ray.tfar || primID >= hf.triangleCount()) return false;
   const PlaneHit own = intersectPlane(triangleVertices(hf, primID), ray);
   return own.valid && own.minBary() >= -tol * own.baryRounding &&
-         std::abs(own.t - t) <= tol * own.tRounding + 4 * kFloatEps * std::abs(own.t);
+         std::abs(own.t - t) <= tol * own.tRounding + floatTRounding(own.t);
 }
 
 // Calls visit(primID) for every triangle whose cell the ray segment can touch: the cells of each row
