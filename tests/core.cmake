@@ -81,3 +81,10 @@ if(NOT HFE_SANITIZE)
     Watertight.SteepRayAtVertex223x155Hits Watertight.TinyDirectionsGiveFiniteTOrAMiss)
   set_tests_properties(qemu_nehalem.watertight PROPERTIES FIXTURES_REQUIRED hfe_qemu_nehalem)
 endif()
+
+# hfembree_analysis against the exact horizon and closed forms; with the loaders, on an SRTM tile too.
+hfe_add_test(test_analysis SOURCES test_analysis.cpp LIBS hfe_test_support hfembree_analysis hfe_terrain)
+if(TARGET hfembree_io)
+  target_link_libraries(test_analysis PRIVATE hfembree_io)
+  target_compile_definitions(test_analysis PRIVATE HFE_TEST_WITH_IO=1)
+endif()

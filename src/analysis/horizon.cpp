@@ -1,0 +1,87 @@
+// horizon, horizonAtSamples and sunShadow of <hfembree/analysis.h>: their arguments' checks and the loops
+// over points on all cores; the walk is horizon_walk.cpp's.
+#include "analysis/analysis_args.h"
+#include "analysis/horizon_walk.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace hfe::analysis {
+
+using detail::HorizonWalker;
+
+std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azimuths,
+                           const std::vector<Point2>& points, const HorizonOptions& options) {
+  detail::checkOptions("horizon", options);
+  const std::vector<detail::Direction> dirs = detail::directions("horizon", azimuths);
+  std::vector<Point2> cells(points.size());
+  for (size_t k = 0; k < points.size(); ++k) cells[k] = detail::cellPoint("horizon", hf, points[k], k);
+  const HorizonWalker walker(hf);
+  std::vector<float> out(points.size() * dirs.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k != r.end(); ++k) {
+      const double z0 = walker.surface(cells[k].x, cells[k].y) + options.observerHeight;
+      for (size_t a = 0; a < dirs.size(); ++a)
+        out[k * dirs.size() + a] = detail::elevation(
+            walker.maxTangent(cells[k].x, cells[k].y, z0, dirs[a].sin, dirs[a].cos, options.maxDistance));
+    }
+  });
+  return out;
+}
+
+std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
+                                    const HorizonOptions& options) {
+  detail::checkOptions("horizonAtSamples", options);
+  const std::vector<detail::Direction> dirs = detail::directions("horizonAtSamples", azimuths);
+  const HorizonWalker walker(hf);
+  const uint32_t nx = hf.nx();
+  std::vector<float> out(size_t(hf.sampleCount()) * dirs.size());
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, hf.ny()), [&](const tbb::blocked_range<uint32_t>& rows) {
+    for (uint32_t j = rows.begin(); j != rows.end(); ++j)
+      for (uint32_t i = 0; i < nx; ++i) {
+        const double z0 = double(hf.height(i, j)) + options.observerHeight;
+        float* o = &out[(size_t(j) * nx + i) * dirs.size()];
+        for (size_t a = 0; a < dirs.size(); ++a)
+          o[a] = detail::elevation(walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance));
+      }
+  });
+  return out;
+}
+
+std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>& azimuth,
+                               const std::vector<double>& elevation, const HorizonOptions& options) {
+  detail::checkOptions("sunShadow", options);
+  if (azimuth.size() != elevation.size())
+    throw Error("sunShadow: azimuth and elevation must have the same length, got " + std::to_string(azimuth.size()) +
+                " and " + std::to_string(elevation.size()));
+  const std::vector<detail::Direction> dirs = detail::directions("sunShadow", azimuth);
+  std::vector<double> tangents(elevation.size());
+  for (size_t k = 0; k < elevation.size(); ++k) {
+    const double e = elevation[k];
+    if (!(std::abs(e) <= M_PI / 2))
+      throw Error("sunShadow: elevation[" + std::to_string(k) + "] must be in [-pi/2, pi/2], got " +
+                  detail::describe(e));
+    tangents[k] = e >= M_PI / 2 ? std::numeric_limits<double>::infinity() : std::tan(e);
+  }
+  const HorizonWalker walker(hf);
+  const uint32_t nx = hf.nx(), ny = hf.ny();
+  std::vector<uint8_t> out(dirs.size() * size_t(hf.sampleCount()));
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, dirs.size() * ny), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t row = r.begin(); row != r.end(); ++row) {
+      const size_t k = row / ny;
+      const uint32_t j = uint32_t(row % ny);
+      const double t = tangents[k];
+      if (std::isinf(t)) continue;  // the sun at the zenith: nothing hides it
+      for (uint32_t i = 0; i < nx; ++i) {
+        const double z0 = double(hf.height(i, j)) + options.observerHeight;
+        out[k * hf.sampleCount() + size_t(j) * nx + i] =
+            walker.maxTangent(i, j, z0, dirs[k].sin, dirs[k].cos, options.maxDistance, t, t) > t;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace hfe::analysis

@@ -1,0 +1,132 @@
+#include "analysis/horizon_walk.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hfe::analysis::detail {
+namespace {
+
+using hfe::detail::FloatSamples;
+using hfe::detail::TraversalGrid;
+using hfe::detail::Uint16Samples;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The surface inside cell (i, j) at (i + fx, j + fy): pbrt's split, triangle 0 below the diagonal from
+// sample (i, j) to (i+1, j+1) (fx >= fy), triangle 1 above it. Continuous across edges and the diagonal.
+double cellHeight(double h00, double h10, double h01, double h11, double fx, double fy) {
+  return fx >= fy ? h00 + fx * (h10 - h00) + fy * (h11 - h10) : h00 + fy * (h01 - h00) + fx * (h11 - h01);
+}
+
+// One walk: a line from (px, py) along (ux, uy) cell units a metre; s is the horizontal distance in metres.
+// Front to back over each level's blocks (a 2D DDA), descending into a block only where its highest sample,
+// at the block's nearest distance, could beat the best tangent so far.
+template <class Samples>
+struct Walk {
+  const TraversalGrid& g;
+  Samples samples;
+  size_t nx;  // samples a row
+  double px, py, ux, uy, z0;
+  double best, stopAbove;
+  bool stopped = false;
+
+  void consider(double s, double z) {
+    const double t = (z - z0) / s;
+    if (t > best) {
+      best = t;
+      stopped = best > stopAbove;
+    }
+  }
+
+  void cell(uint32_t i, uint32_t j, double a, double b) {
+    const size_t k = size_t(j) * nx + i;
+    const double h00 = samples.at(k), h10 = samples.at(k + 1), h01 = samples.at(k + nx), h11 = samples.at(k + nx + 1);
+    const auto z = [&](double s) {
+      const double fx = std::clamp(px + s * ux - i, 0.0, 1.0), fy = std::clamp(py + s * uy - j, 0.0, 1.0);
+      return cellHeight(h00, h10, h01, h11, fx, fy);
+    };
+    // The profile is linear between the entry, the diagonal crossing and the exit: its tangents peak there.
+    if (a > 0) consider(a, z(a));
+    if (ux != uy) {
+      const double sd = ((py - j) - (px - i)) / (ux - uy);
+      if (sd > a && sd < b) consider(sd, z(sd));
+    }
+    if (b > 0) consider(b, z(b));
+  }
+
+  void block(int l, uint32_t bi, uint32_t bj, double a, double b) {
+    if (l == 0) return cell(bi, bj, a, b);
+    if (!(b > 0)) return;
+    // Every point of the block is at most its highest sample, at a distance of at least a (at most b).
+    const double rise = double(g.ranges[l][2 * (size_t(bj) * g.blocksX[l] + bi) + 1]) - z0;
+    const double bound = rise > 0 ? (a > 0 ? rise / a : kInf) : rise / b;
+    if (!(bound > best)) return;
+    const int f = g.shift[l] - g.shift[l - 1];
+    level(l - 1, bi << f, std::min(g.blocksX[l - 1], (bi + 1) << f), bj << f, std::min(g.blocksY[l - 1], (bj + 1) << f),
+          a, b);
+  }
+
+  // The blocks of level l in [i0, i1) x [j0, j1) that the line meets for s in [s0, s1], in order.
+  void level(int l, uint32_t i0, uint32_t i1, uint32_t j0, uint32_t j1, double s0, double s1) {
+    const double size = double(uint32_t(1) << g.shift[l]);
+    // The block the line enters at s0: on a block line, the one ahead.
+    const auto first = [&](double p, double u, uint32_t lo, uint32_t hi) {
+      const double q = p / size, k = u >= 0 ? std::floor(q) : std::ceil(q) - 1;
+      return uint32_t(std::clamp(k, double(lo), double(hi - 1)));
+    };
+    uint32_t bi = first(px + s0 * ux, ux, i0, i1), bj = first(py + s0 * uy, uy, j0, j1);
+    double s = s0;
+    for (;;) {
+      const double sx = ux > 0 ? ((bi + 1) * size - px) / ux : ux < 0 ? (bi * size - px) / ux : kInf;
+      const double sy = uy > 0 ? ((bj + 1) * size - py) / uy : uy < 0 ? (bj * size - py) / uy : kInf;
+      const double se = std::max(s, std::min({sx, sy, s1}));
+      block(l, bi, bj, s, se);
+      if (stopped || se >= s1) return;
+      // Each pass moves to a neighbour (both ways at a corner), so the loop ends within the range.
+      if (sx <= se) {
+        if (ux > 0 ? bi + 1 >= i1 : bi <= i0) return;
+        bi = ux > 0 ? bi + 1 : bi - 1;
+      }
+      if (sy <= se) {
+        if (uy > 0 ? bj + 1 >= j1 : bj <= j0) return;
+        bj = uy > 0 ? bj + 1 : bj - 1;
+      }
+      s = se;
+    }
+  }
+};
+
+}  // namespace
+
+// Finest blocks of 8 x 8 cells: the walk's skips come from the coarse levels, and the hierarchy takes 2
+// floats per 64 cells (an eighth of a byte a sample).
+HorizonWalker::HorizonWalker(const Heightfield& hf) : hf_(hf), hierarchy_(hfe::detail::buildHierarchy(hf, true, 8)) {}
+
+double HorizonWalker::surface(double X, double Y) const {
+  const uint32_t i = std::min(uint32_t(std::max(X, 0.0)), hf_.nx() - 2);
+  const uint32_t j = std::min(uint32_t(std::max(Y, 0.0)), hf_.ny() - 2);
+  return cellHeight(hf_.height(i, j), hf_.height(i + 1, j), hf_.height(i, j + 1), hf_.height(i + 1, j + 1),
+                    std::clamp(X - i, 0.0, 1.0), std::clamp(Y - j, 0.0, 1.0));
+}
+
+double HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimuth, double cosAzimuth,
+                                 double maxDistance, double floor, double stopAbove) const {
+  const Placement& p = hf_.placement();
+  const double ux = sinAzimuth / double(p.dx), uy = cosAzimuth / double(p.dy);
+  const double cx = hf_.nx() - 1.0, cy = hf_.ny() - 1.0;
+  double end = maxDistance;
+  if (ux != 0) end = std::min(end, ((ux > 0 ? cx : 0.0) - X) / ux);
+  if (uy != 0) end = std::min(end, ((uy > 0 ? cy : 0.0) - Y) / uy);
+  if (!(end > 0)) return floor;
+  const TraversalGrid& g = hierarchy_.grid;
+  const auto walk = [&](auto samples) {
+    Walk<decltype(samples)> w{g, samples, hf_.nx(), X, Y, ux, uy, z0, floor, stopAbove};
+    w.level(g.top, 0, g.blocksX[g.top], 0, g.blocksY[g.top], 0, end);
+    return w.best;
+  };
+  if (hf_.isQuantized())
+    return walk(Uint16Samples{hf_.quantizedSamples(), hf_.quantization().offset, hf_.quantization().scale});
+  return walk(FloatSamples{hf_.heights()});
+}
+
+}  // namespace hfe::analysis::detail
