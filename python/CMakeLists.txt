@@ -13,9 +13,10 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 set(hfe_py_package_dir ${PROJECT_BINARY_DIR}/python/hfembree)
 
-pybind11_add_module(_hfembree MODULE NO_EXTRAS module.cpp)
-# hfe_util: the ray batches (tbb::parallel_for) and Embree's memory monitor.
-target_link_libraries(_hfembree PRIVATE hfembree hfe_util embree TBB::tbb)
+pybind11_add_module(_hfembree MODULE NO_EXTRAS module.cpp analysis.cpp)
+# hfe_util: the ray batches (tbb::parallel_for) and Embree's memory monitor; hfembree_analysis: horizons,
+# sky-view factors and sun shadows.
+target_link_libraries(_hfembree PRIVATE hfembree hfembree_analysis hfe_util embree TBB::tbb)
 if(TARGET hfembree_io)
   # load(), load_raw() and write_image() need the loaders (OpenImageIO only through their plugin, loaded
   # on the first image that is neither PNG nor EXR: `import hfembree` does not load it).
@@ -64,7 +65,7 @@ if(HFE_BUILD_TESTS)
   set(hfe_py_test_dir ${PROJECT_SOURCE_DIR}/tests/python)
   set(hfe_py_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "HFE_SHARED_DIR_DEFAULT=${HFE_SHARED_DIR}"
                       "HFE_PYTHON_BUILD_DIR=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1")
-  foreach(name agreement inputs io startup example_shadows hit_point fuzz)
+  foreach(name agreement inputs io startup example_shadows hit_point fuzz analysis)
     add_test(NAME python.${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${hfe_py_test_dir}/test_${name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -11,6 +11,8 @@
 #include <hfembree/image_file.h>
 #endif
 
+#include "analysis.h"
+#include "arguments.h"
 #include "util/memory_monitor.h"
 #include "util/ray_batch.h"
 
@@ -34,32 +36,10 @@ namespace py = pybind11;
 
 namespace {
 
+using namespace hfe::python;
+
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-// ---- argument checks ----------------------------------------------------------------------------------
-
-[[noreturn]] void argError(const std::string& name, const std::string& what) {
-  throw py::value_error(name + ": " + what);
-}
-
-std::string shapeText(const py::array& a) {
-  std::string s = "(";
-  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d ? ", " : "") + std::to_string(a.shape(d));
-  return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
-std::string dtypeText(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
-
-// obj as a numpy array of real numbers (any integer or floating dtype), or a ValueError naming it.
-py::array realArray(py::handle obj, const std::string& name) {
-  py::array a = py::array::ensure(obj);
-  if (!a) argError(name, "expected an array of numbers, got " + py::repr(obj).cast<std::string>().substr(0, 80));
-  const char kind = a.dtype().kind();
-  if (kind != 'f' && kind != 'i' && kind != 'u')
-    argError(name, "expected a float32 or float64 array (integers are converted too), got dtype " + dtypeText(a));
-  return a;
-}
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
@@ -593,6 +573,57 @@ NaN: select hits.hit before tracing, as intersect() rejects NaN origins.)");
           << " y0=" << floatText(p.y0) << " dx=" << floatText(p.dx) << " dy=" << floatText(p.dy) << ">";
         return s.str();
       });
+
+  // ---- terrain analysis (analysis.cpp) ----
+  constexpr const char* kAnalysisConventions = R"(
+Conventions: azimuths in radians clockwise from north (+y), azimuth a looking along (sin a, cos a);
+elevation angles in radians above the horizontal, negative where the terrain falls away; the observer
+stands `height` above the surface at each point; terrain farther than max_distance (horizontal) is
+ignored. Results follow the grid: row j = y, column i = x. Computed on all cores with the GIL released.
+Bad arguments raise ValueError naming them.)";
+  m.def(
+      "horizon",
+      [](const PyHeightfield& h, py::object azimuths, py::object points, double height, double maxDistance) {
+        return hfe::python::horizon(h.hf(), azimuths, points, height, maxDistance);
+      },
+      py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("points") = py::none(), py::arg("height") = 0.0,
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      (std::string(R"(The elevation angle of the terrain's horizon from each point in each azimuth, exact (the
+maximum over every crossing of a grid line or cell diagonal along the azimuth, to float rounding).
+
+Returns float32 (ny, nx, len(azimuths)) from every sample, or (N, len(azimuths)) for points, an (N, 2)
+array of x, y inside the grid. -pi/2 where no terrain lies within reach (looking out from the edge).)") +
+       kAnalysisConventions)
+          .c_str());
+  m.def(
+      "sky_view_factor",
+      [](const PyHeightfield& h, py::object azimuths, const std::string& model, double height, double maxDistance) {
+        return hfe::python::skyViewFactor(h.hf(), azimuths, model, height, maxDistance);
+      },
+      py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("model") = "slope-aware", py::arg("height") = 0.0,
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      (std::string(R"(The sky-view factor at every sample, float32 (ny, nx): the fraction of an isotropic sky's
+irradiance that reaches the surface, 1 for an open flat plane, from the horizon in the given azimuths (each
+weighted by half the gaps to its neighbours on the circle).
+
+model='slope-aware' (default): of the surface element tilted as the terrain (normal from central differences),
+the sky cut by the horizon and by the element's own plane, (1/2pi) integral of n_z sin^2 Z + (n_x sin a +
+n_y cos a)(Z - sin Z cos Z) over the azimuth a, Z the zenith angle of that limit (HORAYZON's; on a flat cell it
+is the flat one). model='flat': of a horizontal element, (1/2pi) integral of cos^2(max(horizon, 0)).)") +
+       kAnalysisConventions)
+          .c_str());
+  m.def(
+      "sun_shadow",
+      [](const PyHeightfield& h, py::object azimuth, py::object elevation, double height, double maxDistance) {
+        return hfe::python::sunShadow(h.hf(), azimuth, elevation, height, maxDistance);
+      },
+      py::arg("hf"), py::arg("azimuth"), py::arg("elevation"), py::kw_only(), py::arg("height") = 0.0,
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      (std::string(R"(Where the terrain hides the sun: bool (ny, nx), True where the horizon in the sun's azimuth
+is above its elevation. azimuth and elevation: numbers, or 1-D arrays of equal length for a series of sun
+positions (a day's), giving (N, ny, nx).)") +
+       kAnalysisConventions)
+          .c_str());
 
 #ifdef HFE_PYTHON_WITH_IO
   m.attr("has_io") = true;

@@ -7,14 +7,19 @@
     hits.t, hits.prim_id, hits.uv, hits.normal, hits.point, hits.point_error, hits.hit
     shadow_origins = hfembree.offset_origins(hits, sun)                  # (N, 3): trace with tnear=0
     blocked = hf.occluded(origins, directions)                           # (N,) bool
+    h = hfembree.horizon(hf, azimuths)                 # (ny, nx, len(azimuths)) float32, radians
+    svf = hfembree.sky_view_factor(hf, azimuths)        # (ny, nx) float32
+    shade = hfembree.sun_shadow(hf, azimuth, elevation)  # (ny, nx) bool
 
 Errors: bad arguments (shape, dtype, NaN, lengths) raise ValueError naming the argument; errors of the
 C++ library (hfe::Error: invalid placement, missing or malformed files) raise hfembree.Error, a
 subclass of ValueError; an Embree failure raises RuntimeError.
 """
-from ._hfembree import Error, Heightfield, Hits, INVALID_ID, __version__, has_io, offset_origins
+from ._hfembree import (Error, Heightfield, Hits, INVALID_ID, __version__, has_io, horizon, offset_origins,
+                        sky_view_factor, sun_shadow)
 
-__all__ = ["Error", "Heightfield", "Hits", "INVALID_ID", "__version__", "has_io", "offset_origins"]
+__all__ = ["Error", "Heightfield", "Hits", "INVALID_ID", "__version__", "has_io", "horizon", "offset_origins",
+           "sky_view_factor", "sun_shadow"]
 
 if has_io:
     from ._hfembree import load, load_raw, write_image
