@@ -161,6 +161,11 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadScene{"missing_include", "Shape \"sphere\"\nInclude \"nowhere.pbrt\"\nWorldEnd\n", 5,
                  "Include: cannot find \"nowhere.pbrt\""},
+        // Names no system can look up (past NAME_MAX, PATH_MAX): found by fuzz_scene.
+        BadScene{"include_name_too_long", "Include \"" + std::string(5000, 'a') + ".pbrt\"\nWorldEnd\n", 4,
+                 "Include: cannot find"},
+        BadScene{"absolute_include_too_long", "Include \"/" + std::string(300, 'b') + "/x.pbrt\"\nWorldEnd\n", 4,
+                 "Include: cannot find"},
         BadScene{"unknown_directive", "\nFrobnicate 1 2 3\nWorldEnd\n", 5, "unknown directive \"Frobnicate\""},
         BadScene{"wrong_parameter_type", "Shape \"sphere\"\n  \"integer radius\" [2]\nWorldEnd\n", 5,
                  "Shape \"sphere\": parameter \"radius\" must be a float"},
@@ -193,6 +198,11 @@ TEST(SceneParser, ErrorInsideAnIncludedFileNamesThatFile) {
   const fs::path f = writeText(dir, "s.pbrt", kHeader + "Include \"inc.pbrt\"\nWorldEnd\n");
   const std::string e = errorOf(f);
   EXPECT_NE(e.find(inc.string() + ":3: "), std::string::npos) << e;
+}
+
+TEST(SceneParser, AScenePathNoSystemCanLookUpIsAnError) {
+  const std::string e = errorOf(tempDir() / (std::string(5000, 'c') + ".pbrt"));
+  EXPECT_NE(e.find("cannot open scene file"), std::string::npos) << e.substr(0, 200);
 }
 
 TEST(SceneParser, OptionsDirectivesInsideTheWorldAreErrors) {

@@ -19,6 +19,14 @@ namespace hfe::render {
 
 namespace {
 
+// Whether p names a regular file. A name the system cannot look up (too long, a component not a folder)
+// names none: std::filesystem's throwing overload would leave parseScene as other than hfe::Error (found
+// by fuzz_scene: an Include of 1,400 bytes).
+bool isRegularFile(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
 constexpr int kMaxIncludeDepth = 32;
 constexpr int kMaxResolution = 16384;
 constexpr int kMaxPixelSamples = 4096;
@@ -80,7 +88,7 @@ class Parser {
   }
 
   SceneDesc run() {
-    if (!fs::is_regular_file(mainFile_)) throw Error(mainFile_.string() + ": cannot open scene file");
+    if (!isRegularFile(mainFile_)) throw Error(mainFile_.string() + ": cannot open scene file");
     const int lastLine = parseFile(mainFile_, 0);
     if (phase_ != Phase::Ended)
       throw Error(mainFile_.string() + ":" + std::to_string(lastLine) +
@@ -297,7 +305,7 @@ class Parser {
                    const std::string& what) {
     const fs::path p(name);
     if (p.is_absolute()) {
-      if (fs::is_regular_file(p)) return p;
+      if (isRegularFile(p)) return p;
       lex.error(line, what + ": cannot find " + inQuotes(name));
     }
     std::vector<fs::path> dirs = {fromFile.parent_path(), mainFile_.parent_path()};
@@ -308,7 +316,7 @@ class Parser {
       const fs::path dir = d.empty() ? fs::path(".") : d;
       if (!seen.insert(dir.lexically_normal()).second) continue;
       const fs::path candidate = dir / p;
-      if (fs::is_regular_file(candidate)) return candidate;
+      if (isRegularFile(candidate)) return candidate;
       looked += (looked.empty() ? "" : ", ") + dir.string();
     }
     lex.error(line, what + ": cannot find " + inQuotes(name) + " (looked in " + looked + ")");
