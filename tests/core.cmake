@@ -83,7 +83,7 @@ if(NOT HFE_SANITIZE)
 endif()
 
 # hfembree_analysis against the exact horizon and closed forms; with the loaders, on an SRTM tile too.
-hfe_add_test(test_analysis SOURCES test_analysis.cpp LIBS hfe_test_support hfembree_analysis hfe_terrain)
+hfe_add_test(test_analysis SOURCES test_analysis.cpp LIBS hfe_test_support hfembree_analysis_internal hfe_terrain)
 if(TARGET hfembree_io)
   target_link_libraries(test_analysis PRIVATE hfembree_io)
   target_compile_definitions(test_analysis PRIVATE HFE_TEST_WITH_IO=1)

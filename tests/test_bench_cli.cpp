@@ -1,6 +1,7 @@
 // hf_bench end to end on small cases: dda16 on a terrain of integer samples (exact, its hits the float
 // terrain's), the memory check (a method past --memory-limit is skipped with its estimate, the others
-// measured, exit 0), --fbm sizes, non-square ones and bad ones, and --embree-peer. Speed is never judged here.
+// measured, exit 0), --fbm sizes, non-square ones and bad ones, --horizon and --embree-peer. Speed is never
+// judged here.
 #include <hfembree/io.h>
 
 #include <nlohmann/json.hpp>
@@ -146,6 +147,29 @@ TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
     EXPECT_NE(out.find("--fbm"), std::string::npos) << bad << ": " << out;
     EXPECT_NE(out.find(bad), std::string::npos) << bad << ": " << out;
   }
+}
+
+// --horizon: a row for each method, the bisections within their 0.25 degrees of the exact walk (whose
+// own exactness test_analysis checks against the oracle); with other modes it is an error.
+TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
+  ASSERT_TRUE(run({"--horizon", "--fbm", "40", "--azimuths", "8", "--repeats", "1", "--threads", "1"}).succeeded())
+      << last_.describe() << "\n"
+      << output();
+  const std::string out = last_.out;
+  EXPECT_NE(out.find("### fbm40 (40 x 40, fBm, 30 m a sample, float): 11552 queries"), std::string::npos) << out;
+  for (const char* method : {"walk", "bisect-dda", "bisect-mesh"}) {
+    const size_t row = out.find(std::string("| ") + method + " | 1 | ");
+    ASSERT_NE(row, std::string::npos) << method << "\n" << out;
+    std::vector<std::string> cells;
+    std::stringstream line(out.substr(row, out.find('\n', row) - row));
+    for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 11u) << out;
+    const double maxError = std::stod(cells[9]);
+    EXPECT_LE(maxError, std::string(method) == "walk" ? 0.0 : 0.25) << method << "\n" << out;
+  }
+  const hfe::util::ChildResult r = run({"--horizon", "--targets"});
+  EXPECT_TRUE(r.exited() && r.exitCode() != 0) << r.describe();
+  EXPECT_NE(output().find("--horizon runs alone"), std::string::npos) << output();
 }
 
 // --embree-peer runs two hf_bench builds against each other: a peer that is not there, or that uses this

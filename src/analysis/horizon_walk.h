@@ -14,6 +14,7 @@ namespace hfe::analysis::detail {
 class HorizonWalker {
  public:
   explicit HorizonWalker(const Heightfield& hf);
+  size_t bytes() const { return hierarchy_.bytes; }  // the hierarchy's (the samples are the heightfield's)
 
   // The surface at (X, Y), inside the grid: the height of the triangle there, as the walk evaluates it.
   double surface(double X, double Y) const;

@@ -7,6 +7,7 @@ add_library(hfe_bench STATIC
   benchmark_run.cpp
   fbm_terrain.cpp
   grid_geometry.cpp
+  horizon_compare.cpp
   machine.cpp
   methods.cpp
   embree_compare.cpp
@@ -28,7 +29,7 @@ add_library(hfe_bench STATIC
   tracer_target.cpp)
 hfe_internal_headers(hfe_bench bench)
 target_link_libraries(hfe_bench PUBLIC hfembree hfembree_internal hfembree_io hfe_terrain hfe_util nlohmann_json::nlohmann_json
-  PRIVATE hfembree_render TBB::tbb fmt::fmt)
+  PRIVATE hfembree_render hfembree_analysis_internal TBB::tbb fmt::fmt)
 target_compile_options(hfe_bench PRIVATE -Wall -Wextra)
 
 add_executable(hf_bench hf_bench.cpp)

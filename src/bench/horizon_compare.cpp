@@ -1,0 +1,174 @@
+#include "bench/horizon_compare.h"
+
+#include <hfembree/analysis.h>
+#include <hfembree/io.h>
+
+#include "analysis/horizon_bisection.h"
+#include "analysis/horizon_walk.h"
+#include "bench/process_memory.h"
+#include "bench/tracer_target.h"
+#include "util/memory_monitor.h"
+#include "util/rng.h"
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace hfe::bench {
+namespace {
+
+enum class HorizonMethod { Walk, BisectDda, BisectMesh };
+constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk, HorizonMethod::BisectDda, HorizonMethod::BisectMesh};
+const char* methodName(HorizonMethod m) {
+  return m == HorizonMethod::Walk ? "walk" : m == HorizonMethod::BisectDda ? "bisect-dda" : "bisect-mesh";
+}
+
+// A file in its own units (io's placement: SRTM in metres), or fBm at 30 m a sample with heights scaled
+// alike (its relief a tenth of the longer side).
+std::unique_ptr<Heightfield> metricTerrain(const TerrainSpec& spec, std::string* description) {
+  if (!spec.path.empty()) {
+    io::RasterOptions o;
+    o.voids = io::VoidPolicy::Interpolate;
+    auto hf = std::make_unique<Heightfield>(io::makeHeightfield(io::loadHeightGrid(spec.path, o)));
+    *description = spec.path + (hf->isQuantized() ? ", 16-bit" : ", float");
+    return hf;
+  }
+  const Terrain t = loadFbmTerrain(spec);
+  const double scale = 30.0 * (std::max(t.hf->nx(), t.hf->ny()) - 1);
+  std::vector<float> h(t.hf->sampleCount());
+  for (uint32_t j = 0; j < t.hf->ny(); ++j)
+    for (uint32_t i = 0; i < t.hf->nx(); ++i) h[size_t(j) * t.hf->nx() + i] = float(t.hf->height(i, j) * scale);
+  *description = "fBm, 30 m a sample, float";
+  return std::make_unique<Heightfield>(t.hf->nx(), t.hf->ny(), h.data(), Placement{0, 0, 30, 30});
+}
+
+struct Run {
+  std::vector<float> angles;
+  double seconds = 0;
+  uint64_t rays = 0;
+  size_t structureBytes = 0;
+  int64_t peakRss = 0;
+};
+
+Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>& az,
+              const std::vector<analysis::Point2>& cells, const HorizonCompareConfig& c) {
+  Run run;
+  const analysis::HorizonOptions options{c.observerHeight, std::numeric_limits<double>::infinity()};
+  std::vector<analysis::Point2> points;
+  if (m == HorizonMethod::Walk) {
+    const Placement& p = hf.placement();
+    for (const analysis::Point2& cell : cells) points.push_back({p.x0 + cell.x * p.dx, p.y0 + cell.y * p.dy});
+  }
+  resetPeakResident();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (m == HorizonMethod::Walk) {
+    run.angles = analysis::horizon(hf, az, points, options);
+    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    run.structureBytes = hf.sampleBytes() + analysis::detail::HorizonWalker(hf).bytes();
+  } else {
+    RTCDevice device = rtcNewDevice(nullptr);
+    if (!device) throw Error("rtcNewDevice failed");
+    {
+      util::MemoryMonitor monitor(device);
+      const auto scene = m == HorizonMethod::BisectDda ? analysis::detail::OcclusionScene::Heightfield
+                                                       : analysis::detail::OcclusionScene::TriangleMesh;
+      analysis::detail::BisectionResult r =
+          analysis::detail::horizonByBisection(device, hf, scene, az, cells, options, c.accuracy * M_PI / 180);
+      run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      run.angles = std::move(r.angles);
+      run.rays = r.rays;
+      run.structureBytes = r.libraryBytes + size_t(std::max<int64_t>(0, monitor.peak()));
+    }
+    rtcReleaseDevice(device);
+  }
+  run.peakRss = peakResidentBytes();
+  return run;
+}
+
+}  // namespace
+
+std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
+  std::vector<double> az;
+  for (int k = 0; k < c.azimuths; ++k) az.push_back(2 * M_PI * k / c.azimuths);
+  std::vector<HorizonCompareRow> rows;
+  for (const TerrainSpec& spec : c.terrains) {
+    HorizonCompareRow row;
+    const std::unique_ptr<Heightfield> hf = metricTerrain(spec, &row.description);
+    row.terrain = spec.name;
+    row.nx = hf->nx(), row.ny = hf->ny();
+    // The grid's outer ring is left out: rays along its boundary edges graze triangles with no neighbour
+    // across, which Embree's triangle test, robust or not, may not count (horizons up to 112 degrees low
+    // there, measured); the walk and the heightfield geometry include them.
+    std::vector<analysis::Point2> cells;
+    if (c.points == 0) {
+      for (uint32_t j = 1; j + 1 < hf->ny(); ++j)
+        for (uint32_t i = 1; i + 1 < hf->nx(); ++i) cells.push_back({double(i), double(j)});
+    } else {
+      util::SplitMix64 rng(c.seed);
+      for (size_t k = 0; k < c.points; ++k)
+        cells.push_back({double(1 + rng.next() % (hf->nx() - 2)), double(1 + rng.next() % (hf->ny() - 2))});
+    }
+    row.queries = cells.size() * az.size();
+    for (int threads : c.threads) {
+      const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
+      std::vector<std::vector<double>> seconds(std::size(kMethods)), ratios(std::size(kMethods));
+      std::vector<Run> first(std::size(kMethods));
+      for (int round = 0; round < c.rounds; ++round) {
+        std::vector<double> t(std::size(kMethods));
+        for (size_t n = 0; n < std::size(kMethods); ++n) {
+          const size_t m = (n + size_t(round)) % std::size(kMethods);  // each method first in turn
+          c.log(fmt::format("{}: {} with {} thread(s), round {}", row.terrain, methodName(kMethods[m]), threads,
+                            round + 1));
+          Run run = runMethod(kMethods[m], *hf, az, cells, c);
+          t[m] = run.seconds;
+          seconds[m].push_back(run.seconds);
+          if (round == 0) first[m] = std::move(run);
+        }
+        for (size_t m = 0; m < std::size(kMethods); ++m) ratios[m].push_back(t[m] / t[0]);
+      }
+      for (size_t m = 0; m < std::size(kMethods); ++m) {
+        HorizonMethodFigures f;
+        f.method = methodName(kMethods[m]);
+        f.threads = threads;
+        f.seconds = median(seconds[m]);
+        f.walkSpeedup = median(ratios[m]);
+        f.raysPerQuery = double(first[m].rays) / double(row.queries);
+        f.structureBytes = first[m].structureBytes;
+        f.peakRssBytes = first[m].peakRss;
+        double sum = 0;
+        for (size_t q = 0; q < first[m].angles.size(); ++q) {
+          const double e = std::abs(double(first[m].angles[q]) - first[0].angles[q]) * 180 / M_PI;
+          f.maxErrorDeg = std::max(f.maxErrorDeg, e);
+          sum += e;
+        }
+        f.meanErrorDeg = sum / double(first[m].angles.size());
+        row.methods.push_back(f);
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+void writeHorizonCompareMarkdown(std::ostream& out, const HorizonCompareConfig& c,
+                                 const std::vector<HorizonCompareRow>& rows) {
+  out << fmt::format(
+      "Horizon in {} even azimuths, the observer {} m above the surface; bisection to {} degrees; {} rounds, "
+      "medians.\n\n",
+      c.azimuths, c.observerHeight, c.accuracy, c.rounds);
+  for (const HorizonCompareRow& r : rows) {
+    out << fmt::format("### {} ({} x {}, {}): {} queries\n\n", r.terrain, r.nx, r.ny, r.description, r.queries);
+    out << "| method | threads | time s | Mqueries/s | walk's speed over it | rays a query | kept MiB | peak RSS "
+           "MiB | max error deg | mean error deg |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const HorizonMethodFigures& f : r.methods)
+      out << fmt::format("| {} | {} | {:.2f} | {:.3f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | {:.3g} | {:.3g} |\n",
+                         f.method, f.threads, f.seconds, double(r.queries) / f.seconds / 1e6, f.walkSpeedup,
+                         f.raysPerQuery, double(f.structureBytes) / (1 << 20), double(f.peakRssBytes) / (1 << 20),
+                         f.maxErrorDeg, f.meanErrorDeg);
+    out << "\n";
+  }
+}
+
+}  // namespace hfe::bench
