@@ -490,6 +490,58 @@ TEST_F(Watertight, TinyDirectionsGiveFiniteTOrAMiss) {
   EXPECT_GT(robustHits, rays.size() / 4) << "too few hits to say anything";
 }
 
+// Rays from far outside the box with a horizontal component so small that its slab's bounds overflow to
+// infinity (found by fuzz_geometry: the slab's pad made -inf + inf, a NaN that erased the other slabs'
+// verdict, and a ray 5e7 away walked the grid and reported a hit). Every hit must be on its triangle and
+// every robust one found, by both walks.
+TEST_F(Watertight, OverflowingSlabsStillClipTheRay) {
+  std::vector<float> heights(64);
+  util::SplitMix64 rng(5);
+  for (float& h : heights) h = float(0.1 + 7.8 * rng.uniform());
+  const Heightfield hf(8, 8, heights.data(), Placement{0, 0, 1.0f / 7, 1.0f / 7});
+  std::vector<Ray> rays;
+  for (int k = 0; k < 400; ++k) {
+    // Half from far off the grid in x (a miss), half from above it (a hit straight down, nearly).
+    const bool far = k % 2 == 0;
+    const double ox = far ? 4.9e7 * (k % 4 == 0 ? 1 : -1) : rng.uniform(), oy = far ? 5.3e7 : rng.uniform();
+    // Scaled with the direction to float's range (its largest part to [1, 2): 2^-46 here), 1.2e-38 to
+    // 1.5e-31: 1 / tiny is finite, but 5e7 / tiny is not.
+    const float tiny = float(std::ldexp(1.0 + rng.uniform(), -57 - int(rng.uniform() * 22)));
+    Ray r;
+    r.org = {float(ox), float(oy), float(10 + 5.3e7 * (k % 3 == 0))};
+    r.dir = {float((far ? 5.3e7 : 1e-3) * (rng.uniform() - 0.5)), k % 4 < 2 ? tiny : -tiny, -1.3e14f};
+    rays.push_back(r);
+  }
+  for (const auto walk : {detail::WalkConfig::Walk::Wide, detail::WalkConfig::Walk::Scalar}) {
+    detail::WalkConfig config;
+    config.walk = walk;
+    const Scenes scenes(device_.get(), hf, config);
+    const auto hits = trace(scenes.dda(false), rays, Path::Intersect1);
+    uint64_t impossible = 0, missed = 0, robust = 0;
+    std::string ex;
+    for (size_t k = 0; k < rays.size(); ++k) {
+      const Ray& r = rays[k];
+      const DRay ray{toDouble(r.org), toDouble(r.dir), r.tnear, r.tfar};
+      const BruteHit bf = bruteForceNearest(hf, ray);
+      robust += robustHit(bf, ray, kTol);
+      if (hits[k].hit && impossibleHit(hf, r, hits[k])) {
+        ++impossible;
+        if (ex.size() < 1000) ex += "impossible hit: " + describe(r) + "\n";
+      } else if (robustHit(bf, ray, kTol) && !hits[k].hit) {
+        ++missed;
+        if (ex.size() < 1000) ex += "robust hit missed: " + describe(r) + "\n";
+      }
+    }
+    const char* name = walk == detail::WalkConfig::Walk::Wide ? "wide" : "scalar";
+    std::printf("[overflowing slabs] %s walk: rays %zu robust hits %" PRIu64 ": impossible %" PRIu64
+                ", robust missed %" PRIu64 "\n",
+                name, rays.size(), robust, impossible, missed);
+    EXPECT_EQ(impossible, 0u) << name << "\n" << ex;
+    EXPECT_EQ(missed, 0u) << name << "\n" << ex;
+    EXPECT_GT(robust, rays.size() / 4) << name << ": too few hits to say anything";
+  }
+}
+
 // Rays whose origin and direction are both subnormal, at a grid corner at the origin (found by
 // fuzz_geometry): the triangle test's products underflow, so t carries an absolute rounding of the
 // subnormal spacing on top of the relative one (PlaneHit's underflow term). Every hit must still be

@@ -94,7 +94,11 @@ inline bool clipToBox(const TraversalGrid& g, const RayGeom& r, float tnear, flo
     const float inv = 1.0f / d;
     float ta = (a - o) * inv, tb = (b - o) * inv;
     if (ta > tb) std::swap(ta, tb);
-    const float pad = kRangePad * maxf(std::fabs(ta), std::fabs(tb));
+    // The pad from the finite bounds only: a tiny d overflows a bound to infinity, and -inf + inf would be
+    // a NaN that wipes out the other slabs' range (a ray far outside the box then walked the grid and
+    // hit it: found by fuzz_geometry).
+    const auto finite = [](float t) { return std::fabs(t) < kInf ? std::fabs(t) : 0.0f; };
+    const float pad = kRangePad * maxf(finite(ta), finite(tb));
     lo = maxf(lo, ta - pad);
     hi = minf(hi, tb + pad);
     return true;
