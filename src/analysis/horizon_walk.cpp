@@ -25,42 +25,73 @@ template <class Samples>
 struct Walk {
   const TraversalGrid& g;
   Samples samples;
-  size_t nx;  // samples a row
+  size_t nx;    // samples a row
+  uint32_t ny;  // rows
   double px, py, ux, uy, z0;
   double best, stopAbove;
   bool stopped = false;
 
   void consider(double s, double z) {
-    const double t = (z - z0) / s;
-    if (t > best) {
-      best = t;
+    if (s > 0 && z - z0 > best * s) {
+      best = (z - z0) / s;
       stopped = best > stopAbove;
     }
   }
 
-  void cell(uint32_t i, uint32_t j, double a, double b) {
-    const size_t k = size_t(j) * nx + i;
-    const double h00 = samples.at(k), h10 = samples.at(k + 1), h01 = samples.at(k + nx), h11 = samples.at(k + nx + 1);
-    const auto z = [&](double s) {
-      const double fx = std::clamp(px + s * ux - i, 0.0, 1.0), fy = std::clamp(py + s * uy - j, 0.0, 1.0);
-      return cellHeight(h00, h10, h01, h11, fx, fy);
+  float at(uint32_t i, uint32_t j) const { return samples.at(size_t(j) * nx + i); }
+
+  // Every breakpoint of the profile for s in [a, b]: the crossings of the lines X = i, Y = j and X - Y = k
+  // (the cells' diagonals), each an arithmetic sequence in s, its height linear along the edge it lies on.
+  // A crossing shared with the next block is taken twice (harmless); one a rounding puts past b here
+  // comes first in the next block, whose a is this b.
+  void crossings(double a, double b) {
+    const auto range = [](double p0, double p1, double& lo, double& hi) {
+      lo = std::ceil(std::min(p0, p1)), hi = std::floor(std::max(p0, p1));
     };
-    // The profile is linear between the entry, the diagonal crossing and the exit: its tangents peak there.
-    if (a > 0) consider(a, z(a));
-    if (ux != uy) {
-      const double sd = ((py - j) - (px - i)) / (ux - uy);
-      if (sd > a && sd < b) consider(sd, z(sd));
+    const uint32_t lastX = uint32_t(nx - 1), lastY = ny - 1;
+    double lo, hi;
+    if (ux != 0) {  // X = i: between samples (i, j) and (i, j+1)
+      range(px + a * ux, px + b * ux, lo, hi);
+      for (double X = std::max(lo, 0.0); X <= hi; X += 1) {
+        const double s = (X - px) / ux, Y = py + s * uy;
+        const uint32_t i = std::min(uint32_t(X), lastX), j = std::min(uint32_t(std::max(Y, 0.0)), lastY - 1);
+        const double f = std::clamp(Y - j, 0.0, 1.0), h0 = at(i, j);
+        consider(s, h0 + f * (at(i, j + 1) - h0));
+      }
     }
-    if (b > 0) consider(b, z(b));
+    if (uy != 0) {  // Y = j: between samples (i, j) and (i+1, j)
+      range(py + a * uy, py + b * uy, lo, hi);
+      for (double Y = std::max(lo, 0.0); Y <= hi; Y += 1) {
+        const double s = (Y - py) / uy, X = px + s * ux;
+        const uint32_t j = std::min(uint32_t(Y), lastY), i = std::min(uint32_t(std::max(X, 0.0)), lastX - 1);
+        const double f = std::clamp(X - i, 0.0, 1.0), h0 = at(i, j);
+        consider(s, h0 + f * (at(i + 1, j) - h0));
+      }
+    }
+    if (ux != uy) {  // X - Y = k: the diagonal of cell (i, i - k), from (i, j) to (i+1, j+1)
+      const double d = px - py, ud = ux - uy;
+      range(d + a * ud, d + b * ud, lo, hi);
+      for (double k = lo; k <= hi; k += 1) {
+        const double s = (k - d) / ud, X = px + s * ux;
+        // The cells whose diagonal is X - Y = k: i in [k, k + ny - 2] and in [0, nx - 2]. None past the
+        // grid's corners, where the line meets only a corner (an X and a Y crossing).
+        const double iLo = std::max(0.0, k), iHi = std::min(double(lastX - 1), k + (lastY - 1));
+        if (iLo > iHi) continue;
+        const double i = std::clamp(std::floor(X), iLo, iHi);
+        const uint32_t ci = uint32_t(i), cj = uint32_t(i - k);
+        const double f = std::clamp(X - i, 0.0, 1.0), h0 = at(ci, cj);
+        consider(s, h0 + f * (at(ci + 1, cj + 1) - h0));
+      }
+    }
   }
 
   void block(int l, uint32_t bi, uint32_t bj, double a, double b) {
-    if (l == 0) return cell(bi, bj, a, b);
     if (!(b > 0)) return;
     // Every point of the block is at most its highest sample, at a distance of at least a (at most b).
     const double rise = double(g.ranges[l][2 * (size_t(bj) * g.blocksX[l] + bi) + 1]) - z0;
     const double bound = rise > 0 ? (a > 0 ? rise / a : kInf) : rise / b;
     if (!(bound > best)) return;
+    if (l == 1) return crossings(a, b);
     const int f = g.shift[l] - g.shift[l - 1];
     level(l - 1, bi << f, std::min(g.blocksX[l - 1], (bi + 1) << f), bj << f, std::min(g.blocksY[l - 1], (bj + 1) << f),
           a, b);
@@ -120,8 +151,14 @@ double HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimut
   if (!(end > 0)) return floor;
   const TraversalGrid& g = hierarchy_.grid;
   const auto walk = [&](auto samples) {
-    Walk<decltype(samples)> w{g, samples, hf_.nx(), X, Y, ux, uy, z0, floor, stopAbove};
-    w.level(g.top, 0, g.blocksX[g.top], 0, g.blocksY[g.top], 0, end);
+    Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, floor, stopAbove};
+    // Without block levels (up to 32 cells a side), every crossing; then the end of the line, the grid's
+    // edge (whose crossing rounding may put just outside the last range) or the end of a shorter reach.
+    if (g.top == 0)
+      w.crossings(0, end);
+    else
+      w.level(g.top, 0, g.blocksX[g.top], 0, g.blocksY[g.top], 0, end);
+    if (!w.stopped) w.consider(end, surface(X + end * ux, Y + end * uy));
     return w.best;
   };
   if (hf_.isQuantized())
