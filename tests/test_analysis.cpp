@@ -138,8 +138,9 @@ TEST(Horizon, MatchesTheExactHorizonOnAnSrtmTile) {
 }
 #endif
 
-// HORAYZON's method, kept for the benchmark's comparison: bisection with occlusion rays, through the
-// heightfield geometry and Embree's mesh alike, lands within its accuracy of the exact horizon (the walk's).
+// HORAYZON's methods, kept for the benchmark's comparison: bisection with occlusion rays, and the search
+// from the previous azimuth's horizon, through the heightfield geometry and Embree's mesh alike, land
+// within their accuracy of the exact horizon.
 TEST(Horizon, BisectionWithOcclusionRaysIsWithinItsAccuracy) {
   const Heightfield hf = fbmHeightfield(65, 49, 5, 300, 0.3f, Placement{0, 0, 30, 20});
   const std::vector<double> az = testAzimuths(hf);
@@ -149,21 +150,24 @@ TEST(Horizon, BisectionWithOcclusionRaysIsWithinItsAccuracy) {
   const HorizonOptions options{0.1, 600};
   const double accuracy = 0.25 * M_PI / 180;
   RTCDevice device = rtcNewDevice(nullptr);
-  for (const auto scene :
-       {analysis::detail::OcclusionScene::Heightfield, analysis::detail::OcclusionScene::TriangleMesh}) {
-    const auto r = analysis::detail::horizonByBisection(device, hf, scene, az, cells, options, accuracy);
-    double worst = 0;
-    for (size_t p = 0; p < cells.size(); ++p)
-      for (size_t k = 0; k < az.size(); ++k) {
-        const double z0 = cellSurface(hf, cells[p].x, cells[p].y) + options.observerHeight;
-        const double exact = std::atan(exactMaxTangent(hf, cells[p].x, cells[p].y, z0, az[k], options.maxDistance));
-        worst = std::max(worst, std::abs(r.angles[p * az.size() + k] - exact));
-      }
-    std::printf("[horizon] bisection through the %s: %.1f rays a query, worst |error| %.3f deg\n",
-                scene == analysis::detail::OcclusionScene::Heightfield ? "heightfield" : "mesh",
-                double(r.rays) / (cells.size() * az.size()), worst * 180 / M_PI);
-    EXPECT_LE(worst, accuracy * 1.01);
-  }
+  using analysis::detail::ElevationSearch;
+  using analysis::detail::OcclusionScene;
+  for (const auto search : {ElevationSearch::Bisection, ElevationSearch::FromPreviousAzimuth})
+    for (const auto scene : {OcclusionScene::Heightfield, OcclusionScene::TriangleMesh}) {
+      const auto r = analysis::detail::horizonByBisection(device, hf, scene, az, cells, options, accuracy, search);
+      double worst = 0;
+      for (size_t p = 0; p < cells.size(); ++p)
+        for (size_t k = 0; k < az.size(); ++k) {
+          const double z0 = cellSurface(hf, cells[p].x, cells[p].y) + options.observerHeight;
+          const double exact = std::atan(exactMaxTangent(hf, cells[p].x, cells[p].y, z0, az[k], options.maxDistance));
+          worst = std::max(worst, std::abs(r.angles[p * az.size() + k] - exact));
+        }
+      std::printf("[horizon] %s through the %s: %.1f rays a query, worst |error| %.3f deg\n",
+                  search == ElevationSearch::Bisection ? "bisection" : "from the previous azimuth",
+                  scene == OcclusionScene::Heightfield ? "heightfield" : "mesh",
+                  double(r.rays) / (cells.size() * az.size()), worst * 180 / M_PI);
+      EXPECT_LE(worst, accuracy * 1.01);
+    }
   rtcReleaseDevice(device);
 }
 

@@ -14,20 +14,20 @@ namespace hfe::analysis::detail {
 
 BisectionResult horizonByBisection(RTCDevice device, const Heightfield& hf, OcclusionScene sceneKind,
                                    const std::vector<double>& azimuths, const std::vector<Point2>& cellPoints,
-                                   const HorizonOptions& options, double accuracy) {
+                                   const HorizonOptions& options, double accuracy, ElevationSearch search) {
   checkOptions("horizonByBisection", options);
   if (!(accuracy > 0)) throw Error("horizonByBisection: accuracy must be > 0, got " + describe(accuracy));
   const std::vector<Direction> dirs = directions("horizonByBisection", azimuths);
-  RTCScene scene = rtcNewScene(device);
+  RTCScene sceneHandle = rtcNewScene(device);
   // Rays from a sample along a grid line meet the mesh at its edges and vertices, where Embree's default
   // triangle test lets some through (horizons 110-120 degrees low on fBm 129^2 and 300^2 with 16
   // azimuths, measured): the mesh is traced in robust mode, as a careful user would. The heightfield
   // geometry is watertight either way.
-  if (sceneKind == OcclusionScene::TriangleMesh) rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  if (sceneKind == OcclusionScene::TriangleMesh) rtcSetSceneFlags(sceneHandle, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geometry =
       sceneKind == OcclusionScene::Heightfield ? newHeightfieldGeometry(device, hf) : newTriangleGeometry(device, hf);
-  rtcAttachGeometry(scene, geometry);
-  rtcCommitScene(scene);
+  rtcAttachGeometry(sceneHandle, geometry);
+  rtcCommitScene(sceneHandle);
   const HorizonWalker walker(hf);  // for the surface under each point only
   const Placement& p = hf.placement();
   BisectionResult result;
@@ -40,27 +40,46 @@ BisectionResult horizonByBisection(RTCDevice device, const Heightfield& hf, Occl
       const Point2& c = cellPoints[k];
       const float ox = float(p.x0 + c.x * p.dx), oy = float(p.y0 + c.y * p.dy);
       const float oz = float(walker.surface(c.x, c.y) + options.observerHeight);
+      const auto occluded = [&](size_t a, double e) {
+        const double ce = std::cos(e);
+        RTCRay ray{};
+        ray.org_x = ox, ray.org_y = oy, ray.org_z = oz;
+        ray.dir_x = float(ce * dirs[a].sin), ray.dir_y = float(ce * dirs[a].cos), ray.dir_z = float(std::sin(e));
+        ray.tnear = 0;
+        ray.tfar = std::isfinite(options.maxDistance) ? float(options.maxDistance / ce) : INFINITY;
+        ray.mask = ~0u;
+        query.occluded(sceneHandle, ray);
+        ++count;
+        return ray.tfar < 0;
+      };
+      double previous = 0;
       for (size_t a = 0; a < dirs.size(); ++a) {
         double lo = -M_PI / 2, hi = M_PI / 2;
-        while (hi - lo > 2 * accuracy) {
-          const double e = (lo + hi) / 2, ce = std::cos(e);
-          RTCRay ray{};
-          ray.org_x = ox, ray.org_y = oy, ray.org_z = oz;
-          ray.dir_x = float(ce * dirs[a].sin), ray.dir_y = float(ce * dirs[a].cos), ray.dir_z = float(std::sin(e));
-          ray.tnear = 0;
-          ray.tfar = std::isfinite(options.maxDistance) ? float(options.maxDistance / ce) : INFINITY;
-          ray.mask = ~0u;
-          query.occluded(scene, ray);
-          ++count;
-          (ray.tfar < 0 ? lo : hi) = e;
+        if (search == ElevationSearch::Bisection || a == 0) {
+          while (hi - lo > 2 * accuracy) {
+            const double e = (lo + hi) / 2;
+            (occluded(a, e) ? lo : hi) = e;
+          }
+        } else {
+          const double step = 2 * accuracy, start = std::max(-M_PI / 2, previous - accuracy);
+          if (occluded(a, start)) {
+            for (lo = start, hi = std::min(M_PI / 2, lo + step); hi < M_PI / 2 && occluded(a, hi);
+                 lo = hi, hi = std::min(M_PI / 2, hi + step)) {
+            }
+          } else {
+            for (hi = start, lo = std::max(-M_PI / 2, hi - step); lo > -M_PI / 2 && !occluded(a, lo);
+                 hi = lo, lo = std::max(-M_PI / 2, lo - step)) {
+            }
+          }
         }
-        result.angles[k * dirs.size() + a] = float((lo + hi) / 2);
+        previous = (lo + hi) / 2;
+        result.angles[k * dirs.size() + a] = float(previous);
       }
     }
   });
   for (uint64_t n : rays) result.rays += n;
   if (sceneKind == OcclusionScene::Heightfield) result.libraryBytes = heightfieldGeometryBytes(geometry);
-  rtcReleaseScene(scene);
+  rtcReleaseScene(sceneHandle);
   if (sceneKind == OcclusionScene::Heightfield)
     releaseHeightfieldGeometry(geometry);
   else

@@ -11,6 +11,14 @@ namespace hfe::analysis::detail {
 
 enum class OcclusionScene { Heightfield, TriangleMesh };
 
+// How the elevation angle is searched (HORAYZON's "binary search" and "guess from the previous azimuth").
+enum class ElevationSearch {
+  Bisection,  // from [-pi/2, pi/2], halving until at most 2 x accuracy wide
+  // The first azimuth by bisection; each next one from just below the previous azimuth's horizon, in
+  // steps of 2 x accuracy up (while occluded) or down (while not) until the occlusion changes.
+  FromPreviousAzimuth
+};
+
 struct BisectionResult {
   std::vector<float> angles;  // out[p * azimuths + k], as horizon()
   uint64_t rays = 0;          // occlusion rays traced
@@ -18,11 +26,12 @@ struct BisectionResult {
 };
 
 // From points in cell units (X = (x - x0) / dx, Y = (y - y0) / dy) at the observer's height above the
-// surface, for each azimuth: starting from [-pi/2, pi/2], halve the interval by one occlusion ray at its
-// middle (occluded: the horizon is above) until it is at most 2 * accuracy wide; its middle. Rays reach
+// surface, for each azimuth (in the order given): the middle of an interval at most 2 * accuracy wide whose
+// lower end's ray is occluded (the horizon is above it) and whose upper end's is not, found by `search`. Rays reach
 // maxDistance horizontally (a ray of elevation e, maxDistance / cos e). The scene is built on `device`.
 BisectionResult horizonByBisection(RTCDevice device, const Heightfield& hf, OcclusionScene scene,
                                    const std::vector<double>& azimuths, const std::vector<Point2>& cellPoints,
-                                   const HorizonOptions& options, double accuracy);
+                                   const HorizonOptions& options, double accuracy,
+                                   ElevationSearch search = ElevationSearch::Bisection);
 
 }  // namespace hfe::analysis::detail

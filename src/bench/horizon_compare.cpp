@@ -19,10 +19,18 @@
 namespace hfe::bench {
 namespace {
 
-enum class HorizonMethod { Walk, BisectDda, BisectMesh };
-constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk, HorizonMethod::BisectDda, HorizonMethod::BisectMesh};
+enum class HorizonMethod { Walk, BisectDda, BisectMesh, GuessDda, GuessMesh };
+constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk, HorizonMethod::BisectDda, HorizonMethod::BisectMesh,
+                                      HorizonMethod::GuessDda, HorizonMethod::GuessMesh};
 const char* methodName(HorizonMethod m) {
-  return m == HorizonMethod::Walk ? "walk" : m == HorizonMethod::BisectDda ? "bisect-dda" : "bisect-mesh";
+  switch (m) {
+    case HorizonMethod::Walk: return "walk";
+    case HorizonMethod::BisectDda: return "bisect-dda";
+    case HorizonMethod::BisectMesh: return "bisect-mesh";
+    case HorizonMethod::GuessDda: return "guess-dda";
+    case HorizonMethod::GuessMesh: return "guess-mesh";
+  }
+  return "";
 }
 
 // A file in its own units (io's placement: SRTM in metres), or fBm at 30 m a sample with heights scaled
@@ -72,10 +80,13 @@ Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>&
     if (!device) throw Error("rtcNewDevice failed");
     {
       util::MemoryMonitor monitor(device);
-      const auto scene = m == HorizonMethod::BisectDda ? analysis::detail::OcclusionScene::Heightfield
-                                                       : analysis::detail::OcclusionScene::TriangleMesh;
-      analysis::detail::BisectionResult r =
-          analysis::detail::horizonByBisection(device, hf, scene, az, cells, options, c.accuracy * M_PI / 180);
+      using analysis::detail::ElevationSearch;
+      using analysis::detail::OcclusionScene;
+      const bool dda = m == HorizonMethod::BisectDda || m == HorizonMethod::GuessDda;
+      const bool guess = m == HorizonMethod::GuessDda || m == HorizonMethod::GuessMesh;
+      analysis::detail::BisectionResult r = analysis::detail::horizonByBisection(
+          device, hf, dda ? OcclusionScene::Heightfield : OcclusionScene::TriangleMesh, az, cells, options,
+          c.accuracy * M_PI / 180, guess ? ElevationSearch::FromPreviousAzimuth : ElevationSearch::Bisection);
       run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       run.angles = std::move(r.angles);
       run.rays = r.rays;

@@ -1,7 +1,8 @@
 // hf_bench --horizon, issue 22's side by side: the horizon from every sample but the outer ring (or from
-// --horizon-points of them) in --azimuths even azimuths, by hfembree's exact walk and by HORAYZON's method, bisection on the
-// elevation angle with occlusion rays (to 0.25 degrees), through the heightfield geometry and through
-// Embree's triangle mesh of the same triangles. Rounds alternate the methods (their order rotating), so
+// --horizon-points of them) in --azimuths even azimuths, by hfembree's exact walk and by HORAYZON's two
+// methods with occlusion rays to 0.25 degrees (bisection on the elevation angle; and its default, the
+// search from the previous azimuth's horizon), each through the heightfield geometry and through Embree's
+// triangle mesh of the same triangles (robust mode). Rounds alternate the methods (their order rotating), so
 // other load falls on all alike; times are medians, the walk's speed over each method the median of the
 // ratio round by round. Each method's error is against the walk's angles (exact: test_analysis holds it
 // within 6e-8 rad of the brute-force oracle); memory is what each keeps for the query (samples and
@@ -33,7 +34,7 @@ struct HorizonCompareConfig {
 };
 
 struct HorizonMethodFigures {
-  std::string method;  // walk, bisect-dda, bisect-mesh
+  std::string method;  // walk, bisect-dda, bisect-mesh, guess-dda, guess-mesh
   int threads = 0;
   double seconds = 0;         // median over the rounds
   double walkSpeedup = 0;     // median of this method's time over the walk's, round by round (1 for the walk)
