@@ -36,8 +36,8 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFE_SANITIZE=ON
 cmake --build build-asan -j"$jobs"
 (cd build-asan && ctest --output-on-failure -j"$jobs")
 
-# The fuzz targets (tests/fuzz/) built with clang under libFuzzer, ASan and UBSan, 30 s each from the
-# committed seeds: a crash, sanitizer report, hang (5 s) or out-of-memory (2 GB) fails the run. Not yet
-# image and geometry, run by hand until their long runs are clean (docs/STABILITY.md, "Fuzzing"; each
-# still found something within minutes): their corpora replay in every build (fuzz_replay.*).
-HFE_FUZZ_BUILD=build-fuzz scripts/fuzz.sh scene,hgt,hfe,mosaic 30
+# The fuzz targets (tests/fuzz/), all six, built with clang under libFuzzer, ASan and UBSan, 30 s each from
+# the committed seeds: a crash, sanitizer report, hang (5 s), out-of-memory (2 GB) or, for the differential
+# target, a wrong answer fails the run (docs/STABILITY.md, "Fuzzing"). Their corpora also replay in every
+# build above (fuzz_replay.*).
+HFE_FUZZ_BUILD=build-fuzz scripts/fuzz.sh all 30
