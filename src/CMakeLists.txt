@@ -76,7 +76,8 @@ if(HFE_BUILD_TOOLS)
 endif()
 
 # The installed package: hfembree::hfembree (needs the Embree it was built against), and the component io, hfembree::io (needs
-# libpng, OpenEXR and fmt; its plugin hfembree_oiio, which links OpenImageIO, in <libdir>/hfembree), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
+# libpng, OpenEXR and fmt; its plugin hfembree_oiio, which links OpenImageIO, in <libdir>/hfembree), when built; the
+# component analysis, hfembree::analysis (needs TBB), when built. find_package(hfembree CONFIG REQUIRED [COMPONENTS io]). All of it is in the
 # install component "hfembree" (cmake --install build --component hfembree: the C++ package alone).
 if(HFE_INSTALL)
   include(CMakePackageConfigHelpers)
@@ -101,6 +102,9 @@ if(HFE_INSTALL)
       COMPONENT hfembree)
     # Where image_plugin.cpp looks for it once installed (src/io/CMakeLists.txt).
     install(TARGETS hfembree_oiio LIBRARY DESTINATION ${hfe_oiio_plugin_dir} COMPONENT hfembree)
+  endif()
+  if(TARGET hfembree_analysis)
+    hfe_install_library(hfembree_analysis analysis.h hfembreeAnalysisTargets)
   endif()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hfembreeConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/hfembreeConfig.cmake

@@ -58,15 +58,21 @@ if(NOT HFE_SANITIZE)
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer/subdirectory -DRUN=consumer,consumer_vertices
             ${hfe_consumer_run})
   if(HFE_INSTALL)
-    # find_package on the installed prefix, with the io component when it is built.
+    # find_package on the installed prefix, with the io and analysis components when they are built.
     add_test(NAME consumer.install
       COMMAND ${hfe_consumer} -DMODE=install -DBUILD_DIR=${PROJECT_BINARY_DIR} ${hfe_consumer_run})
     set(hfe_consumer_programs consumer,consumer_vertices)
     if(HFE_BUILD_IO)
       string(APPEND hfe_consumer_programs ",consumer_io")
     endif()
+    set(hfe_consumer_analysis OFF)
+    if(TARGET hfembree_analysis)
+      string(APPEND hfe_consumer_programs ",consumer_analysis")
+      set(hfe_consumer_analysis ON)
+    endif()
     add_test(NAME consumer.installed_package
-      COMMAND ${hfe_consumer} -DMODE=package -DIO=${HFE_BUILD_IO} -DRUN=${hfe_consumer_programs}
+      COMMAND ${hfe_consumer} -DMODE=package -DIO=${HFE_BUILD_IO} -DANALYSIS=${hfe_consumer_analysis}
+              -DRUN=${hfe_consumer_programs}
               -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer/package ${hfe_consumer_run})
     # The installed library (built by this build's compiler) used by a clang++ application built for its
     # own machine with every contraction allowed: its vertices must still be the library's, bit for bit.

@@ -9,10 +9,11 @@ add_library(hfembree_analysis
   horizon_walk.cpp
   sky_view.cpp)
 add_library(hfembree::analysis ALIAS hfembree_analysis)
-target_link_libraries(hfembree_analysis PUBLIC hfembree PRIVATE hfembree_internal TBB::tbb)
+# The core's internal headers at build time only: the installed static library needs hfembree and TBB.
+target_link_libraries(hfembree_analysis PUBLIC hfembree PRIVATE $<BUILD_INTERFACE:hfembree_internal> TBB::tbb)
 hfe_internal_headers(hfembree_analysis analysis SCOPE PRIVATE)
 target_compile_options(hfembree_analysis PRIVATE -Wall -Wextra)
-set_target_properties(hfembree_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(hfembree_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME analysis)
 add_library(hfembree_analysis_internal INTERFACE)
 hfe_internal_headers(hfembree_analysis_internal analysis SCOPE INTERFACE)
 target_link_libraries(hfembree_analysis_internal INTERFACE hfembree_analysis hfembree_internal)

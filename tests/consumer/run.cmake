@@ -3,7 +3,7 @@
 #   -DMODE=package       configure, build and run the consumer against PREFIX (find_package)
 #   -DMODE=subdirectory  configure, build and run the consumer with add_subdirectory(HFE_SOURCE_DIR)
 # Also: -DSOURCE_DIR= (tests/consumer) -DWORK_DIR= (scratch) -DEMBREE_MAJOR= (the Embree the consumer must
-# get: 3 or 4) -DEMBREE_DIR= (its CMake package, for the subdirectory) [-DCXX= -DCXX_FLAGS=] [-DIO=ON]
+# get: 3 or 4) -DEMBREE_DIR= (its CMake package, for the subdirectory) [-DCXX= -DCXX_FLAGS=] [-DIO=ON] [-DANALYSIS=ON]
 # [-DREQUIRE_CXX=1: skip, exit 0 with "SKIPPED:" as ctest's SKIP_REGULAR_EXPRESSION, if CXX is not found]
 # [-DRUN=consumer,consumer_vertices: the programs to run, comma-separated].
 function(step)
@@ -41,7 +41,8 @@ if(CXX_FLAGS)
   list(APPEND configure "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
 endif()
 if(MODE STREQUAL "package")
-  list(APPEND configure -DHFE_CONSUMER_VIA=package -DCMAKE_PREFIX_PATH=${PREFIX} -DHFE_CONSUMER_IO=${IO})
+  list(APPEND configure -DHFE_CONSUMER_VIA=package -DCMAKE_PREFIX_PATH=${PREFIX} -DHFE_CONSUMER_IO=${IO}
+       -DHFE_CONSUMER_ANALYSIS=${ANALYSIS})
 elseif(MODE STREQUAL "subdirectory")
   list(APPEND configure -DHFE_CONSUMER_VIA=subdirectory -DHFE_SOURCE_DIR=${HFE_SOURCE_DIR}
        -DHFE_EMBREE_VERSION=${EMBREE_MAJOR} -Dembree_DIR=${EMBREE_DIR})
