@@ -3,8 +3,11 @@
 // what OpenImageIO writes (and the shared data's real files) they read as OpenImageIO does, natively and
 // through floatSamples(); bad files are an hfe::Error naming the path.
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfPreviewImage.h>
+#include <OpenEXR/ImfStringVectorAttribute.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <png.h>
@@ -533,6 +536,60 @@ TEST(ImageFiles, AbsurdSizesAreRefusedBeforeAllocation) {
   const std::string exrMessage = errorOf([&] { readImageFile(exr); });
   EXPECT_EQ(exrMessage.rfind(exr + ": ", 0), 0u) << exrMessage;
   EXPECT_NE(exrMessage.find("1000000 x 1000000"), std::string::npos) << exrMessage;
+}
+
+// OpenEXR reads a chlist by its content and a fixed-size type by its type, whatever the attribute's size
+// field says: a file where the two disagree is corrupt, said before OpenEXR reads on misaligned (fuzz_image:
+// 2 GB of strings from a 512-byte file). A stringvector's or a preview's OpenEXR checks itself.
+TEST(ImageFiles, ExrAttributeSizesThatDisagreeWithTheirContentAreCorrupt) {
+  const fs::path dir = tempDir();
+  const std::string good = (dir / "good.exr").string();
+  {
+    Imf::Header header(2, 2);
+    header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+    header.insert("names", Imf::StringVectorAttribute({"ab", "cde"}));
+    header.setPreviewImage(Imf::PreviewImage(2, 1));
+    Imf::OutputFile file(good.c_str(), header);
+    const float pixels[4] = {1, 2, 3, 4};
+    Imf::FrameBuffer frame;
+    frame.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(pixels)), 4, 8));
+    file.setFrameBuffer(frame);
+    file.writePixels(2);
+  }
+  ASSERT_EQ(readImageFile(good).header.width, 2u);
+  const std::string bytes = fileBytes(good);
+  // The file with the int32 at `offset` bytes after attribute `tag` (its name\0type\0) added `delta` to.
+  const auto patched = [&](const std::string& tag, size_t offset, int32_t delta) {
+    const size_t at = bytes.find(tag);
+    EXPECT_NE(at, std::string::npos) << tag;
+    std::string out = bytes;
+    int32_t value;
+    std::memcpy(&value, out.data() + at + tag.size() + offset, 4);
+    value += delta;
+    std::memcpy(out.data() + at + tag.size() + offset, &value, 4);
+    const std::string path = (dir / ("patched" + std::to_string(at) + "_" + std::to_string(offset) + ".exr")).string();
+    writeBytes(path, out);
+    return path;
+  };
+  using namespace std::string_literals;
+  const struct {
+    std::string tag;
+    size_t offset;
+    int32_t delta;
+    const char* says;  // "" where OpenEXR's own error is the message
+  } cases[] = {
+      {"channels\0chlist\0"s, 0, -4, "attribute channels of type chlist"},
+      {"channels\0chlist\0"s, 0, +1, "attribute channels of type chlist"},
+      {"names\0stringvector\0"s, 4, 1000000, ""},
+      {"names\0stringvector\0"s, 4, -1000, ""},
+      {"preview\0preview\0"s, 4, 1, ""},
+      {"screenWindowCenter\0v2f\0"s, 0, -7, "attribute screenWindowCenter of type v2f"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = patched(c.tag, c.offset, c.delta);
+    const std::string message = errorOf([&] { readImageFile(path); });
+    EXPECT_EQ(message.rfind(path + (*c.says ? ": corrupt EXR header: "s + c.says : ": "s), 0), 0u) << message;
+  }
 }
 
 // The caller's check sees the header first, and its error is the reader's.

@@ -98,6 +98,20 @@ std::vector<ChannelPlace> channelsInOrder(const Imf::ChannelList& list) {
 // OpenImageIO's uint32 to float, for a uint channel among float ones: scaled to [0, 1].
 float uintToFloat(uint32_t value) { return float(value) * (1.0f / 4294967295.0f); }
 
+// OpenEXR reads a chlist by its content, whatever its size field says (a preview and a stringvector it
+// checks against theirs): where the two disagree, every attribute after it is misaligned (a chlist of 19
+// bytes holding 23 led to 55 strings of 36 MB: fuzz_image). A chlist is channels of name\0, int32 type,
+// 4 bytes of pLinear and reserved, int32 x and y sampling, then \0: its `size` bytes must hold exactly that.
+bool chlistFillsItsSize(const unsigned char* value, int32_t size) {
+  int32_t at = 0;
+  while (at < size && value[at] != 0) {
+    const size_t name = strnlen(reinterpret_cast<const char*>(value + at), size_t(size - at));
+    if (name > 255) return false;
+    at += int32_t(name) + 1 + 16;
+  }
+  return at == size - 1;
+}
+
 // The header's attributes (EXR's layout: magic, version, then name\0 type\0 int32 size and size bytes of
 // value, a header ended by an empty name; a multi-part file has several, ended by an empty one), each
 // size checked against the bytes left in the file. OpenEXR 3.1 sizes a string attribute's buffer from its
@@ -165,8 +179,16 @@ void checkExrAttributeSizes(const std::string& path) {
         if (type == fixedType && size != fixedSize)
           throw corrupt("attribute " + name + " of type " + type + " has " + std::to_string(size) + " bytes, not " +
                         std::to_string(fixedSize));
-      unsigned char v[16] = {};
       const auto at = in.tellg();
+      if (type == "chlist") {
+        std::vector<unsigned char> value(static_cast<size_t>(size));
+        in.read(reinterpret_cast<char*>(value.data()), size);
+        if (!chlistFillsItsSize(value.data(), size))
+          throw corrupt("attribute " + name + " of type chlist holds other than its " + std::to_string(size) +
+                        " bytes");
+      }
+      unsigned char v[16] = {};
+      in.seekg(at);
       if (size <= 16) in.read(reinterpret_cast<char*>(v), size);
       if (name == "dataWindow" && type == "box2i" && size == 16) {
         width = int64_t(int32At(v + 8)) - int32At(v) + 1;
