@@ -592,5 +592,38 @@ TEST_F(Watertight, SubnormalRaysGiveHitsWithinUnderflowRounding) {
   EXPECT_GT(sharedHits, rays.size() / 2) << "too few hits to say anything";
 }
 
+// Rays of a tiny direction from a subnormal distance, towards a vertex at the grid's edge (found by
+// fuzz_geometry on this grid: cells of 5.6e10 by 4e-28, the ray along y). t = distance / |dir| is a normal
+// float; a walk that took the direction to 1 would hold distance / 1, a subnormal of a few bits (t off by
+// 1.1e-5 relative). Every ray must hit, at the exact t within rounding, wide and scalar walks alike.
+TEST_F(Watertight, TinyRaysFromASubnormalDistanceKeepTheirT) {
+  const float h = 0x1.a2a2a2p+35f;
+  const std::vector<float> heights{0, h, h, h, h, 0x1.a2a2b6p+35f};
+  const Heightfield hf(3, 2, heights.data(), Placement{0, 0, 0x1.a2faa2p+35f, 0x1.fea2a2p-92f});
+  std::vector<Ray> rays;
+  std::vector<double> exact;
+  for (int distance = -149; distance <= -127; distance += 2) {
+    for (int dir = -140; dir <= -100; dir += 4) {
+      Ray r;
+      r.org = {0, -std::ldexp(1.8984375f, distance), 0};
+      r.dir = {0, std::ldexp(1.998f, dir), 0};
+      rays.push_back(r);
+      exact.push_back(-double(r.org.y) / double(r.dir.y));
+    }
+  }
+  for (const auto walk : {detail::WalkConfig::Walk::Wide, detail::WalkConfig::Walk::Scalar}) {
+    detail::WalkConfig config;
+    config.walk = walk;
+    const Scenes scenes(device_.get(), hf, config);
+    const auto hits = trace(scenes.dda(false), rays, Path::Intersect1);
+    for (size_t k = 0; k < rays.size(); ++k) {
+      ASSERT_TRUE(hits[k].hit) << describe(rays[k]);
+      EXPECT_LE(std::abs(hits[k].t - exact[k]), floatTRounding(exact[k]))
+          << describe(rays[k]) << ": t " << hex(hits[k].t) << ", exactly " << exact[k];
+      EXPECT_FALSE(impossibleHit(hf, rays[k], hits[k])) << describe(rays[k]);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hfe::test

@@ -42,10 +42,12 @@ struct GeometryData {
   const TraversalGrid& grid() const { return hierarchy.grid; }
 };
 
-// Lane i of a ray packet, as the walk traces it. A direction far outside float's comfortable range
-// (below 2^-32 or above 2^32, denormals among them) is rescaled by a power of two, t with it: exact,
-// and it keeps the crossing t and the triangle test's products from underflowing or overflowing.
-// The ray's t is then tWalk * 2^tExponent.
+// Lane i of a ray packet, as the walk traces it. A direction outside [2^-32, 2^32] (denormals among them)
+// is rescaled by a power of two to its nearer end, t with it: exact, and it keeps the crossing t and the
+// triangle test's products from underflowing or overflowing. A tiny one goes to [2^-32, 2^-31), not to 1:
+// the walk's t is the distance over |dir|, and a subnormal origin's distance to the surface, over 1, would
+// be a subnormal t with a few bits (fuzz_geometry: t off by 1.1e-5 relative). The ray's t is then
+// tWalk * 2^tExponent.
 struct LaneRay {
   RayGeom geom;
   float tnear, tfar;
@@ -61,7 +63,7 @@ inline LaneRay laneRay(RTCRayN* ray, unsigned N, unsigned i) {
   V3& d = l.geom.dir;
   const float m = maxf(std::fabs(d.x), maxf(std::fabs(d.y), std::fabs(d.z)));
   if ((m < 0x1p-32f || m > 0x1p32f) && m > 0.0f && m < kInf) {
-    const int e = std::ilogb(m);  // |d| / 2^e in [1, 2)
+    const int e = m < 1 ? std::ilogb(m) + 32 : std::ilogb(m);  // |d| / 2^e in [2^-32, 2^-31) or [1, 2)
     d = {std::ldexp(d.x, -e), std::ldexp(d.y, -e), std::ldexp(d.z, -e)};
     l.tnear = std::ldexp(l.tnear, e);
     l.tfar = std::ldexp(l.tfar, e);

@@ -85,13 +85,19 @@ inline PlaneHit intersectPlane(const std::array<DVec, 3>& tri, const DRay& ray, 
   h.tRounding = (kFloatEps * (cl + std::abs(h.t) * dl) + originError) * length(n) / std::abs(den);
   h.baryRounding = kFloatEps * (1 + dl * cl * emax / std::abs(den)) + dl * originError * emax / std::abs(den);
   // Gradual underflow: a float product below float's normal range (2^-126) is rounded to a multiple of
-  // 2^-149, an absolute error no relative bound covers. A test may first take the direction to float's
-  // normal range by a power of two (exact; the library's walk does), so only the products with C, which
+  // 2^-149, an absolute error no relative bound covers. A test may first take the direction into
+  // [2^-32, 2^32] by a power of two (exact; the library's walk does), so only the products with C, which
   // no scale of the ray changes, are counted: a few of kSubnormalHalfUlp in each numerator, times up to
   // (1 + |e|max) for the edge factor after them (an origin within a subnormal distance of a vertex).
+  // D x C's are made with the direction as the test holds it, down to 2^-32 long: over a den of that
+  // direction, such an error weighs 1 / min(|D'|, 1) times more than over a unit one.
+  const double testDir = std::clamp(dl, 0x1p-32, 1.0);
   const double underflow = 8 * kSubnormalHalfUlp * (1 + emax) / std::abs(den);
   h.tRounding += underflow;
-  h.baryRounding += underflow * (1 + emax) * dl;
+  h.baryRounding += underflow * (1 + emax) * dl / testDir;
+  // The test's own t, distance over |D'|, is rounded to a multiple of 2^-149 below 2^-126: that much of
+  // kSubnormalHalfUlp in units of the test's t, |D'| / |D| in the ray's.
+  h.tRounding += 4 * kSubnormalHalfUlp * std::max(dl, 0x1p-32) / dl;
   return h;
 }
 
