@@ -28,7 +28,6 @@ BisectionResult horizonByBisection(RTCDevice device, const Heightfield& hf, Occl
       sceneKind == OcclusionScene::Heightfield ? newHeightfieldGeometry(device, hf) : newTriangleGeometry(device, hf);
   rtcAttachGeometry(sceneHandle, geometry);
   rtcCommitScene(sceneHandle);
-  const HorizonWalker walker(hf);  // for the surface under each point only
   const Placement& p = hf.placement();
   BisectionResult result;
   result.angles.resize(cellPoints.size() * dirs.size());
@@ -39,7 +38,7 @@ BisectionResult horizonByBisection(RTCDevice device, const Heightfield& hf, Occl
     for (size_t k = r.begin(); k != r.end(); ++k) {
       const Point2& c = cellPoints[k];
       const float ox = float(p.x0 + c.x * p.dx), oy = float(p.y0 + c.y * p.dy);
-      const float oz = float(walker.surface(c.x, c.y) + options.observerHeight);
+      const float oz = float(surfaceAt(hf, c.x, c.y) + options.observerHeight);
       const auto occluded = [&](size_t a, double e) {
         const double ce = std::cos(e);
         RTCRay ray{};

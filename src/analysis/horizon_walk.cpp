@@ -129,16 +129,16 @@ struct Walk {
 
 }  // namespace
 
+double surfaceAt(const Heightfield& hf, double X, double Y) {
+  const uint32_t i = std::min(uint32_t(std::max(X, 0.0)), hf.nx() - 2);
+  const uint32_t j = std::min(uint32_t(std::max(Y, 0.0)), hf.ny() - 2);
+  return cellHeight(hf.height(i, j), hf.height(i + 1, j), hf.height(i, j + 1), hf.height(i + 1, j + 1),
+                    std::clamp(X - i, 0.0, 1.0), std::clamp(Y - j, 0.0, 1.0));
+}
+
 // Finest blocks of 8 x 8 cells: the walk's skips come from the coarse levels, and the hierarchy takes 2
 // floats per 64 cells (an eighth of a byte a sample).
 HorizonWalker::HorizonWalker(const Heightfield& hf) : hf_(hf), hierarchy_(hfe::detail::buildHierarchy(hf, true, 8)) {}
-
-double HorizonWalker::surface(double X, double Y) const {
-  const uint32_t i = std::min(uint32_t(std::max(X, 0.0)), hf_.nx() - 2);
-  const uint32_t j = std::min(uint32_t(std::max(Y, 0.0)), hf_.ny() - 2);
-  return cellHeight(hf_.height(i, j), hf_.height(i + 1, j), hf_.height(i, j + 1), hf_.height(i + 1, j + 1),
-                    std::clamp(X - i, 0.0, 1.0), std::clamp(Y - j, 0.0, 1.0));
-}
 
 double HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimuth, double cosAzimuth,
                                  double maxDistance, double floor, double stopAbove) const {

@@ -11,13 +11,15 @@
 
 namespace hfe::analysis::detail {
 
+// The surface at (X, Y), inside the grid: the height of the triangle there, as the walk evaluates it.
+double surfaceAt(const Heightfield& hf, double X, double Y);
+
 class HorizonWalker {
  public:
   explicit HorizonWalker(const Heightfield& hf);
   size_t bytes() const { return hierarchy_.bytes; }  // the hierarchy's (the samples are the heightfield's)
 
-  // The surface at (X, Y), inside the grid: the height of the triangle there, as the walk evaluates it.
-  double surface(double X, double Y) const;
+  double surface(double X, double Y) const { return surfaceAt(hf_, X, Y); }  // of this walker's heightfield
 
   // The largest (z - z0) / s over the surface points at horizontal distances 0 < s <= maxDistance from
   // (X, Y) along the azimuth whose sine and cosine are given; -inf where there is none (the line leaves the
