@@ -6,8 +6,8 @@
 #
 # Builds them first with clang (HFE_BUILD_FUZZERS: libFuzzer, ASan, UBSan) in $HFE_FUZZ_BUILD (default
 # build-fuzz/). Each run starts from the committed seeds (tests/fuzz/corpus/TARGET) and the corpus it grew
-# before (build-fuzz/corpus/TARGET, kept between runs), with a 5 s hang limit and a 2 GB memory limit; the
-# scene target takes tests/fuzz/pbrt.dict. A crash, sanitizer report, hang, out-of-memory or escaping
+# before (build-fuzz/corpus/TARGET, kept between runs), with a hang limit of 5 s (image: 25 s) and a 2 GB
+# memory limit; the scene target takes tests/fuzz/pbrt.dict. A crash, sanitizer report, hang, out-of-memory or escaping
 # exception stops the run with its input in build-fuzz/artifacts/TARGET/ and a non-zero exit. Each run's
 # final figures (executions, edges covered, corpus size) are appended to build-fuzz/fuzz-runs.tsv.
 set -euo pipefail
@@ -29,7 +29,11 @@ status=0
 for t in "${targets[@]}"; do
   corpus="$build/corpus/$t" artifacts="$build/artifacts/$t/"
   mkdir -p "$corpus" "$artifacts"
-  args=(-max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1
+  # A hang is an input past 5 s; the image target's 25: any image may decode to 64 MB of samples
+  # (io/image_file.cpp), 16 million of them 4 s under the sanitizers here, more beside a second fuzzer.
+  hang=5
+  [ "$t" = image ] && hang=25
+  args=(-max_total_time="$seconds" -timeout="$hang" -rss_limit_mb=2048 -print_final_stats=1
         -artifact_prefix="$artifacts")
   [ "$t" = scene ] && args+=(-dict=tests/fuzz/pbrt.dict)
   log="$build/fuzz-$t.log"
