@@ -28,7 +28,7 @@ target_compile_options(_hfembree PRIVATE -Wall -Wextra)
 set_target_properties(_hfembree PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${hfe_py_package_dir})
 
 # The pure-Python part of the package, copied beside the extension on every build.
-set(hfe_py_sources hfembree/__init__.py)
+set(hfe_py_sources hfembree/__init__.py hfembree/dask.py)
 foreach(f IN LISTS hfe_py_sources)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/${f}
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${PROJECT_BINARY_DIR}/python/${f}
@@ -65,7 +65,7 @@ if(HFE_BUILD_TESTS)
   set(hfe_py_test_dir ${PROJECT_SOURCE_DIR}/tests/python)
   set(hfe_py_test_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "HFE_SHARED_DIR_DEFAULT=${HFE_SHARED_DIR}"
                       "HFE_PYTHON_BUILD_DIR=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1")
-  foreach(name agreement inputs io startup example_shadows hit_point fuzz analysis)
+  foreach(name agreement inputs io startup example_shadows hit_point fuzz analysis dask example_sky_view)
     add_test(NAME python.${name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${hfe_py_test_dir}/test_${name}.py
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
