@@ -34,6 +34,30 @@ analysis::HorizonOptions options(double height, double maxDistance) {
   return {height, maxDistance};
 }
 
+// window: None (every sample) or (i0, j0, nx, ny) of non-negative integers; the library checks it against
+// the grid.
+analysis::SampleWindow sampleWindow(py::handle window) {
+  if (window.is_none()) return {};
+  if (!py::isinstance<py::sequence>(window) || py::isinstance<py::str>(window) || py::len(window) != 4)
+    argError("window", "expected (i0, j0, nx, ny) of integers");
+  uint32_t v[4];
+  for (size_t k = 0; k < 4; ++k) {
+    const py::object item = py::reinterpret_borrow<py::sequence>(window)[k];
+    if (!PyIndex_Check(item.ptr())) argError("window", "expected (i0, j0, nx, ny) of integers");
+    const Py_ssize_t x = PyNumber_AsSsize_t(item.ptr(), nullptr);  // clipped, never an overflow error
+    if (x < 0 || x > Py_ssize_t(UINT32_MAX))
+      argError("window", "values must be in [0, 2^32), got " + std::to_string(x));
+    v[k] = uint32_t(x);
+  }
+  return {v[0], v[1], v[2], v[3]};
+}
+
+// The (rows, columns) of a result: the window's, or the grid's for the default.
+std::pair<py::ssize_t, py::ssize_t> windowShape(const Heightfield& hf, const analysis::SampleWindow& w) {
+  if (w.nx == 0 && w.ny == 0) return {py::ssize_t(hf.ny()), py::ssize_t(hf.nx())};
+  return {py::ssize_t(w.ny), py::ssize_t(w.nx)};
+}
+
 template <class T>
 py::array_t<T> toArray(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
   auto* held = new std::vector<T>(std::move(v));
@@ -44,17 +68,20 @@ py::array_t<T> toArray(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
 }  // namespace
 
 py::array_t<float> horizon(const Heightfield& hf, py::handle azimuths, py::handle points, double height,
-                           double maxDistance) {
+                           double maxDistance, py::handle window) {
   const std::vector<double> az = finiteValues(azimuths, "azimuths", false);
   const analysis::HorizonOptions o = options(height, maxDistance);
+  const analysis::SampleWindow samples = sampleWindow(window);
   if (points.is_none()) {
     std::vector<float> out;
     {
       py::gil_scoped_release release;
-      out = analysis::horizonAtSamples(hf, az, o);
+      out = analysis::horizonAtSamples(hf, az, o, samples);
     }
-    return toArray(std::move(out), {py::ssize_t(hf.ny()), py::ssize_t(hf.nx()), py::ssize_t(az.size())});
+    const auto [rows, cols] = windowShape(hf, samples);
+    return toArray(std::move(out), {rows, cols, py::ssize_t(az.size())});
   }
+  if (!window.is_none()) argError("window", "is for every sample's horizon, not with points");
   const py::array a = realArray(points, "points");
   if (a.ndim() != 2 || a.shape(1) != 2) argError("points", "expected shape (N, 2) of x, y, got " + shapeText(a));
   const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
@@ -69,22 +96,24 @@ py::array_t<float> horizon(const Heightfield& hf, py::handle azimuths, py::handl
 }
 
 py::array_t<float> skyViewFactor(const Heightfield& hf, py::handle azimuths, const std::string& model, double height,
-                                 double maxDistance) {
+                                 double maxDistance, py::handle window) {
   const std::vector<double> az = finiteValues(azimuths, "azimuths", false);
   if (model != "slope-aware" && model != "flat")
     argError("model", "expected 'slope-aware' or 'flat', got '" + model + "'");
   const analysis::HorizonOptions o = options(height, maxDistance);
+  const analysis::SampleWindow samples = sampleWindow(window);
   std::vector<float> out;
   {
     py::gil_scoped_release release;
     out = analysis::skyViewFactor(
-        hf, az, model == "flat" ? analysis::SkyViewModel::Flat : analysis::SkyViewModel::SlopeAware, o);
+        hf, az, model == "flat" ? analysis::SkyViewModel::Flat : analysis::SkyViewModel::SlopeAware, o, samples);
   }
-  return toArray(std::move(out), {py::ssize_t(hf.ny()), py::ssize_t(hf.nx())});
+  const auto [rows, cols] = windowShape(hf, samples);
+  return toArray(std::move(out), {rows, cols});
 }
 
-py::array sunShadow(const Heightfield& hf, py::handle azimuth, py::handle elevation, double height,
-                    double maxDistance) {
+py::array sunShadow(const Heightfield& hf, py::handle azimuth, py::handle elevation, double height, double maxDistance,
+                    py::handle window) {
   bool scalarAz = false, scalarEl = false;
   const std::vector<double> az = finiteValues(azimuth, "azimuth", true, &scalarAz);
   const std::vector<double> el = finiteValues(elevation, "elevation", true, &scalarEl);
@@ -95,15 +124,16 @@ py::array sunShadow(const Heightfield& hf, py::handle azimuth, py::handle elevat
     if (!(std::abs(el[k]) <= M_PI / 2))
       argError("elevation", "[" + std::to_string(k) + "] is " + std::to_string(el[k]) + ", must be in [-pi/2, pi/2]");
   const analysis::HorizonOptions o = options(height, maxDistance);
+  const analysis::SampleWindow samples = sampleWindow(window);
   std::vector<uint8_t> out;
   {
     py::gil_scoped_release release;
-    out = analysis::sunShadow(hf, az, el, o);
+    out = analysis::sunShadow(hf, az, el, o, samples);
   }
-  py::array_t<uint8_t> bytes =
-      toArray(std::move(out), {py::ssize_t(az.size()), py::ssize_t(hf.ny()), py::ssize_t(hf.nx())});
+  const auto [rows, cols] = windowShape(hf, samples);
+  py::array_t<uint8_t> bytes = toArray(std::move(out), {py::ssize_t(az.size()), rows, cols});
   py::array masks = bytes.attr("view")("bool");
-  if (scalarAz) return masks.attr("reshape")(py::make_tuple(hf.ny(), hf.nx()));
+  if (scalarAz) return masks.attr("reshape")(py::make_tuple(rows, cols));
   return masks;
 }
 

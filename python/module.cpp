@@ -579,15 +579,16 @@ NaN: select hits.hit before tracing, as intersect() rejects NaN origins.)");
 Conventions: azimuths in radians clockwise from north (+y), azimuth a looking along (sin a, cos a);
 elevation angles in radians above the horizontal, negative where the terrain falls away; the observer
 stands `height` above the surface at each point; terrain farther than max_distance (horizontal) is
-ignored. Results follow the grid: row j = y, column i = x. Computed on all cores with the GIL released.
+ignored. Results follow the grid: row j = y, column i = x. window=(i0, j0, nx, ny) takes only the samples
+i0 <= i < i0 + nx, j0 <= j < j0 + ny (a tile's own, the rest of the grid its halo: hfembree.dask), the
+result of that shape. Computed on all cores with the GIL released.
 Bad arguments raise ValueError naming them.)";
   m.def(
       "horizon",
-      [](const PyHeightfield& h, py::object azimuths, py::object points, double height, double maxDistance) {
-        return hfe::python::horizon(h.hf(), azimuths, points, height, maxDistance);
-      },
+      [](const PyHeightfield& h, py::object azimuths, py::object points, double height, double maxDistance,
+         py::object window) { return hfe::python::horizon(h.hf(), azimuths, points, height, maxDistance, window); },
       py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("points") = py::none(), py::arg("height") = 0.0,
-      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("window") = py::none(),
       (std::string(R"(The elevation angle of the terrain's horizon from each point in each azimuth, exact (the
 maximum over every crossing of a grid line or cell diagonal along the azimuth, to float rounding).
 
@@ -597,11 +598,12 @@ array of x, y inside the grid. -pi/2 where no terrain lies within reach (looking
           .c_str());
   m.def(
       "sky_view_factor",
-      [](const PyHeightfield& h, py::object azimuths, const std::string& model, double height, double maxDistance) {
-        return hfe::python::skyViewFactor(h.hf(), azimuths, model, height, maxDistance);
+      [](const PyHeightfield& h, py::object azimuths, const std::string& model, double height, double maxDistance,
+         py::object window) {
+        return hfe::python::skyViewFactor(h.hf(), azimuths, model, height, maxDistance, window);
       },
       py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("model") = "slope-aware", py::arg("height") = 0.0,
-      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("window") = py::none(),
       (std::string(R"(The sky-view factor at every sample, float32 (ny, nx): the fraction of an isotropic sky's
 irradiance that reaches the surface, 1 for an open flat plane, from the horizon in the given azimuths (each
 weighted by half the gaps to its neighbours on the circle).
@@ -614,11 +616,10 @@ is the flat one). model='flat': of a horizontal element, (1/2pi) integral of cos
           .c_str());
   m.def(
       "sun_shadow",
-      [](const PyHeightfield& h, py::object azimuth, py::object elevation, double height, double maxDistance) {
-        return hfe::python::sunShadow(h.hf(), azimuth, elevation, height, maxDistance);
-      },
+      [](const PyHeightfield& h, py::object azimuth, py::object elevation, double height, double maxDistance,
+         py::object window) { return hfe::python::sunShadow(h.hf(), azimuth, elevation, height, maxDistance, window); },
       py::arg("hf"), py::arg("azimuth"), py::arg("elevation"), py::kw_only(), py::arg("height") = 0.0,
-      py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("window") = py::none(),
       (std::string(R"(Where the terrain hides the sun: bool (ny, nx), True where the horizon in the sun's azimuth
 is above its elevation. azimuth and elevation: numbers, or 1-D arrays of equal length for a series of sun
 positions (a day's), giving (N, ny, nx).)") +

@@ -258,6 +258,38 @@ TEST(SunShadow, IsWhereTheHorizonIsAboveTheSun) {
   EXPECT_GT(lit, hf.sampleCount());
 }
 
+// ---- windows ----
+
+// A window's results are the whole grid's at its samples, bit for bit (the same walks from the same
+// samples), for all three analyses; edges of the window at the grid's edges and inside it.
+TEST(Analysis, AWindowGivesTheWholeGridsResultsAtItsSamples) {
+  const Heightfield hf = cliffs(37, 5);
+  const std::vector<double> az = evenAzimuths(7, 0.2);
+  const std::vector<double> sunEl{0.1, 0.3, 0.05, 0.2, 0.15, 0.0, 0.25};
+  const analysis::HorizonOptions o{1.5, 40.0};
+  const std::vector<float> h = analysis::horizonAtSamples(hf, az, o);
+  const std::vector<float> svf = analysis::skyViewFactor(hf, az, analysis::SkyViewModel::SlopeAware, o);
+  const std::vector<uint8_t> sun = analysis::sunShadow(hf, az, sunEl, o);
+  for (const analysis::SampleWindow w : {analysis::SampleWindow{0, 0, 37, 37}, analysis::SampleWindow{5, 9, 20, 11},
+                                         analysis::SampleWindow{36, 0, 1, 37}, analysis::SampleWindow{0, 30, 37, 7}}) {
+    const std::vector<float> hw = analysis::horizonAtSamples(hf, az, o, w);
+    const std::vector<float> svfw = analysis::skyViewFactor(hf, az, analysis::SkyViewModel::SlopeAware, o, w);
+    const std::vector<uint8_t> sunw = analysis::sunShadow(hf, az, sunEl, o, w);
+    ASSERT_EQ(hw.size(), size_t(w.nx) * w.ny * az.size());
+    ASSERT_EQ(svfw.size(), size_t(w.nx) * w.ny);
+    ASSERT_EQ(sunw.size(), size_t(w.nx) * w.ny * az.size());
+    for (uint32_t j = 0; j < w.ny; ++j)
+      for (uint32_t i = 0; i < w.nx; ++i) {
+        const size_t whole = size_t(w.j0 + j) * hf.nx() + (w.i0 + i), in = size_t(j) * w.nx + i;
+        ASSERT_EQ(svfw[in], svf[whole]) << i << ", " << j;
+        for (size_t k = 0; k < az.size(); ++k) {
+          ASSERT_EQ(hw[in * az.size() + k], h[whole * az.size() + k]);
+          ASSERT_EQ(sunw[k * w.nx * w.ny + in], sun[k * hf.sampleCount() + whole]);
+        }
+      }
+  }
+}
+
 // ---- arguments ----
 
 void expectError(const std::function<void()>& f, const std::string& part) {
@@ -284,6 +316,16 @@ TEST(Analysis, BadArgumentsAreErrorsNamingThem) {
       "maxDistance must be > 0");
   expectError([&] { analysis::sunShadow(hf, {0, 1}, {0.1}); }, "same length");
   expectError([&] { analysis::sunShadow(hf, {0}, {2}); }, "elevation[0] must be in [-pi/2, pi/2]");
+  for (const analysis::SampleWindow w :
+       {analysis::SampleWindow{1, 0, 9, 9}, analysis::SampleWindow{0, 0, 0, 3}, analysis::SampleWindow{0, 5, 4, 5},
+        analysis::SampleWindow{8, 8, 0, 0}, analysis::SampleWindow{UINT32_MAX, 0, 2, 1}})
+    expectError([&] { analysis::horizonAtSamples(hf, az, {}, w); }, "samples window of ");
+  expectError(
+      [&] {
+        analysis::skyViewFactor(hf, az, analysis::SkyViewModel::Flat, {}, {0, 0, 10, 1});
+      },
+      "skyViewFactor: samples window of 10 x 1 from (0, 0) is not inside the 9 x 9 grid");
+  expectError([&] { analysis::sunShadow(hf, {0}, {0}, {}, {0, 9, 1, 1}); }, "sunShadow: samples window");
 }
 
 }  // namespace

@@ -22,6 +22,14 @@
 
 namespace hfe::analysis {
 
+// The samples i0 <= i < i0 + nx, j0 <= j < j0 + ny of a grid; nx = ny = 0 (the default) is the whole grid.
+// The analyses "at every sample" take only these (a tile's own samples, the rest of the grid its halo),
+// their results window-sized, row by row. A window reaching past the grid, or empty in one direction
+// only, is an error naming it.
+struct SampleWindow {
+  uint32_t i0 = 0, j0 = 0, nx = 0, ny = 0;
+};
+
 struct HorizonOptions {
   double observerHeight = 0;                                     // above the surface, finite
   double maxDistance = std::numeric_limits<double>::infinity();  // horizontal reach, > 0
@@ -38,11 +46,12 @@ struct Point2 {
 // or bad options.
 std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azimuths,
                            const std::vector<Point2>& points, const HorizonOptions& options = {});
-// The same from every sample: out[(j * nx + i) * azimuths.size() + k].
+// The same from every sample (of the window): out[(j * nx + i) * azimuths.size() + k], i, j and nx the
+// window's.
 std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
-                                    const HorizonOptions& options = {});
+                                    const HorizonOptions& options = {}, const SampleWindow& samples = {});
 
-// The sky-view factor at every sample (out[j * nx + i]), the fraction of an isotropic sky's irradiance
+// The sky-view factor at every sample (of the window: out[j * nx + i]), the fraction of an isotropic sky's irradiance
 // that reaches the surface there, 1 for an open flat plane, from the horizon in the given azimuths (each
 // weighted by half the gaps to its neighbours on the circle). Flat: of a horizontal surface element,
 // (1/2pi) integral of cos^2(max(h, 0)) over the azimuth. SlopeAware: of the surface element tilted as the
@@ -51,12 +60,13 @@ std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<dou
 // da, Z the zenith angle of the higher of the horizon and the plane's own (HORAYZON's, Steger et al. 2022).
 enum class SkyViewModel { Flat, SlopeAware };
 std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double>& azimuths, SkyViewModel model,
-                                 const HorizonOptions& options = {});
+                                 const HorizonOptions& options = {}, const SampleWindow& samples = {});
 
-// Sun shadow masks at every sample for each sun position (azimuth[k], elevation[k], radians): out[k * ny *
-// nx + j * nx + i] is 1 where the terrain hides the sun, the horizon in that azimuth above the sun's
+// Sun shadow masks at every sample (of the window) for each sun position (azimuth[k], elevation[k],
+// radians): out[k * ny * nx + j * nx + i] is 1 where the terrain hides the sun, the horizon in that azimuth above the sun's
 // elevation. Each walk stops at the first crossing that hides the sun.
 std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>& azimuth,
-                               const std::vector<double>& elevation, const HorizonOptions& options = {});
+                               const std::vector<double>& elevation, const HorizonOptions& options = {},
+                               const SampleWindow& samples = {});
 
 }  // namespace hfe::analysis

@@ -17,6 +17,15 @@ void checkOptions(const char* function, const HorizonOptions& options) {
     throw Error(std::string(function) + ": maxDistance must be > 0, got " + describe(options.maxDistance));
 }
 
+SampleWindow sampleWindow(const char* function, const Heightfield& hf, const SampleWindow& w) {
+  if (w.nx == 0 && w.ny == 0 && w.i0 == 0 && w.j0 == 0) return {0, 0, hf.nx(), hf.ny()};
+  if (w.nx == 0 || w.ny == 0 || uint64_t(w.i0) + w.nx > hf.nx() || uint64_t(w.j0) + w.ny > hf.ny())
+    throw Error(std::string(function) + ": samples window of " + std::to_string(w.nx) + " x " + std::to_string(w.ny) +
+                " from (" + std::to_string(w.i0) + ", " + std::to_string(w.j0) + ") is not inside the " +
+                std::to_string(hf.nx()) + " x " + std::to_string(hf.ny()) + " grid");
+  return w;
+}
+
 std::vector<Direction> directions(const char* function, const std::vector<double>& azimuths) {
   if (azimuths.empty()) throw Error(std::string(function) + ": azimuths must not be empty");
   std::vector<Direction> dirs;

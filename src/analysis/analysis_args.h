@@ -14,6 +14,9 @@ std::string describe(double v);
 
 void checkOptions(const char* function, const HorizonOptions& options);
 
+// A window of samples checked against the grid; the whole grid for the default.
+SampleWindow sampleWindow(const char* function, const Heightfield& hf, const SampleWindow& window);
+
 // sin(pi) is 1.2e-16 in double, not 0: a sine or cosine that small is taken as 0, so that an azimuth of
 // k pi/2 looks exactly along an axis (and along a grid's edge from a point on it).
 inline double axisSnapped(double v) { return std::abs(v) < 1e-15 ? 0.0 : v; }

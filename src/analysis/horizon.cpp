@@ -32,17 +32,17 @@ std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azi
 }
 
 std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
-                                    const HorizonOptions& options) {
+                                    const HorizonOptions& options, const SampleWindow& samples) {
   detail::checkOptions("horizonAtSamples", options);
   const std::vector<detail::Direction> dirs = detail::directions("horizonAtSamples", azimuths);
+  const SampleWindow w = detail::sampleWindow("horizonAtSamples", hf, samples);
   const HorizonWalker walker(hf);
-  const uint32_t nx = hf.nx();
-  std::vector<float> out(size_t(hf.sampleCount()) * dirs.size());
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, hf.ny()), [&](const tbb::blocked_range<uint32_t>& rows) {
+  std::vector<float> out(size_t(w.nx) * w.ny * dirs.size());
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
     for (uint32_t j = rows.begin(); j != rows.end(); ++j)
-      for (uint32_t i = 0; i < nx; ++i) {
+      for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z0 = double(hf.height(i, j)) + options.observerHeight;
-        float* o = &out[(size_t(j) * nx + i) * dirs.size()];
+        float* o = &out[(size_t(j - w.j0) * w.nx + (i - w.i0)) * dirs.size()];
         for (size_t a = 0; a < dirs.size(); ++a)
           o[a] = detail::elevation(walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance));
       }
@@ -51,7 +51,8 @@ std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<dou
 }
 
 std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>& azimuth,
-                               const std::vector<double>& elevation, const HorizonOptions& options) {
+                               const std::vector<double>& elevation, const HorizonOptions& options,
+                               const SampleWindow& samples) {
   detail::checkOptions("sunShadow", options);
   if (azimuth.size() != elevation.size())
     throw Error("sunShadow: azimuth and elevation must have the same length, got " + std::to_string(azimuth.size()) +
@@ -65,18 +66,19 @@ std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>&
                   detail::describe(e));
     tangents[k] = e >= M_PI / 2 ? std::numeric_limits<double>::infinity() : std::tan(e);
   }
+  const SampleWindow w = detail::sampleWindow("sunShadow", hf, samples);
   const HorizonWalker walker(hf);
-  const uint32_t nx = hf.nx(), ny = hf.ny();
-  std::vector<uint8_t> out(dirs.size() * size_t(hf.sampleCount()));
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, dirs.size() * ny), [&](const tbb::blocked_range<size_t>& r) {
+  const size_t windowSamples = size_t(w.nx) * w.ny;
+  std::vector<uint8_t> out(dirs.size() * windowSamples);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, dirs.size() * w.ny), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t row = r.begin(); row != r.end(); ++row) {
-      const size_t k = row / ny;
-      const uint32_t j = uint32_t(row % ny);
+      const size_t k = row / w.ny;
+      const uint32_t j = w.j0 + uint32_t(row % w.ny);
       const double t = tangents[k];
       if (std::isinf(t)) continue;  // the sun at the zenith: nothing hides it
-      for (uint32_t i = 0; i < nx; ++i) {
+      for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z0 = double(hf.height(i, j)) + options.observerHeight;
-        out[k * hf.sampleCount() + size_t(j) * nx + i] =
+        out[k * windowSamples + size_t(j - w.j0) * w.nx + (i - w.i0)] =
             walker.maxTangent(i, j, z0, dirs[k].sin, dirs[k].cos, options.maxDistance, t, t) > t;
       }
     }

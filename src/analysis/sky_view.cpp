@@ -34,17 +34,18 @@ std::vector<double> circleWeights(const std::vector<detail::Direction>& dirs) {
 }  // namespace
 
 std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double>& azimuths, SkyViewModel model,
-                                 const HorizonOptions& options) {
+                                 const HorizonOptions& options, const SampleWindow& samples) {
   detail::checkOptions("skyViewFactor", options);
   const std::vector<detail::Direction> dirs = detail::directions("skyViewFactor", azimuths);
   const std::vector<double> weights = circleWeights(dirs);
+  const SampleWindow w = detail::sampleWindow("skyViewFactor", hf, samples);
   const detail::HorizonWalker walker(hf);
   const Placement& p = hf.placement();
   const uint32_t nx = hf.nx(), ny = hf.ny();
-  std::vector<float> out(size_t(hf.sampleCount()));
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, ny), [&](const tbb::blocked_range<uint32_t>& rows) {
+  std::vector<float> out(size_t(w.nx) * w.ny);
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
     for (uint32_t j = rows.begin(); j != rows.end(); ++j)
-      for (uint32_t i = 0; i < nx; ++i) {
+      for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z = hf.height(i, j), z0 = z + options.observerHeight;
         // The surface's normal: central differences, one-sided at the edges.
         const uint32_t i0 = i > 0 ? i - 1 : i, i1 = i + 1 < nx ? i + 1 : i;
@@ -67,7 +68,7 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
             sum += weights[a] * (nz * sz * sz + across * (zenith - sz * cz));
           }
         }
-        out[size_t(j) * nx + i] = float(sum / (2 * M_PI));
+        out[size_t(j - w.j0) * w.nx + (i - w.i0)] = float(sum / (2 * M_PI));
       }
   });
   return out;

@@ -121,6 +121,22 @@ def test_sun_shadow_series_agrees_with_the_horizon():
         np.testing.assert_array_equal(shade[k][clear], (hz[:, :, k] > el[k])[clear])
 
 
+def test_a_window_gives_the_whole_grids_results_at_its_samples():
+    hf = hfembree.Heightfield(_terrain(23, 19, 4), dx=3.0, dy=2.0)
+    az, el = AZ[:4], np.array([0.1, 0.2, 0.05, 0.3])
+    whole = (hfembree.horizon(hf, az, max_distance=20.0), hfembree.sky_view_factor(hf, az, max_distance=20.0),
+             hfembree.sun_shadow(hf, az, el, max_distance=20.0), hfembree.sun_shadow(hf, 0.5, 0.1))
+    for i0, j0, nx, ny in ((0, 0, 23, 19), (3, 4, 10, 7), (22, 0, 1, 19)):
+        rows, cols = slice(j0, j0 + ny), slice(i0, i0 + nx)
+        w = (i0, j0, nx, ny)
+        np.testing.assert_array_equal(hfembree.horizon(hf, az, max_distance=20.0, window=w), whole[0][rows, cols])
+        np.testing.assert_array_equal(hfembree.sky_view_factor(hf, az, max_distance=20.0, window=w),
+                                      whole[1][rows, cols])
+        np.testing.assert_array_equal(hfembree.sun_shadow(hf, az, el, max_distance=20.0, window=w),
+                                      whole[2][:, rows, cols])
+        np.testing.assert_array_equal(hfembree.sun_shadow(hf, 0.5, 0.1, window=w), whole[3][rows, cols])
+
+
 def test_bad_arguments_raise_value_errors_naming_them():
     hf = hfembree.Heightfield(_terrain())
     cases = [
@@ -136,6 +152,13 @@ def test_bad_arguments_raise_value_errors_naming_them():
         (lambda: hfembree.sky_view_factor(hf, AZ, model="tilted"), "model"),
         (lambda: hfembree.sun_shadow(hf, [0, 1], [0.1]), "elevation"),
         (lambda: hfembree.sun_shadow(hf, 0.0, 2.0), "elevation"),
+        (lambda: hfembree.horizon(hf, AZ, window=(0, 0, 16, 1)), "window"),
+        (lambda: hfembree.horizon(hf, AZ, window=(0, 0, 1)), "window"),
+        (lambda: hfembree.horizon(hf, AZ, window=(-1, 0, 1, 1)), "window"),
+        (lambda: hfembree.horizon(hf, AZ, window="abcd"), "window"),
+        (lambda: hfembree.horizon(hf, AZ, points=[[1, 1]], window=(0, 0, 1, 1)), "window"),
+        (lambda: hfembree.sky_view_factor(hf, AZ, window=(14, 0, 2, 1)), "window"),
+        (lambda: hfembree.sun_shadow(hf, 0.0, 0.1, window=(0, 11, 1, 2)), "window"),
     ]
     for call, name in cases:
         with pytest.raises(ValueError) as info:
