@@ -9,13 +9,12 @@
 
 Each chunk of `heights` is one task: it takes its neighbours' samples out to max_distance (a halo of
 ceil(max_distance / dx) + 1 columns and ceil(max_distance / dy) + 1 rows, dask's map_overlap), builds a
-Heightfield of its own and runs hfembree.horizon, sky_view_factor or sun_shadow on it. Within
-max_distance the tile holds all the terrain the walk from any of its samples could see, so its result is
-the one-machine result to float rounding (the walk's end at max_distance is placed from the tile's own
-origin: measured, at most 3e-8 in a sky-view factor, tests/python/test_dask.py); a sun mask can differ only
-where the sun is within that of the horizon. max_distance must therefore be finite; chunks should be
-larger than the halo (a tile's work grows with (side + 2 halo)^2, and chunks narrower than the halo are
-widened to it).
+Heightfield of its own and runs hfembree.horizon, sky_view_factor or sun_shadow on it, for the chunk's
+own samples (window=...): the halo is terrain to look at, not work. Within max_distance the tile holds all
+the terrain the walk from any of its samples could see, so its result is the one-machine result to float
+rounding (the walk's end at max_distance is placed from the tile's own origin: measured, at most 3e-8 in a
+sky-view factor, tests/python/test_dask.py); a sun mask can differ only where the sun is within that of the
+horizon. max_distance must therefore be finite; chunks narrower than the halo are widened to it.
 
 Conventions and errors are those of hfembree.horizon and the others; an error in a tile names the tile
 (its rows and columns) and is raised where the result is computed.
@@ -75,9 +74,9 @@ class _Layout:
         self.row0 = [0] + list(np.cumsum(rows))
         self.col0 = [0] + list(np.cumsum(cols))
 
-    def interior(self, bi, bj):
-        top, left = (self.hy if bi > 0 else 0), (self.hx if bj > 0 else 0)
-        return slice(top, top + self.rows[bi]), slice(left, left + self.cols[bj])
+    def window(self, bi, bj):
+        """The chunk's own samples in its tile, as (i0, j0, nx, ny): the analyses' window."""
+        return (self.hx if bj > 0 else 0), (self.hy if bi > 0 else 0), self.cols[bj], self.rows[bi]
 
     def name(self, bi, bj):
         """The chunk and where its samples (halo included: the Heightfield's i, j) begin in the grid."""
@@ -88,18 +87,18 @@ class _Layout:
 
 
 def _tile(block, analysis, layout, block_id=None):
-    """One task: analysis(hf, interior) of a chunk with its halo, for the chunk's own samples."""
+    """One task: analysis(hf, window) of a chunk with its halo, for the chunk's own samples."""
     bi, bj = block_id[0], block_id[1]
     try:
         # x0 = y0 = 0: the walk is in grid coordinates, so a tile placed anywhere gives the same angles.
         hf = Heightfield(np.ascontiguousarray(block), 0.0, 0.0, layout.dx, layout.dy)
-        return analysis(hf, layout.interior(bi, bj))
+        return analysis(hf, layout.window(bi, bj))
     except ValueError as e:
         raise Error(f"{layout.name(bi, bj)}: {e}") from e
 
 
 def _tiled(analysis, heights, max_distance, dx, dy, extra_axes, dtype):
-    """analysis(hf, interior) on every chunk with its halo, as a lazy array of the chunks' results."""
+    """analysis(hf, window) on every chunk with its halo, as a lazy array of the chunks' results."""
     heights = _heights_array(heights)
     hy, hx = halo(max_distance, dx, dy)
     hy, hx = min(hy, heights.shape[0] - 1), min(hx, heights.shape[1] - 1)
@@ -120,17 +119,17 @@ def _azimuths(azimuths):
 
 
 # The analyses of one tile, module functions (a task names them; a closure over the extension's functions
-# would not pickle).
-def _horizon_of(hf, interior, azimuths, **kw):
-    return _horizon(hf, azimuths, **kw)[interior]
+# would not pickle), for its own samples only: the halo is terrain, not work.
+def _horizon_of(hf, window, azimuths, **kw):
+    return _horizon(hf, azimuths, window=window, **kw)
 
 
-def _sky_view_factor_of(hf, interior, azimuths, **kw):
-    return _sky_view_factor(hf, azimuths, **kw)[interior]
+def _sky_view_factor_of(hf, window, azimuths, **kw):
+    return _sky_view_factor(hf, azimuths, window=window, **kw)
 
 
-def _sun_shadow_of(hf, interior, azimuth, elevation, **kw):
-    return np.moveaxis(_sun_shadow(hf, azimuth, elevation, **kw)[(slice(None),) + interior], 0, -1)
+def _sun_shadow_of(hf, window, azimuth, elevation, **kw):
+    return np.moveaxis(_sun_shadow(hf, azimuth, elevation, window=window, **kw), 0, -1)
 
 
 def horizon(heights, azimuths, *, max_distance, x0=0.0, y0=0.0, dx=1.0, dy=1.0, height=0.0):

@@ -83,11 +83,11 @@ def test_a_worker_killed_mid_job_is_recomputed(client):
 
 def test_a_bad_tile_is_an_error_naming_it(client):
     h = _terrain(120, 140, 3)
-    h[70, 100] = np.nan
-    # Halo: 6 rows, 5 columns; the NaN is sample (30, 16) of tile 1,2 as it reads them.
+    h[90, 120] = np.nan  # inside tile 1,2 and no other tile's halo
+    # Halo: 6 rows, 5 columns; the NaN is sample (25, 36) of tile 1,2 as it reads them.
     with pytest.raises(hfembree.Error, match=r"^tile 1,2 \(rows 60:120, columns 100:140 of 120 x 140; with its "
                                              r"halo its sample i, j is the grid's i \+ 95, j \+ 54\): heights: "
-                                             r"\[16, 5\] \(sample i=5, j=16\) is nan"):
+                                             r"\[36, 25\] \(sample i=25, j=36\) is nan"):
         hd.horizon(da.from_array(h, chunks=(60, 50)), AZ, max_distance=100.0, dx=DX, dy=DY).compute()
     with pytest.raises(ValueError, match="max_distance must be a finite distance"):
         hd.horizon(da.from_array(h, chunks=(60, 50)), AZ, max_distance=np.inf)
