@@ -425,6 +425,40 @@ TEST(ImageFiles, ExrWrittenByOiioIsReadAsOiioReadsIt) {
   }
 }
 
+// TIFFs, read row by row by the plugin where they hold its type (OpenImageIO's read_image goes through 256
+// rows whatever the height), by read_image where converted (half, double) or tiled: the same samples as
+// OpenImageIO's own read, with an origin off 0 and many channels too.
+TEST(ImageFiles, TiffIsReadAsOiioReadsIt) {
+  const fs::path dir = tempDir();
+  struct Case {
+    std::string name;
+    int width, height, channels;
+    OIIO::TypeDesc format;
+    int tile = 0, y = 0;
+  };
+  const std::vector<Case> cases = {
+      {"u8", 45, 21, 1, OIIO::TypeDesc::UINT8},
+      {"u16", 45, 21, 1, OIIO::TypeDesc::UINT16},
+      {"u16_rgb", 33, 17, 3, OIIO::TypeDesc::UINT16},
+      {"u32", 20, 9, 2, OIIO::TypeDesc::UINT32},
+      {"half", 45, 21, 1, OIIO::TypeDesc::HALF},
+      {"double", 19, 23, 2, OIIO::TypeDesc::DOUBLE},
+      {"float_origin", 30, 12, 1, OIIO::TypeDesc::FLOAT, 0, 9},
+      {"wide_35", 4000, 2, 35, OIIO::TypeDesc::UINT32},
+      {"tiled", 40, 40, 1, OIIO::TypeDesc::FLOAT, 16},
+  };
+  for (const Case& c : cases) {
+    const std::string path = (dir / (c.name + ".tif")).string();
+    OIIO::ImageSpec spec(c.width, c.height, c.channels, c.format);
+    spec.alpha_channel = -1;
+    spec.y = c.y;
+    if (c.tile) spec.tile_width = spec.tile_height = c.tile;
+    const ImageFile data = makeImage(uint32_t(c.width), uint32_t(c.height), uint32_t(c.channels), PixelType::Float, 5);
+    writeWithOiio(path, spec, OIIO::TypeDesc::FLOAT, data.pixels.data());
+    expectReadAsOiio(path);
+  }
+}
+
 // Half and uint channels in one file: Float, the uint ones scaled to [0, 1] as OpenImageIO does.
 TEST(ImageFiles, ExrMixedChannelTypesAreFloat) {
   const std::string path = (tempDir() / "mixed.exr").string();

@@ -4,8 +4,10 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 namespace {
 
@@ -89,8 +91,23 @@ void* openImageUnguarded(const char* path, ImageHeader* header, std::string* err
 
 bool readImageUnguarded(void* handle, ImageFile* image, std::string* error) {
   auto& in = *static_cast<OIIO::ImageInput*>(handle);
-  image->pixels.resize(image->sampleCount() * hfe::io::pixelTypeSize(image->header.type));
-  if (!in.read_image(0, 0, 0, int(image->header.channels), typeDescOf(image->header.type), image->pixels.data())) {
+  const ImageHeader& h = image->header;
+  const OIIO::TypeDesc type = typeDescOf(h.type);
+  const size_t rowValues = size_t(h.width) * h.channels;
+  image->pixels.resize(rowValues * h.height * type.size());
+  const OIIO::ImageSpec& spec = in.spec();
+  bool ok = true;
+  if (spec.tile_width == 0 && spec.channelformats.empty() && int(h.channels) == spec.nchannels && spec.format == type) {
+    // A scanline file of our type row by row, as it is: read_image goes through a buffer of 256 rows
+    // (OpenImageIO 2.4's read chunk) whatever the image's height, and a 484-byte TIFF of 65296 x 2 pixels of
+    // 35 uint32 channels asked for 2.3 GB (fuzz_image).
+    for (int y = 0; ok && y < int(h.height); ++y)
+      ok = in.read_native_scanlines(0, 0, spec.y + y, spec.y + y + 1, 0, 0, spec.nchannels,
+                                    image->pixels.data() + y * rowValues * type.size());
+  } else {
+    ok = in.read_image(0, 0, 0, int(h.channels), type, image->pixels.data());
+  }
+  if (!ok) {
     *error = "cannot read image data: " + in.geterror();
     return false;
   }
