@@ -22,11 +22,11 @@ inline io::RasterOptions rasterOptions(ByteReader& in) {
 }
 
 // A grid a loader returned, through the core as an application would take it; only hfe::Error may leave.
-// Grids past 2^20 samples (a small image may hold 64 MB of them) are left out: the core's work on them is
+// Grids past 2^21 samples (a small image may hold 64 MB of them) are left out: the core's work on them is
 // the same as on small ones, only slower (5 s under the sanitizers: fuzz_image's timeouts), and a search
-// that stalls on them searches less.
+// that stalls on them searches less. An SRTM-3 tile (1201², fuzz_hgt's whole-tile mode) still goes in.
 inline void useGrid(const io::HeightGrid& grid, uint8_t storage) {
-  if (uint64_t(grid.nx) * grid.ny > (uint64_t(1) << 20)) return;
+  if (uint64_t(grid.nx) * grid.ny > (uint64_t(1) << 21)) return;
   const io::HeightStorage kinds[] = {io::HeightStorage::Auto, io::HeightStorage::Float, io::HeightStorage::Uint16,
                                      io::HeightStorage::Uint16Lossy};
   io::makeHeightfield(grid, kinds[storage % 4]);
