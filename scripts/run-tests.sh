@@ -37,7 +37,7 @@ cmake --build build-asan -j"$jobs"
 (cd build-asan && ctest --output-on-failure -j"$jobs")
 
 # The fuzz targets (tests/fuzz/), all six, built with clang under libFuzzer, ASan and UBSan, 30 s each from
-# the committed seeds: a crash, sanitizer report, hang (5 s), out-of-memory (2 GB) or, for the differential
+# the committed seeds: a crash, sanitizer report, hang (5 s, image 25 s), out-of-memory (2 GB) or, for the differential
 # target, a wrong answer fails the run (docs/STABILITY.md, "Fuzzing"). Their corpora also replay in every
 # build above (fuzz_replay.*).
 HFE_FUZZ_BUILD=build-fuzz scripts/fuzz.sh all 30
