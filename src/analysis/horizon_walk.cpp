@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace hfe::analysis::detail {
 namespace {
@@ -11,6 +12,17 @@ using hfe::detail::TraversalGrid;
 using hfe::detail::Uint16Samples;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// floor and ceil of a value well inside int64's range, inline: the baseline x86-64 has no rounding
+// instruction (SSE4.1), so std::floor is a call into libm there.
+HFE_INLINE int64_t floorToInt(double x) {
+  const int64_t t = int64_t(x);
+  return t - (double(t) > x);
+}
+HFE_INLINE int64_t ceilToInt(double x) {
+  const int64_t t = int64_t(x);
+  return t + (double(t) < x);
+}
 
 // The surface inside cell (i, j) at (i + fx, j + fy): pbrt's split, triangle 0 below the diagonal from
 // sample (i, j) to (i+1, j+1) (fx >= fy), triangle 1 above it. Continuous across edges and the diagonal.
@@ -29,68 +41,72 @@ struct Walk {
   uint32_t ny;  // rows
   double px, py, ux, uy, z0;
   double best, stopAbove;
+  double rux, ruy;  // 1 / ux, 1 / uy (inf along an axis)
   bool stopped = false;
 
-  void consider(double s, double z) {
-    if (s > 0 && z - z0 > best * s) {
+  HFE_INLINE void consider(double s, double z) {
+    if (z - z0 > best * s && s > 0) {
       best = (z - z0) / s;
       stopped = best > stopAbove;
     }
   }
 
-  float at(uint32_t i, uint32_t j) const { return samples.at(size_t(j) * nx + i); }
+  HFE_INLINE float at(size_t k) const { return samples.at(k); }
 
   // Every breakpoint of the profile for s in [a, b]: the crossings of the lines X = i, Y = j and X - Y = k
   // (the cells' diagonals), each an arithmetic sequence in s, its height linear along the edge it lies on.
   // A crossing shared with the next block is taken twice (harmless); one a rounding puts past b here
   // comes first in the next block, whose a is this b.
   void crossings(double a, double b) {
-    const auto range = [](double p0, double p1, double& lo, double& hi) {
-      lo = std::ceil(std::min(p0, p1)), hi = std::floor(std::max(p0, p1));
-    };
-    const uint32_t lastX = uint32_t(nx - 1), lastY = ny - 1;
-    double lo, hi;
+    const int64_t lastX = int64_t(nx - 1), lastY = int64_t(ny) - 1;
     if (ux != 0) {  // X = i: between samples (i, j) and (i, j+1)
-      range(px + a * ux, px + b * ux, lo, hi);
-      for (double X = std::max(lo, 0.0); X <= hi; X += 1) {
-        const double s = (X - px) / ux, Y = py + s * uy;
-        const uint32_t i = std::min(uint32_t(X), lastX), j = std::min(uint32_t(std::max(Y, 0.0)), lastY - 1);
-        const double f = std::clamp(Y - j, 0.0, 1.0), h0 = at(i, j);
-        consider(s, h0 + f * (at(i, j + 1) - h0));
+      const double p0 = px + a * ux, p1 = px + b * ux;
+      const int64_t lo = std::max<int64_t>(ceilToInt(std::min(p0, p1)), 0);
+      const int64_t hi = floorToInt(std::max(p0, p1));
+      for (int64_t i = lo; i <= hi; ++i) {
+        const double s = (double(i) - px) * rux, Y = py + s * uy;
+        const int64_t j = std::min(int64_t(std::max(Y, 0.0)), lastY - 1);
+        const size_t k = size_t(j) * nx + size_t(std::min(i, lastX));
+        const double h0 = at(k);
+        consider(s, h0 + (Y - double(j)) * (at(k + nx) - h0));
       }
     }
     if (uy != 0) {  // Y = j: between samples (i, j) and (i+1, j)
-      range(py + a * uy, py + b * uy, lo, hi);
-      for (double Y = std::max(lo, 0.0); Y <= hi; Y += 1) {
-        const double s = (Y - py) / uy, X = px + s * ux;
-        const uint32_t j = std::min(uint32_t(Y), lastY), i = std::min(uint32_t(std::max(X, 0.0)), lastX - 1);
-        const double f = std::clamp(X - i, 0.0, 1.0), h0 = at(i, j);
-        consider(s, h0 + f * (at(i + 1, j) - h0));
+      const double p0 = py + a * uy, p1 = py + b * uy;
+      const int64_t lo = std::max<int64_t>(ceilToInt(std::min(p0, p1)), 0);
+      const int64_t hi = floorToInt(std::max(p0, p1));
+      for (int64_t j = lo; j <= hi; ++j) {
+        const double s = (double(j) - py) * ruy, X = px + s * ux;
+        const int64_t i = std::min(int64_t(std::max(X, 0.0)), lastX - 1);
+        const size_t k = size_t(std::min(j, lastY)) * nx + size_t(i);
+        const double h0 = at(k);
+        consider(s, h0 + (X - double(i)) * (at(k + 1) - h0));
       }
     }
     if (ux != uy) {  // X - Y = k: the diagonal of cell (i, i - k), from (i, j) to (i+1, j+1)
-      const double d = px - py, ud = ux - uy;
-      range(d + a * ud, d + b * ud, lo, hi);
-      for (double k = lo; k <= hi; k += 1) {
-        const double s = (k - d) / ud, X = px + s * ux;
+      const double d = px - py, ud = ux - uy, rud = 1 / ud;
+      const double p0 = d + a * ud, p1 = d + b * ud;
+      const int64_t lo = ceilToInt(std::min(p0, p1)), hi = floorToInt(std::max(p0, p1));
+      for (int64_t kd = lo; kd <= hi; ++kd) {
+        const double s = (double(kd) - d) * rud, X = px + s * ux;
         // The cells whose diagonal is X - Y = k: i in [k, k + ny - 2] and in [0, nx - 2]. None past the
         // grid's corners, where the line meets only a corner (an X and a Y crossing).
-        const double iLo = std::max(0.0, k), iHi = std::min(double(lastX - 1), k + (lastY - 1));
+        const int64_t iLo = std::max<int64_t>(0, kd), iHi = std::min(lastX - 1, kd + (lastY - 1));
         if (iLo > iHi) continue;
-        const double i = std::clamp(std::floor(X), iLo, iHi);
-        const uint32_t ci = uint32_t(i), cj = uint32_t(i - k);
-        const double f = std::clamp(X - i, 0.0, 1.0), h0 = at(ci, cj);
-        consider(s, h0 + f * (at(ci + 1, cj + 1) - h0));
+        const int64_t i = std::clamp(int64_t(X), iLo, iHi);  // X > -1: truncation is floor once clamped
+        const size_t k = size_t(i - kd) * nx + size_t(i);
+        const double h0 = at(k);
+        consider(s, h0 + std::clamp(X - double(i), 0.0, 1.0) * (at(k + nx + 1) - h0));
       }
     }
   }
 
   void block(int l, uint32_t bi, uint32_t bj, double a, double b) {
     if (!(b > 0)) return;
-    // Every point of the block is at most its highest sample, at a distance of at least a (at most b).
+    // Every point of the block is at most its highest sample, at a distance of at least a (at most b):
+    // a tangent above best needs rise > best * a (rise > best * b where the block is below z0).
     const double rise = double(g.ranges[l][2 * (size_t(bj) * g.blocksX[l] + bi) + 1]) - z0;
-    const double bound = rise > 0 ? (a > 0 ? rise / a : kInf) : rise / b;
-    if (!(bound > best)) return;
+    if (rise <= best * (rise > 0 ? a : b)) return;  // best * 0 is NaN for best = -inf: descend
     if (l == 1) return crossings(a, b);
     const int f = g.shift[l] - g.shift[l - 1];
     level(l - 1, bi << f, std::min(g.blocksX[l - 1], (bi + 1) << f), bj << f, std::min(g.blocksY[l - 1], (bj + 1) << f),
@@ -102,14 +118,15 @@ struct Walk {
     const double size = double(uint32_t(1) << g.shift[l]);
     // The block the line enters at s0: on a block line, the one ahead.
     const auto first = [&](double p, double u, uint32_t lo, uint32_t hi) {
-      const double q = p / size, k = u >= 0 ? std::floor(q) : std::ceil(q) - 1;
-      return uint32_t(std::clamp(k, double(lo), double(hi - 1)));
+      const double q = p / size;
+      const int64_t k = u >= 0 ? floorToInt(q) : ceilToInt(q) - 1;
+      return uint32_t(std::clamp<int64_t>(k, lo, int64_t(hi) - 1));
     };
     uint32_t bi = first(px + s0 * ux, ux, i0, i1), bj = first(py + s0 * uy, uy, j0, j1);
     double s = s0;
     for (;;) {
-      const double sx = ux > 0 ? ((bi + 1) * size - px) / ux : ux < 0 ? (bi * size - px) / ux : kInf;
-      const double sy = uy > 0 ? ((bj + 1) * size - py) / uy : uy < 0 ? (bj * size - py) / uy : kInf;
+      const double sx = ux > 0 ? ((bi + 1) * size - px) * rux : ux < 0 ? (bi * size - px) * rux : kInf;
+      const double sy = uy > 0 ? ((bj + 1) * size - py) * ruy : uy < 0 ? (bj * size - py) * ruy : kInf;
       const double se = std::max(s, std::min({sx, sy, s1}));
       block(l, bi, bj, s, se);
       if (stopped || se >= s1) return;
@@ -151,7 +168,7 @@ double HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimut
   if (!(end > 0)) return floor;
   const TraversalGrid& g = hierarchy_.grid;
   const auto walk = [&](auto samples) {
-    Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, floor, stopAbove};
+    Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, floor, stopAbove, 1 / ux, 1 / uy};
     // Without block levels (up to 32 cells a side), every crossing; then the end of the line, the grid's
     // edge (whose crossing rounding may put just outside the last range) or the end of a shorter reach.
     if (g.top == 0)
