@@ -27,11 +27,13 @@ std::vector<double> finiteValues(py::handle obj, const std::string& name, bool s
   return v;
 }
 
-analysis::HorizonOptions options(double height, double maxDistance) {
+analysis::HorizonOptions options(double height, double maxDistance, double accuracy = 0) {
   if (!std::isfinite(height)) argError("height", "must be finite, got " + std::to_string(height));
   if (!(maxDistance > 0))
     argError("max_distance", "must be > 0 (inf for no limit), got " + std::to_string(maxDistance));
-  return {height, maxDistance};
+  if (!(accuracy >= 0 && accuracy <= 0.1))
+    argError("accuracy", "must be in [0, 0.1] radians (0: exact), got " + std::to_string(accuracy));
+  return {height, maxDistance, accuracy};
 }
 
 // window: None (every sample) or (i0, j0, nx, ny) of non-negative integers; the library checks it against
@@ -68,9 +70,9 @@ py::array_t<T> toArray(std::vector<T>&& v, std::vector<py::ssize_t> shape) {
 }  // namespace
 
 py::array_t<float> horizon(const Heightfield& hf, py::handle azimuths, py::handle points, double height,
-                           double maxDistance, py::handle window) {
+                           double maxDistance, double accuracy, py::handle window) {
   const std::vector<double> az = finiteValues(azimuths, "azimuths", false);
-  const analysis::HorizonOptions o = options(height, maxDistance);
+  const analysis::HorizonOptions o = options(height, maxDistance, accuracy);
   const analysis::SampleWindow samples = sampleWindow(window);
   if (points.is_none()) {
     std::vector<float> out;
@@ -96,11 +98,11 @@ py::array_t<float> horizon(const Heightfield& hf, py::handle azimuths, py::handl
 }
 
 py::array_t<float> skyViewFactor(const Heightfield& hf, py::handle azimuths, const std::string& model, double height,
-                                 double maxDistance, py::handle window) {
+                                 double maxDistance, double accuracy, py::handle window) {
   const std::vector<double> az = finiteValues(azimuths, "azimuths", false);
   if (model != "slope-aware" && model != "flat")
     argError("model", "expected 'slope-aware' or 'flat', got '" + model + "'");
-  const analysis::HorizonOptions o = options(height, maxDistance);
+  const analysis::HorizonOptions o = options(height, maxDistance, accuracy);
   const analysis::SampleWindow samples = sampleWindow(window);
   std::vector<float> out;
   {

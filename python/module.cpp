@@ -586,11 +586,16 @@ Bad arguments raise ValueError naming them.)";
   m.def(
       "horizon",
       [](const PyHeightfield& h, py::object azimuths, py::object points, double height, double maxDistance,
-         py::object window) { return hfe::python::horizon(h.hf(), azimuths, points, height, maxDistance, window); },
+         double accuracy, py::object window) {
+        return hfe::python::horizon(h.hf(), azimuths, points, height, maxDistance, accuracy, window);
+      },
       py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("points") = py::none(), py::arg("height") = 0.0,
-      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("window") = py::none(),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("accuracy") = 0.0,
+      py::arg("window") = py::none(),
       (std::string(R"(The elevation angle of the terrain's horizon from each point in each azimuth, exact (the
-maximum over every crossing of a grid line or cell diagonal along the azimuth, to float rounding).
+maximum over every crossing of a grid line or cell diagonal along the azimuth, to float rounding), or with
+accuracy > 0 (radians, at most 0.1; HORAYZON's 0.25 degrees is 0.00436) up to that much below it, never
+above, and faster.
 
 Returns float32 (ny, nx, len(azimuths)) from every sample, or (N, len(azimuths)) for points, an (N, 2)
 array of x, y inside the grid. -pi/2 where no terrain lies within reach (looking out from the edge).)") +
@@ -599,14 +604,16 @@ array of x, y inside the grid. -pi/2 where no terrain lies within reach (looking
   m.def(
       "sky_view_factor",
       [](const PyHeightfield& h, py::object azimuths, const std::string& model, double height, double maxDistance,
-         py::object window) {
-        return hfe::python::skyViewFactor(h.hf(), azimuths, model, height, maxDistance, window);
+         double accuracy, py::object window) {
+        return hfe::python::skyViewFactor(h.hf(), azimuths, model, height, maxDistance, accuracy, window);
       },
       py::arg("hf"), py::arg("azimuths"), py::kw_only(), py::arg("model") = "slope-aware", py::arg("height") = 0.0,
-      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("window") = py::none(),
+      py::arg("max_distance") = std::numeric_limits<double>::infinity(), py::arg("accuracy") = 0.0,
+      py::arg("window") = py::none(),
       (std::string(R"(The sky-view factor at every sample, float32 (ny, nx): the fraction of an isotropic sky's
 irradiance that reaches the surface, 1 for an open flat plane, from the horizon in the given azimuths (each
-weighted by half the gaps to its neighbours on the circle).
+weighted by half the gaps to its neighbours on the circle), each horizon as hfembree.horizon's with the same
+accuracy.
 
 model='slope-aware' (default): of the surface element tilted as the terrain (normal from central differences),
 the sky cut by the horizon and by the element's own plane, (1/2pi) integral of n_z sin^2 Z + (n_x sin a +

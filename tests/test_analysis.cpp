@@ -27,7 +27,8 @@ namespace {
 using analysis::HorizonOptions;
 using analysis::Point2;
 
-// The horizon's promise: exact up to rounding (the walk in double, the angle stored as a float).
+// The horizon's promise: exact up to rounding (the walk in double, the angle stored as a float), or
+// below the exact angle by at most HorizonOptions::accuracy, and never above it.
 constexpr double kAngleTolerance = 1e-5;
 
 std::vector<double> evenAzimuths(int n, double offset = 0) {
@@ -45,7 +46,8 @@ std::vector<double> testAzimuths(const Heightfield& hf) {
 }
 
 struct Worst {
-  double error = 0;
+  double error = 0;  // beyond the promise: above the exact angle, or below it by more than the accuracy
+  double below = 0;  // the most below the exact angle, within the accuracy or not
   std::string where;
 };
 
@@ -58,7 +60,9 @@ Worst compareWithOracle(const Heightfield& hf, const HorizonOptions& options, in
   const auto check = [&](double X, double Y, float got, double a, const char* kind) {
     const double z0 = cellSurface(hf, X, Y) + options.observerHeight;
     const double exact = std::atan(exactMaxTangent(hf, X, Y, z0, a, options.maxDistance));
-    const double err = std::abs(double(got) - exact);
+    const double below = exact - double(got);
+    const double err = below <= 0 ? -below : std::max(0.0, below - options.accuracy);
+    worst.below = std::max(worst.below, below);
     if (!(err <= worst.error)) {
       worst.error = std::isnan(err) ? INFINITY : err;
       worst.where = std::string(kind) + " (" + std::to_string(X) + ", " + std::to_string(Y) + ") azimuth " +
@@ -118,9 +122,14 @@ TEST(Horizon, MatchesTheExactHorizonOnStiffTerrains) {
   cases.push_back({"2 x 2", fbmHeightfield(2, 2, 9, 10), {}});
   cases.push_back({"300 x 7 (block levels)", fbmHeightfield(300, 7, 11, 50, 0, Placement{0, 0, 10, 10}), {}});
   for (const Case& c : cases) {
-    const Worst w = compareWithOracle(c.hf, c.options, 200, 17);
-    std::printf("[horizon] %-36s worst |error| %.3g rad\n", c.name.c_str(), w.error);
-    EXPECT_LE(w.error, kAngleTolerance) << c.name << ": " << w.where;
+    for (const double accuracy : {0.0, 0.25 * M_PI / 180, 2 * M_PI / 180}) {
+      HorizonOptions options = c.options;
+      options.accuracy = accuracy;
+      const Worst w = compareWithOracle(c.hf, options, 200, 17);
+      std::printf("[horizon] %-36s accuracy %.4f: beyond it %.3g rad, most below %.3g rad\n", c.name.c_str(), accuracy,
+                  w.error, w.below);
+      EXPECT_LE(w.error, kAngleTolerance) << c.name << ", accuracy " << accuracy << ": " << w.where;
+    }
   }
 }
 
@@ -130,9 +139,11 @@ TEST(Horizon, MatchesTheExactHorizonOnStiffTerrains) {
 TEST(Horizon, MatchesTheExactHorizonOnAnSrtmTile) {
   HFE_REQUIRE_SHARED(path, "dem/N44W072.hgt");
   const Heightfield hf = io::makeHeightfield(io::loadSrtmHgt(path.string()), io::HeightStorage::Uint16);
-  for (const HorizonOptions options : {HorizonOptions{}, HorizonOptions{2, 20e3}}) {
+  for (const HorizonOptions options :
+       {HorizonOptions{}, HorizonOptions{2, 20e3}, HorizonOptions{0.1, INFINITY, 0.25 * M_PI / 180}}) {
     const Worst w = compareWithOracle(hf, options, 100, 23, 40);
-    std::printf("[horizon] N44W072, reach %g: worst |error| %.3g rad\n", options.maxDistance, w.error);
+    std::printf("[horizon] N44W072, reach %g, accuracy %.4f: beyond it %.3g rad, most below %.3g rad\n",
+                options.maxDistance, options.accuracy, w.error, w.below);
     EXPECT_LE(w.error, kAngleTolerance) << w.where;
   }
 }
@@ -256,6 +267,30 @@ TEST(SunShadow, IsWhereTheHorizonIsAboveTheSun) {
     }
   EXPECT_GT(shadowed, hf.sampleCount());
   EXPECT_GT(lit, hf.sampleCount());
+  // An accuracy does not loosen a shadow: the masks are exact whatever it is.
+  EXPECT_EQ(analysis::sunShadow(hf, azimuth, elevation, {0, INFINITY, 0.1}), shadow);
+}
+
+// With an accuracy, each horizon is at most that far below the exact one, so the sky-view factor is at
+// least the exact one's and above it by at most the accuracy (the integrands' slopes in h are at most 1
+// for the flat model, and 1 + |tilt| for the slope-aware one).
+TEST(SkyViewFactor, WithAnAccuracyIsWithinItsBoundOfTheExactOne) {
+  const Heightfield hf = fbmHeightfield(65, 49, 5, 300, 0.3f, Placement{0, 0, 30, 20});
+  const std::vector<double> az = evenAzimuths(32);
+  for (const analysis::SkyViewModel model : {analysis::SkyViewModel::Flat, analysis::SkyViewModel::SlopeAware}) {
+    const std::vector<float> exact = analysis::skyViewFactor(hf, az, model);
+    for (const double accuracy : {0.25 * M_PI / 180, 2 * M_PI / 180}) {
+      const std::vector<float> loose = analysis::skyViewFactor(hf, az, model, {0, INFINITY, accuracy});
+      double most = 0;
+      for (size_t p = 0; p < exact.size(); ++p) {
+        const double d = double(loose[p]) - exact[p];
+        ASSERT_GE(d, -1e-6) << "sample " << p;
+        ASSERT_LE(d, 2 * accuracy) << "sample " << p;
+        most = std::max(most, d);
+      }
+      std::printf("[sky view] accuracy %.4f: at most %.3g above the exact factor\n", accuracy, most);
+    }
+  }
 }
 
 // ---- windows ----
@@ -315,6 +350,12 @@ TEST(Analysis, BadArgumentsAreErrorsNamingThem) {
       },
       "maxDistance must be > 0");
   expectError([&] { analysis::sunShadow(hf, {0, 1}, {0.1}); }, "same length");
+  for (const double accuracy : {-1e-3, 0.2, double(NAN)})
+    expectError(
+        [&] {
+          analysis::horizonAtSamples(hf, az, {0, INFINITY, accuracy});
+        },
+        "horizonAtSamples: accuracy must be in [0, 0.1] radians, got ");
   expectError([&] { analysis::sunShadow(hf, {0}, {2}); }, "elevation[0] must be in [-pi/2, pi/2]");
   for (const analysis::SampleWindow w :
        {analysis::SampleWindow{1, 0, 9, 9}, analysis::SampleWindow{0, 0, 0, 3}, analysis::SampleWindow{0, 5, 4, 5},

@@ -8,7 +8,7 @@
 // - an elevation angle is in radians above the horizontal, negative where the terrain falls away;
 // - the observer stands observerHeight above the surface at each point.
 //
-// The horizon is exact (up to double rounding, then float's): along one azimuth the surface is piecewise
+// The horizon is exact (up to double rounding, then float's), or within HorizonOptions::accuracy below: along one azimuth the surface is piecewise
 // linear, so the steepest elevation angle is reached where the line crosses a grid line or a cell's
 // diagonal, and the walk takes the maximum over those crossings, skipping the blocks of the min-max
 // hierarchy whose highest sample cannot raise it.
@@ -33,6 +33,11 @@ struct SampleWindow {
 struct HorizonOptions {
   double observerHeight = 0;                                     // above the surface, finite
   double maxDistance = std::numeric_limits<double>::infinity();  // horizontal reach, > 0
+  // Radians, in [0, 0.1]: how far below the exact horizon an angle may lie (never above it). 0 is exact;
+  // HORAYZON's 0.25 degrees (0.00436) lets the walk skip the blocks that could raise the angle by no more
+  // than that (docs/PERFORMANCE.md has what it saves). The sky-view factor follows from those angles; sun
+  // shadows are always exact.
+  double accuracy = 0;
 };
 
 // A point of the plane, inside the grid's extent.

@@ -132,22 +132,33 @@ def _sun_shadow_of(hf, window, azimuth, elevation, **kw):
     return np.moveaxis(_sun_shadow(hf, azimuth, elevation, window=window, **kw), 0, -1)
 
 
-def horizon(heights, azimuths, *, max_distance, x0=0.0, y0=0.0, dx=1.0, dy=1.0, height=0.0):
+def _accuracy(accuracy):
+    """hfembree's accuracy argument, checked before any task runs (the module checks it again)."""
+    if not (isinstance(accuracy, (int, float)) and 0 <= accuracy <= 0.1):
+        raise ValueError(f"accuracy must be in [0, 0.1] radians (0: exact), got {accuracy!r}")
+    return float(accuracy)
+
+
+def horizon(heights, azimuths, *, max_distance, x0=0.0, y0=0.0, dx=1.0, dy=1.0, height=0.0, accuracy=0.0):
     """hfembree.horizon from every sample of a dask array of heights: a lazy float32 dask array (ny, nx,
-    len(azimuths)), one chunk of azimuths. x0, y0 place the grid (they do not change an angle)."""
+    len(azimuths)), one chunk of azimuths. x0, y0 place the grid (they do not change an angle). With an
+    accuracy > 0 each angle is within it of the exact one, tiled or not, but tiles need not agree with the
+    untiled result bit for bit (their hierarchies' blocks lie differently)."""
     del x0, y0
     a = _azimuths(azimuths)
-    analysis = functools.partial(_horizon_of, azimuths=a, height=height, max_distance=max_distance)
+    analysis = functools.partial(_horizon_of, azimuths=a, height=height, max_distance=max_distance,
+                                 accuracy=_accuracy(accuracy))
     return _tiled(analysis, heights, max_distance, dx, dy, (a.size,), np.float32)
 
 
 def sky_view_factor(heights, azimuths, *, max_distance, model="slope-aware", x0=0.0, y0=0.0, dx=1.0, dy=1.0,
-                    height=0.0):
-    """hfembree.sky_view_factor over a dask array of heights: a lazy float32 dask array (ny, nx)."""
+                    height=0.0, accuracy=0.0):
+    """hfembree.sky_view_factor over a dask array of heights: a lazy float32 dask array (ny, nx); accuracy
+    as horizon's."""
     del x0, y0
     a = _azimuths(azimuths)
     analysis = functools.partial(_sky_view_factor_of, azimuths=a, model=model, height=height,
-                                 max_distance=max_distance)
+                                 max_distance=max_distance, accuracy=_accuracy(accuracy))
     return _tiled(analysis, heights, max_distance, dx, dy, (), np.float32)
 
 

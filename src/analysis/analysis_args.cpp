@@ -15,6 +15,9 @@ void checkOptions(const char* function, const HorizonOptions& options) {
     throw Error(std::string(function) + ": observerHeight must be finite, got " + describe(options.observerHeight));
   if (!(options.maxDistance > 0))
     throw Error(std::string(function) + ": maxDistance must be > 0, got " + describe(options.maxDistance));
+  if (!(options.accuracy >= 0 && options.accuracy <= kMaxAccuracy))
+    throw Error(std::string(function) + ": accuracy must be in [0, " + describe(kMaxAccuracy) + "] radians, got " +
+                describe(options.accuracy));
 }
 
 SampleWindow sampleWindow(const char* function, const Heightfield& hf, const SampleWindow& w) {

@@ -12,6 +12,8 @@ namespace hfe::analysis::detail {
 
 std::string describe(double v);
 
+// HorizonOptions::accuracy's largest, radians (5.7 degrees).
+constexpr double kMaxAccuracy = 0.1;
 void checkOptions(const char* function, const HorizonOptions& options);
 
 // A window of samples checked against the grid; the whole grid for the default.

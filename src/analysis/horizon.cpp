@@ -12,23 +12,36 @@ namespace hfe::analysis {
 
 using detail::HorizonWalker;
 
+namespace detail {
+
 std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azimuths,
-                           const std::vector<Point2>& points, const HorizonOptions& options) {
-  detail::checkOptions("horizon", options);
-  const std::vector<detail::Direction> dirs = detail::directions("horizon", azimuths);
+                           const std::vector<Point2>& points, const HorizonOptions& options, const WalkLevers& levers) {
+  checkOptions("horizon", options);
+  const std::vector<Direction> dirs = directions("horizon", azimuths);
   std::vector<Point2> cells(points.size());
-  for (size_t k = 0; k < points.size(); ++k) cells[k] = detail::cellPoint("horizon", hf, points[k], k);
+  for (size_t k = 0; k < points.size(); ++k) cells[k] = cellPoint("horizon", hf, points[k], k);
   const HorizonWalker walker(hf);
   std::vector<float> out(points.size() * dirs.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+    TangentSearch search = searchFor(options);
     for (size_t k = r.begin(); k != r.end(); ++k) {
       const double z0 = walker.surface(cells[k].x, cells[k].y) + options.observerHeight;
-      for (size_t a = 0; a < dirs.size(); ++a)
-        out[k * dirs.size() + a] = detail::elevation(
-            walker.maxTangent(cells[k].x, cells[k].y, z0, dirs[a].sin, dirs[a].cos, options.maxDistance));
+      for (size_t a = 0; a < dirs.size(); ++a) {
+        const TangentFound f =
+            walker.maxTangent(cells[k].x, cells[k].y, z0, dirs[a].sin, dirs[a].cos, options.maxDistance, search);
+        out[k * dirs.size() + a] = elevation(f.tangent);
+        if (levers.lookFirst) search.lookFirst = f.distance;
+      }
     }
   });
   return out;
+}
+
+}  // namespace detail
+
+std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azimuths,
+                           const std::vector<Point2>& points, const HorizonOptions& options) {
+  return detail::horizon(hf, azimuths, points, options, detail::WalkLevers{});
 }
 
 std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
@@ -39,12 +52,17 @@ std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<dou
   const HorizonWalker walker(hf);
   std::vector<float> out(size_t(w.nx) * w.ny * dirs.size());
   tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
+    detail::TangentSearch search = detail::searchFor(options);
     for (uint32_t j = rows.begin(); j != rows.end(); ++j)
       for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z0 = double(hf.height(i, j)) + options.observerHeight;
         float* o = &out[(size_t(j - w.j0) * w.nx + (i - w.i0)) * dirs.size()];
-        for (size_t a = 0; a < dirs.size(); ++a)
-          o[a] = detail::elevation(walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance));
+        for (size_t a = 0; a < dirs.size(); ++a) {
+          const detail::TangentFound f =
+              walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance, search);
+          o[a] = detail::elevation(f.tangent);
+          search.lookFirst = f.distance;
+        }
       }
   });
   return out;
@@ -75,11 +93,16 @@ std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>&
       const size_t k = row / w.ny;
       const uint32_t j = w.j0 + uint32_t(row % w.ny);
       const double t = tangents[k];
-      if (std::isinf(t)) continue;  // the sun at the zenith: nothing hides it
+      if (std::isinf(t)) continue;   // the sun at the zenith: nothing hides it
+      detail::TangentSearch search;  // exact whatever the accuracy: only the side of t counts
+      search.floor = search.stopAbove = t;
       for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z0 = double(hf.height(i, j)) + options.observerHeight;
-        out[k * windowSamples + size_t(j - w.j0) * w.nx + (i - w.i0)] =
-            walker.maxTangent(i, j, z0, dirs[k].sin, dirs[k].cos, options.maxDistance, t, t) > t;
+        // The sample before's shadow is often cast from the same ridge.
+        const detail::TangentFound f =
+            walker.maxTangent(i, j, z0, dirs[k].sin, dirs[k].cos, options.maxDistance, search);
+        out[k * windowSamples + size_t(j - w.j0) * w.nx + (i - w.i0)] = f.tangent > t;
+        if (f.distance > 0) search.lookFirst = f.distance;
       }
     }
   });

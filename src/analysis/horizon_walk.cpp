@@ -41,13 +41,20 @@ struct Walk {
   uint32_t ny;  // rows
   double px, py, ux, uy, z0;
   double best, stopAbove;
-  double rux, ruy;  // 1 / ux, 1 / uy (inf along an axis)
+  double rux = 0, ruy = 0;  // 1 / ux, 1 / uy (inf along an axis)
+  double tanAccuracy = 0;   // TangentSearch's
+  double pruneAbove = 0;    // tan(atan(best) + accuracy): a block that cannot beat it is skipped
+  double bestS = 0;
   bool stopped = false;
 
   HFE_INLINE void consider(double s, double z) {
     if (z - z0 > best * s && s > 0) {
       best = (z - z0) / s;
+      bestS = s;
       stopped = best > stopAbove;
+      // tan(a + b) = (tan a + tan b) / (1 - tan a tan b); past a right angle nothing can be skipped.
+      const double den = 1 - best * tanAccuracy;
+      pruneAbove = den > 0 ? (best + tanAccuracy) / den : kInf;
     }
   }
 
@@ -104,9 +111,9 @@ struct Walk {
   void block(int l, uint32_t bi, uint32_t bj, double a, double b) {
     if (!(b > 0)) return;
     // Every point of the block is at most its highest sample, at a distance of at least a (at most b):
-    // a tangent above best needs rise > best * a (rise > best * b where the block is below z0).
+    // a tangent above t needs rise > t * a (rise > t * b where the block is below z0).
     const double rise = double(g.ranges[l][2 * (size_t(bj) * g.blocksX[l] + bi) + 1]) - z0;
-    if (rise <= best * (rise > 0 ? a : b)) return;  // best * 0 is NaN for best = -inf: descend
+    if (rise <= pruneAbove * (rise > 0 ? a : b)) return;  // -inf * 0 is NaN: descend
     if (l == 1) return crossings(a, b);
     const int f = g.shift[l] - g.shift[l - 1];
     level(l - 1, bi << f, std::min(g.blocksX[l - 1], (bi + 1) << f), bj << f, std::min(g.blocksY[l - 1], (bj + 1) << f),
@@ -157,26 +164,32 @@ double surfaceAt(const Heightfield& hf, double X, double Y) {
 // floats per 64 cells (an eighth of a byte a sample).
 HorizonWalker::HorizonWalker(const Heightfield& hf) : hf_(hf), hierarchy_(hfe::detail::buildHierarchy(hf, true, 8)) {}
 
-double HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimuth, double cosAzimuth,
-                                 double maxDistance, double floor, double stopAbove) const {
+TangentFound HorizonWalker::maxTangent(double X, double Y, double z0, double sinAzimuth, double cosAzimuth,
+                                       double maxDistance, const TangentSearch& search) const {
   const Placement& p = hf_.placement();
   const double ux = sinAzimuth / double(p.dx), uy = cosAzimuth / double(p.dy);
   const double cx = hf_.nx() - 1.0, cy = hf_.ny() - 1.0;
   double end = maxDistance;
   if (ux != 0) end = std::min(end, ((ux > 0 ? cx : 0.0) - X) / ux);
   if (uy != 0) end = std::min(end, ((uy > 0 ? cy : 0.0) - Y) / uy);
-  if (!(end > 0)) return floor;
+  if (!(end > 0)) return {search.floor, 0};
   const TraversalGrid& g = hierarchy_.grid;
   const auto walk = [&](auto samples) {
-    Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, floor, stopAbove, 1 / ux, 1 / uy};
+    Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, search.floor, search.stopAbove};
+    w.rux = 1 / ux, w.ruy = 1 / uy;
+    w.tanAccuracy = search.tanAccuracy, w.pruneAbove = search.floor;
+    const double first = search.lookFirst;
+    if (first > 0 && first < end) w.consider(first, surface(X + first * ux, Y + first * uy));
     // Without block levels (up to 32 cells a side), every crossing; then the end of the line, the grid's
     // edge (whose crossing rounding may put just outside the last range) or the end of a shorter reach.
-    if (g.top == 0)
-      w.crossings(0, end);
-    else
-      w.level(g.top, 0, g.blocksX[g.top], 0, g.blocksY[g.top], 0, end);
+    if (!w.stopped) {
+      if (g.top == 0)
+        w.crossings(0, end);
+      else
+        w.level(g.top, 0, g.blocksX[g.top], 0, g.blocksY[g.top], 0, end);
+    }
     if (!w.stopped) w.consider(end, surface(X + end * ux, Y + end * uy));
-    return w.best;
+    return TangentFound{w.best, w.bestS};
   };
   if (hf_.isQuantized())
     return walk(Uint16Samples{hf_.quantizedSamples(), hf_.quantization().offset, hf_.quantization().scale});

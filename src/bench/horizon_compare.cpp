@@ -19,12 +19,20 @@
 namespace hfe::bench {
 namespace {
 
-enum class HorizonMethod { Walk, BisectDda, BisectMesh, GuessDda, GuessMesh };
-constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk, HorizonMethod::BisectDda, HorizonMethod::BisectMesh,
-                                      HorizonMethod::GuessDda, HorizonMethod::GuessMesh};
+// walk: exact, the shipped levers; walk-nolookfirst: its ablation (each walk from scratch); walk-accurate:
+// the shipped walk to the bisection's accuracy (HorizonOptions::accuracy), the like-for-like one.
+enum class HorizonMethod { Walk, WalkNoLookFirst, WalkAccurate, BisectDda, BisectMesh, GuessDda, GuessMesh };
+constexpr HorizonMethod kMethods[] = {
+    HorizonMethod::Walk,       HorizonMethod::WalkNoLookFirst, HorizonMethod::WalkAccurate, HorizonMethod::BisectDda,
+    HorizonMethod::BisectMesh, HorizonMethod::GuessDda,        HorizonMethod::GuessMesh};
+bool isWalk(HorizonMethod m) {
+  return m == HorizonMethod::Walk || m == HorizonMethod::WalkNoLookFirst || m == HorizonMethod::WalkAccurate;
+}
 const char* methodName(HorizonMethod m) {
   switch (m) {
     case HorizonMethod::Walk: return "walk";
+    case HorizonMethod::WalkNoLookFirst: return "walk-nolookfirst";
+    case HorizonMethod::WalkAccurate: return "walk-accurate";
     case HorizonMethod::BisectDda: return "bisect-dda";
     case HorizonMethod::BisectMesh: return "bisect-mesh";
     case HorizonMethod::GuessDda: return "guess-dda";
@@ -63,16 +71,19 @@ struct Run {
 Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>& az,
               const std::vector<analysis::Point2>& cells, const HorizonCompareConfig& c) {
   Run run;
-  const analysis::HorizonOptions options{c.observerHeight, std::numeric_limits<double>::infinity()};
+  analysis::HorizonOptions options{c.observerHeight, std::numeric_limits<double>::infinity()};
   std::vector<analysis::Point2> points;
-  if (m == HorizonMethod::Walk) {
+  if (isWalk(m)) {
     const Placement& p = hf.placement();
     for (const analysis::Point2& cell : cells) points.push_back({p.x0 + cell.x * p.dx, p.y0 + cell.y * p.dy});
   }
   resetPeakResident();
   const auto t0 = std::chrono::steady_clock::now();
-  if (m == HorizonMethod::Walk) {
-    run.angles = analysis::horizon(hf, az, points, options);
+  if (isWalk(m)) {
+    analysis::detail::WalkLevers levers;
+    levers.lookFirst = m != HorizonMethod::WalkNoLookFirst;
+    if (m == HorizonMethod::WalkAccurate) options.accuracy = c.accuracy * M_PI / 180;
+    run.angles = analysis::detail::horizon(hf, az, points, options, levers);
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     run.structureBytes = hf.sampleBytes() + analysis::detail::HorizonWalker(hf).bytes();
   } else {
@@ -124,7 +135,8 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
     row.queries = cells.size() * az.size();
     for (int threads : c.threads) {
       const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
-      std::vector<std::vector<double>> seconds(std::size(kMethods)), ratios(std::size(kMethods));
+      std::vector<std::vector<double>> seconds(std::size(kMethods)), ratios(std::size(kMethods)),
+          accurateRatios(std::size(kMethods));
       std::vector<Run> first(std::size(kMethods));
       for (int round = 0; round < c.rounds; ++round) {
         std::vector<double> t(std::size(kMethods));
@@ -137,7 +149,10 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
           seconds[m].push_back(run.seconds);
           if (round == 0) first[m] = std::move(run);
         }
-        for (size_t m = 0; m < std::size(kMethods); ++m) ratios[m].push_back(t[m] / t[0]);
+        for (size_t m = 0; m < std::size(kMethods); ++m) {
+          ratios[m].push_back(t[m] / t[0]);
+          accurateRatios[m].push_back(t[m] / t[2]);  // kMethods[2]: walk-accurate
+        }
       }
       for (size_t m = 0; m < std::size(kMethods); ++m) {
         HorizonMethodFigures f;
@@ -145,6 +160,7 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
         f.threads = threads;
         f.seconds = median(seconds[m]);
         f.walkSpeedup = median(ratios[m]);
+        f.accurateSpeedup = median(accurateRatios[m]);
         f.raysPerQuery = double(first[m].rays) / double(row.queries);
         f.structureBytes = first[m].structureBytes;
         f.peakRssBytes = first[m].peakRss;
@@ -171,13 +187,15 @@ void writeHorizonCompareMarkdown(std::ostream& out, const HorizonCompareConfig& 
       c.azimuths, c.observerHeight, c.accuracy, c.rounds);
   for (const HorizonCompareRow& r : rows) {
     out << fmt::format("### {} ({} x {}, {}): {} queries\n\n", r.terrain, r.nx, r.ny, r.description, r.queries);
-    out << "| method | threads | time s | Mqueries/s | walk's speed over it | rays a query | kept MiB | peak RSS "
-           "MiB | max error deg | mean error deg |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    out << "| method | threads | time s | Mqueries/s | walk's speed over it | walk-accurate's speed over it | rays a "
+           "query | kept MiB | peak RSS MiB | max error deg | mean error deg "
+           "|\n|---|---|---|---|---|---|---|---|---|---|---|"
+           "\n";
     for (const HorizonMethodFigures& f : r.methods)
-      out << fmt::format("| {} | {} | {:.2f} | {:.3f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | {:.3g} | {:.3g} |\n",
-                         f.method, f.threads, f.seconds, double(r.queries) / f.seconds / 1e6, f.walkSpeedup,
-                         f.raysPerQuery, double(f.structureBytes) / (1 << 20), double(f.peakRssBytes) / (1 << 20),
-                         f.maxErrorDeg, f.meanErrorDeg);
+      out << fmt::format(
+          "| {} | {} | {:.2f} | {:.3f} | {:.2f} | {:.2f} | {:.1f} | {:.1f} | {:.0f} | {:.3g} | {:.3g} |\n", f.method,
+          f.threads, f.seconds, double(r.queries) / f.seconds / 1e6, f.walkSpeedup, f.accurateSpeedup, f.raysPerQuery,
+          double(f.structureBytes) / (1 << 20), double(f.peakRssBytes) / (1 << 20), f.maxErrorDeg, f.meanErrorDeg);
     out << "\n";
   }
 }

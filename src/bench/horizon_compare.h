@@ -1,5 +1,6 @@
 // hf_bench --horizon, issue 22's side by side: the horizon from every sample but the outer ring (or from
-// --horizon-points of them) in --azimuths even azimuths, by hfembree's exact walk and by HORAYZON's two
+// --horizon-points of them) in --azimuths even azimuths, by hfembree's walk (exact; without its look-first
+// lever; and to the bisection's accuracy, HorizonOptions::accuracy) and by HORAYZON's two
 // methods with occlusion rays to 0.25 degrees (bisection on the elevation angle; and its default, the
 // search from the previous azimuth's horizon), each through the heightfield geometry and through Embree's
 // triangle mesh of the same triangles (robust mode). Rounds alternate the methods (their order rotating), so
@@ -28,19 +29,20 @@ struct HorizonCompareConfig {
   int rounds = 5;
   std::vector<int> threads;
   double observerHeight = 0.1;  // HORAYZON's ray origin above the ground
-  double accuracy = 0.25;       // degrees, the bisection's
+  double accuracy = 0.25;       // degrees, the bisection's and walk-accurate's
   uint64_t seed = 1;
   std::function<void(const std::string&)> log = [](const std::string&) {};
 };
 
 struct HorizonMethodFigures {
-  std::string method;  // walk, bisect-dda, bisect-mesh, guess-dda, guess-mesh
+  std::string method;  // walk, walk-nolookfirst, walk-accurate, bisect-dda, bisect-mesh, guess-dda, guess-mesh
   int threads = 0;
-  double seconds = 0;         // median over the rounds
-  double walkSpeedup = 0;     // median of this method's time over the walk's, round by round (1 for the walk)
-  double raysPerQuery = 0;    // occlusion rays (0 for the walk)
-  size_t structureBytes = 0;  // kept for the queries
-  int64_t peakRssBytes = 0;   // the process's peak while the method ran (first round)
+  double seconds = 0;          // median over the rounds
+  double walkSpeedup = 0;      // median of this method's time over the walk's, round by round (1 for the walk)
+  double accurateSpeedup = 0;  // the same over walk-accurate's
+  double raysPerQuery = 0;     // occlusion rays (0 for the walk)
+  size_t structureBytes = 0;   // kept for the queries
+  int64_t peakRssBytes = 0;    // the process's peak while the method ran (first round)
   double maxErrorDeg = 0, meanErrorDeg = 0;  // against the walk
   std::string error;                         // what stopped it (e.g. out of memory), empty if measured
 };

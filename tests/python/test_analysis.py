@@ -79,6 +79,21 @@ def test_horizon_is_exact_at_every_sample_and_at_points(height, reach):
             assert abs(got[n, k] - _exact_horizon(h, 10.0, 7.5, X, Y, z0, a, reach)) < 1e-5
 
 
+def test_an_accuracy_leaves_each_angle_at_most_that_far_below_the_exact_one():
+    h = _terrain(40, 33, 5)
+    hf = hfembree.Heightfield(h, dx=10.0, dy=7.5)
+    for acc in (0.25 * np.pi / 180, 2 * np.pi / 180):
+        got = hfembree.horizon(hf, AZ, accuracy=acc)
+        for j in range(0, 33, 2):
+            for i in range(0, 40, 2):
+                for k, a in enumerate(AZ):
+                    exact = _exact_horizon(h, 10.0, 7.5, i, j, h[j, i], a)
+                    assert exact - acc - 1e-5 <= got[j, i, k] <= exact + 1e-5, (i, j, k)
+        svf = hfembree.sky_view_factor(hf, AZ, accuracy=acc)
+        exact_svf = hfembree.sky_view_factor(hf, AZ)
+        assert np.all(svf >= exact_svf - 1e-6) and np.all(svf <= exact_svf + 2 * acc)
+
+
 def test_results_follow_the_grid_orientation():
     # A wall along the north edge (the last row, y largest): seen from the south it rises at azimuth 0
     # (north), not at pi (south).
@@ -149,6 +164,8 @@ def test_bad_arguments_raise_value_errors_naming_them():
         (lambda: hfembree.horizon(hf, AZ, points=[[np.nan, 1]]), "points[0]"),
         (lambda: hfembree.horizon(hf, AZ, height=np.nan), "height"),
         (lambda: hfembree.horizon(hf, AZ, max_distance=-1), "max_distance"),
+        (lambda: hfembree.horizon(hf, AZ, accuracy=-0.01), "accuracy"),
+        (lambda: hfembree.sky_view_factor(hf, AZ, accuracy=np.nan), "accuracy"),
         (lambda: hfembree.sky_view_factor(hf, AZ, model="tilted"), "model"),
         (lambda: hfembree.sun_shadow(hf, [0, 1], [0.1]), "elevation"),
         (lambda: hfembree.sun_shadow(hf, 0.0, 2.0), "elevation"),

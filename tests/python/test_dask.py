@@ -55,6 +55,15 @@ def test_tiled_equals_untiled(client):
         np.testing.assert_array_equal(shade[clear], hfembree.sun_shadow(hf, AZ, el, max_distance=reach)[clear])
         one = hd.sun_shadow(heights, AZ[0], el[0], **kw).compute()
         np.testing.assert_array_equal(one[clear[0]], shade[0][clear[0]])
+    # With an accuracy, each tiled angle is within it below the exact one (the tiles' hierarchies differ
+    # from the whole grid's, so not bit for bit).
+    acc = 0.25 * np.pi / 180
+    exact = hfembree.horizon(hf, AZ, max_distance=1500.0)
+    loose = hd.horizon(heights, AZ, max_distance=1500.0, dx=DX, dy=DY, accuracy=acc).compute()
+    assert np.all(loose <= exact + 1e-6) and np.all(loose >= exact - acc - 1e-6)
+    svf = hd.sky_view_factor(heights, AZ, max_distance=1500.0, dx=DX, dy=DY, accuracy=acc).compute()
+    svf_exact = hfembree.sky_view_factor(hf, AZ, max_distance=1500.0)
+    assert np.all(svf >= svf_exact - 1e-6) and np.all(svf <= svf_exact + 2 * acc)
     # A halo wider than the chunks: they are widened, the result is the same.
     close(hd.horizon(da.from_array(h, chunks=(20, 25)), AZ, max_distance=900.0, dx=DX, dy=DY).compute(),
           hfembree.horizon(hf, AZ, max_distance=900.0))
@@ -91,6 +100,8 @@ def test_a_bad_tile_is_an_error_naming_it(client):
         hd.horizon(da.from_array(h, chunks=(60, 50)), AZ, max_distance=100.0, dx=DX, dy=DY).compute()
     with pytest.raises(ValueError, match="max_distance must be a finite distance"):
         hd.horizon(da.from_array(h, chunks=(60, 50)), AZ, max_distance=np.inf)
+    with pytest.raises(ValueError, match="accuracy must be in"):
+        hd.sky_view_factor(da.from_array(h, chunks=(60, 50)), AZ, max_distance=100.0, accuracy=-1.0)
     with pytest.raises(ValueError, match="heights must be a 2-D dask array"):
         hd.sky_view_factor(h, AZ, max_distance=100.0)
 
