@@ -295,8 +295,10 @@ TEST(SkyViewFactor, WithAnAccuracyIsWithinItsBoundOfTheExactOne) {
 
 // ---- windows ----
 
-// A window's results are the whole grid's at its samples, bit for bit (the same walks from the same
-// samples), for all three analyses; edges of the window at the grid's edges and inside it.
+// A window's results are the whole grid's at its samples, for all three analyses; edges of the window at
+// the grid's edges and inside it. The same walks from the same samples, but at the window's edges each
+// starts from other neighbours' maxima (TangentSearch::lookBeside): equal to double rounding, so the
+// float angles to an ulp, and the masks but where the sun is within that of the horizon.
 TEST(Analysis, AWindowGivesTheWholeGridsResultsAtItsSamples) {
   const Heightfield hf = cliffs(37, 5);
   const std::vector<double> az = evenAzimuths(7, 0.2);
@@ -305,6 +307,7 @@ TEST(Analysis, AWindowGivesTheWholeGridsResultsAtItsSamples) {
   const std::vector<float> h = analysis::horizonAtSamples(hf, az, o);
   const std::vector<float> svf = analysis::skyViewFactor(hf, az, analysis::SkyViewModel::SlopeAware, o);
   const std::vector<uint8_t> sun = analysis::sunShadow(hf, az, sunEl, o);
+  constexpr double kUlps = 1e-6;  // a few float ulps of an angle or a factor up to pi/2
   for (const analysis::SampleWindow w : {analysis::SampleWindow{0, 0, 37, 37}, analysis::SampleWindow{5, 9, 20, 11},
                                          analysis::SampleWindow{36, 0, 1, 37}, analysis::SampleWindow{0, 30, 37, 7}}) {
     const std::vector<float> hw = analysis::horizonAtSamples(hf, az, o, w);
@@ -316,10 +319,12 @@ TEST(Analysis, AWindowGivesTheWholeGridsResultsAtItsSamples) {
     for (uint32_t j = 0; j < w.ny; ++j)
       for (uint32_t i = 0; i < w.nx; ++i) {
         const size_t whole = size_t(w.j0 + j) * hf.nx() + (w.i0 + i), in = size_t(j) * w.nx + i;
-        ASSERT_EQ(svfw[in], svf[whole]) << i << ", " << j;
+        ASSERT_NEAR(svfw[in], svf[whole], kUlps) << i << ", " << j;
         for (size_t k = 0; k < az.size(); ++k) {
-          ASSERT_EQ(hw[in * az.size() + k], h[whole * az.size() + k]);
-          ASSERT_EQ(sunw[k * w.nx * w.ny + in], sun[k * hf.sampleCount() + whole]);
+          const float angle = h[whole * az.size() + k];
+          ASSERT_NEAR(hw[in * az.size() + k], angle, kUlps);
+          if (std::abs(angle - sunEl[k]) > kUlps)
+            ASSERT_EQ(sunw[k * w.nx * w.ny + in], sun[k * hf.sampleCount() + whole]);
         }
       }
   }

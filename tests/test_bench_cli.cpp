@@ -149,7 +149,7 @@ TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
   }
 }
 
-// --horizon: a row for each method, the walk without its look-first lever equal to the walk to float
+// --horizon: a row for each method, the walk without either look-first lever equal to the walk to float
 // rounding, and walk-accurate and the bisections within their 0.25 degrees of the exact walk (whose own
 // exactness test_analysis checks against the oracle); with other modes it is an error.
 TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
@@ -158,7 +158,8 @@ TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
       << output();
   const std::string out = last_.out;
   EXPECT_NE(out.find("### fbm40 (40 x 40, fBm, 30 m a sample, float): 11552 queries"), std::string::npos) << out;
-  for (const std::string method : {"walk", "walk-nolookfirst", "walk-accurate", "bisect-dda", "bisect-mesh"}) {
+  for (const std::string method :
+       {"walk", "walk-accurate", "walk-nolookfirst", "walk-nolookbeside", "bisect-dda", "bisect-mesh"}) {
     const size_t row = out.find(std::string("| ") + method + " | 1 | ");
     ASSERT_NE(row, std::string::npos) << method << "\n" << out;
     std::vector<std::string> cells;
@@ -166,7 +167,11 @@ TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
     for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
     ASSERT_EQ(cells.size(), 12u) << out;
     const double maxError = std::stod(cells[10]);
-    EXPECT_LE(maxError, method == "walk" ? 0.0 : method == "walk-nolookfirst" ? 1e-5 : 0.25) << method << "\n" << out;
+    EXPECT_LE(maxError, method == "walk"                  ? 0.0
+                        : method.find("walk-nolook") == 0 ? 1e-5
+                                                          : 0.25)
+        << method << "\n"
+        << out;
   }
   const hfe::util::ChildResult r = run({"--horizon", "--targets"});
   EXPECT_TRUE(r.exited() && r.exitCode() != 0) << r.describe();

@@ -23,15 +23,11 @@ std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azi
   const HorizonWalker walker(hf);
   std::vector<float> out(points.size() * dirs.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-    TangentSearch search = searchFor(options);
+    NeighbourWalks walks(walker, options, dirs.size(), levers);
     for (size_t k = r.begin(); k != r.end(); ++k) {
       const double z0 = walker.surface(cells[k].x, cells[k].y) + options.observerHeight;
-      for (size_t a = 0; a < dirs.size(); ++a) {
-        const TangentFound f =
-            walker.maxTangent(cells[k].x, cells[k].y, z0, dirs[a].sin, dirs[a].cos, options.maxDistance, search);
-        out[k * dirs.size() + a] = elevation(f.tangent);
-        if (levers.lookFirst) search.lookFirst = f.distance;
-      }
+      for (size_t a = 0; a < dirs.size(); ++a)
+        out[k * dirs.size() + a] = elevation(walks.maxTangent(cells[k].x, cells[k].y, z0, a, dirs[a].sin, dirs[a].cos));
     }
   });
   return out;
@@ -52,17 +48,13 @@ std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<dou
   const HorizonWalker walker(hf);
   std::vector<float> out(size_t(w.nx) * w.ny * dirs.size());
   tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
-    detail::TangentSearch search = detail::searchFor(options);
+    detail::NeighbourWalks walks(walker, options, dirs.size());
     for (uint32_t j = rows.begin(); j != rows.end(); ++j)
       for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z0 = double(hf.height(i, j)) + options.observerHeight;
         float* o = &out[(size_t(j - w.j0) * w.nx + (i - w.i0)) * dirs.size()];
-        for (size_t a = 0; a < dirs.size(); ++a) {
-          const detail::TangentFound f =
-              walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance, search);
-          o[a] = detail::elevation(f.tangent);
-          search.lookFirst = f.distance;
-        }
+        for (size_t a = 0; a < dirs.size(); ++a)
+          o[a] = detail::elevation(walks.maxTangent(i, j, z0, a, dirs[a].sin, dirs[a].cos));
       }
   });
   return out;

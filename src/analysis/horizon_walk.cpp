@@ -178,8 +178,8 @@ TangentFound HorizonWalker::maxTangent(double X, double Y, double z0, double sin
     Walk<decltype(samples)> w{g, samples, hf_.nx(), hf_.ny(), X, Y, ux, uy, z0, search.floor, search.stopAbove};
     w.rux = 1 / ux, w.ruy = 1 / uy;
     w.tanAccuracy = search.tanAccuracy, w.pruneAbove = search.floor;
-    const double first = search.lookFirst;
-    if (first > 0 && first < end) w.consider(first, surface(X + first * ux, Y + first * uy));
+    for (const double first : {search.lookFirst, search.lookBeside})
+      if (first > 0 && first < end) w.consider(first, surface(X + first * ux, Y + first * uy));
     // Without block levels (up to 32 cells a side), every crossing; then the end of the line, the grid's
     // edge (whose crossing rounding may put just outside the last range) or the end of a shorter reach.
     if (!w.stopped) {
@@ -194,6 +194,22 @@ TangentFound HorizonWalker::maxTangent(double X, double Y, double z0, double sin
   if (hf_.isQuantized())
     return walk(Uint16Samples{hf_.quantizedSamples(), hf_.quantization().offset, hf_.quantization().scale});
   return walk(FloatSamples{hf_.heights()});
+}
+
+NeighbourWalks::NeighbourWalks(const HorizonWalker& walker, const HorizonOptions& options, size_t azimuths,
+                               const WalkLevers& levers)
+    : walker_(walker),
+      maxDistance_(options.maxDistance),
+      levers_(levers),
+      search_(searchFor(options)),
+      beside_(azimuths, 0.0) {}
+
+double NeighbourWalks::maxTangent(double X, double Y, double z0, size_t a, double sinAzimuth, double cosAzimuth) {
+  if (levers_.lookBeside) search_.lookBeside = beside_[a];
+  const TangentFound f = walker_.maxTangent(X, Y, z0, sinAzimuth, cosAzimuth, maxDistance_, search_);
+  if (levers_.lookFirst) search_.lookFirst = f.distance;
+  beside_[a] = f.distance;
+  return f.tangent;
 }
 
 }  // namespace hfe::analysis::detail

@@ -26,10 +26,11 @@ struct TangentSearch {
   // The tangent of the angle the result may lie below the exact horizon's (HorizonOptions::accuracy): a
   // block is skipped where it cannot beat the best so far by more than that angle.
   double tanAccuracy = 0;
-  // A distance whose surface point is taken first, before any block: where a neighbouring walk (the
-  // previous azimuth, the previous point) found its maximum. Any point of the line is a lower bound of the
-  // answer, so a good one only skips blocks sooner; 0 (or beyond reach) for none.
-  double lookFirst = 0;
+  // Distances whose surface points are taken first, before any block: where neighbouring walks found
+  // their maxima (the previous azimuth's from this point, the previous point's in this azimuth). Any point
+  // of the line is a lower bound of the answer, so a good one only skips blocks sooner; 0 (or beyond
+  // reach) for none.
+  double lookFirst = 0, lookBeside = 0;
 };
 
 // The search HorizonOptions ask for (checked): their accuracy.
@@ -62,10 +63,29 @@ class HorizonWalker {
   hfe::detail::Hierarchy hierarchy_;
 };
 
-// The walks an analysis makes in turn: each starts from where the one before found its maximum
-// (TangentSearch::lookFirst), unless a lever turns that off.
+// Where the walks an analysis makes start (TangentSearch::lookFirst, lookBeside), unless a lever turns it
+// off.
 struct WalkLevers {
-  bool lookFirst = true;  // off: hf_bench --horizon's walk-nolookfirst
+  bool lookFirst = true;   // the previous azimuth's maximum; off: hf_bench --horizon's walk-nolookfirst
+  bool lookBeside = true;  // the previous point's in this azimuth; off: walk-nolookbeside
+};
+
+// The walks from one point after another (neighbours, as a row of samples), each in every azimuth, each
+// started where the previous azimuth's walk from this point and the previous point's walk in this azimuth
+// found their maxima, as the levers allow. One per thread.
+class NeighbourWalks {
+ public:
+  NeighbourWalks(const HorizonWalker& walker, const HorizonOptions& options, size_t azimuths,
+                 const WalkLevers& levers = {});
+  // The largest tangent from (X, Y) in azimuth a of those the constructor was given.
+  double maxTangent(double X, double Y, double z0, size_t a, double sinAzimuth, double cosAzimuth);
+
+ private:
+  const HorizonWalker& walker_;
+  double maxDistance_;
+  WalkLevers levers_;
+  TangentSearch search_;
+  std::vector<double> beside_;  // each azimuth's maximum's distance from the previous point
 };
 
 // horizon() with its levers given: the public one is this with the defaults.

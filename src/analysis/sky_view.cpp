@@ -44,7 +44,7 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
   const uint32_t nx = hf.nx(), ny = hf.ny();
   std::vector<float> out(size_t(w.nx) * w.ny);
   tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
-    detail::TangentSearch search = detail::searchFor(options);
+    detail::NeighbourWalks walks(walker, options, dirs.size());
     for (uint32_t j = rows.begin(); j != rows.end(); ++j)
       for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
         const double z = hf.height(i, j), z0 = z + options.observerHeight;
@@ -57,10 +57,7 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
         const double nx_ = -gx / norm, ny_ = -gy / norm, nz = 1 / norm;
         double sum = 0;
         for (size_t a = 0; a < dirs.size(); ++a) {
-          const detail::TangentFound f =
-              walker.maxTangent(i, j, z0, dirs[a].sin, dirs[a].cos, options.maxDistance, search);
-          search.lookFirst = f.distance;
-          const double h = std::atan(f.tangent);
+          const double h = std::atan(walks.maxTangent(i, j, z0, a, dirs[a].sin, dirs[a].cos));
           if (model == SkyViewModel::Flat) {
             const double c = std::cos(std::max(h, 0.0));
             sum += weights[a] * c * c;

@@ -19,19 +19,37 @@
 namespace hfe::bench {
 namespace {
 
-// walk: exact, the shipped levers; walk-nolookfirst: its ablation (each walk from scratch); walk-accurate:
-// the shipped walk to the bisection's accuracy (HorizonOptions::accuracy), the like-for-like one.
-enum class HorizonMethod { Walk, WalkNoLookFirst, WalkAccurate, BisectDda, BisectMesh, GuessDda, GuessMesh };
-constexpr HorizonMethod kMethods[] = {
-    HorizonMethod::Walk,       HorizonMethod::WalkNoLookFirst, HorizonMethod::WalkAccurate, HorizonMethod::BisectDda,
-    HorizonMethod::BisectMesh, HorizonMethod::GuessDda,        HorizonMethod::GuessMesh};
+// walk: exact, the shipped levers; walk-accurate: the same to the bisection's accuracy
+// (HorizonOptions::accuracy), the like-for-like one; walk-nolookfirst, walk-nolookbeside: the exact walk
+// without one of its levers (each walk from scratch, or not from the previous point's maximum).
+enum class HorizonMethod {
+  Walk,
+  WalkAccurate,
+  WalkNoLookFirst,
+  WalkNoLookBeside,
+  BisectDda,
+  BisectMesh,
+  GuessDda,
+  GuessMesh
+};
+constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk,
+                                      HorizonMethod::WalkAccurate,
+                                      HorizonMethod::WalkNoLookFirst,
+                                      HorizonMethod::WalkNoLookBeside,
+                                      HorizonMethod::BisectDda,
+                                      HorizonMethod::BisectMesh,
+                                      HorizonMethod::GuessDda,
+                                      HorizonMethod::GuessMesh};
+constexpr size_t kAccurate = 1;  // kMethods[kAccurate] is walk-accurate
 bool isWalk(HorizonMethod m) {
-  return m == HorizonMethod::Walk || m == HorizonMethod::WalkNoLookFirst || m == HorizonMethod::WalkAccurate;
+  return m == HorizonMethod::Walk || m == HorizonMethod::WalkAccurate || m == HorizonMethod::WalkNoLookFirst ||
+         m == HorizonMethod::WalkNoLookBeside;
 }
 const char* methodName(HorizonMethod m) {
   switch (m) {
     case HorizonMethod::Walk: return "walk";
     case HorizonMethod::WalkNoLookFirst: return "walk-nolookfirst";
+    case HorizonMethod::WalkNoLookBeside: return "walk-nolookbeside";
     case HorizonMethod::WalkAccurate: return "walk-accurate";
     case HorizonMethod::BisectDda: return "bisect-dda";
     case HorizonMethod::BisectMesh: return "bisect-mesh";
@@ -82,6 +100,7 @@ Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>&
   if (isWalk(m)) {
     analysis::detail::WalkLevers levers;
     levers.lookFirst = m != HorizonMethod::WalkNoLookFirst;
+    levers.lookBeside = m != HorizonMethod::WalkNoLookBeside;
     if (m == HorizonMethod::WalkAccurate) options.accuracy = c.accuracy * M_PI / 180;
     run.angles = analysis::detail::horizon(hf, az, points, options, levers);
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -151,7 +170,7 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
         }
         for (size_t m = 0; m < std::size(kMethods); ++m) {
           ratios[m].push_back(t[m] / t[0]);
-          accurateRatios[m].push_back(t[m] / t[2]);  // kMethods[2]: walk-accurate
+          accurateRatios[m].push_back(t[m] / t[kAccurate]);
         }
       }
       for (size_t m = 0; m < std::size(kMethods); ++m) {

@@ -1,6 +1,6 @@
 // hf_bench --horizon, issue 22's side by side: the horizon from every sample but the outer ring (or from
-// --horizon-points of them) in --azimuths even azimuths, by hfembree's walk (exact; without its look-first
-// lever; and to the bisection's accuracy, HorizonOptions::accuracy) and by HORAYZON's two
+// --horizon-points of them) in --azimuths even azimuths, by hfembree's walk (exact; to the bisection's
+// accuracy, HorizonOptions::accuracy; and exact without each of its two look-first levers) and by HORAYZON's two
 // methods with occlusion rays to 0.25 degrees (bisection on the elevation angle; and its default, the
 // search from the previous azimuth's horizon), each through the heightfield geometry and through Embree's
 // triangle mesh of the same triangles (robust mode). Rounds alternate the methods (their order rotating), so
@@ -35,7 +35,8 @@ struct HorizonCompareConfig {
 };
 
 struct HorizonMethodFigures {
-  std::string method;  // walk, walk-nolookfirst, walk-accurate, bisect-dda, bisect-mesh, guess-dda, guess-mesh
+  std::string method;  // walk, walk-accurate, walk-nolookfirst, walk-nolookbeside, bisect-dda, bisect-mesh,
+                       // guess-dda, guess-mesh
   int threads = 0;
   double seconds = 0;          // median over the rounds
   double walkSpeedup = 0;      // median of this method's time over the walk's, round by round (1 for the walk)

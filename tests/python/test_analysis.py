@@ -137,19 +137,26 @@ def test_sun_shadow_series_agrees_with_the_horizon():
 
 
 def test_a_window_gives_the_whole_grids_results_at_its_samples():
+    """To double rounding (at a window's edges the walks start from other neighbours' maxima): angles and
+    factors to a few float ulps, masks but where the sun is within that of the horizon."""
     hf = hfembree.Heightfield(_terrain(23, 19, 4), dx=3.0, dy=2.0)
     az, el = AZ[:4], np.array([0.1, 0.2, 0.05, 0.3])
     whole = (hfembree.horizon(hf, az, max_distance=20.0), hfembree.sky_view_factor(hf, az, max_distance=20.0),
              hfembree.sun_shadow(hf, az, el, max_distance=20.0), hfembree.sun_shadow(hf, 0.5, 0.1))
+    clear = np.moveaxis(np.abs(whole[0] - el) > 1e-6, -1, 0)
+    clear_one = np.abs(hfembree.horizon(hf, [0.5])[:, :, 0] - 0.1) > 1e-6
     for i0, j0, nx, ny in ((0, 0, 23, 19), (3, 4, 10, 7), (22, 0, 1, 19)):
         rows, cols = slice(j0, j0 + ny), slice(i0, i0 + nx)
         w = (i0, j0, nx, ny)
-        np.testing.assert_array_equal(hfembree.horizon(hf, az, max_distance=20.0, window=w), whole[0][rows, cols])
-        np.testing.assert_array_equal(hfembree.sky_view_factor(hf, az, max_distance=20.0, window=w),
-                                      whole[1][rows, cols])
-        np.testing.assert_array_equal(hfembree.sun_shadow(hf, az, el, max_distance=20.0, window=w),
-                                      whole[2][:, rows, cols])
-        np.testing.assert_array_equal(hfembree.sun_shadow(hf, 0.5, 0.1, window=w), whole[3][rows, cols])
+        np.testing.assert_allclose(hfembree.horizon(hf, az, max_distance=20.0, window=w), whole[0][rows, cols],
+                                   rtol=0, atol=1e-6)
+        np.testing.assert_allclose(hfembree.sky_view_factor(hf, az, max_distance=20.0, window=w),
+                                   whole[1][rows, cols], rtol=0, atol=1e-6)
+        c = clear[:, rows, cols]
+        np.testing.assert_array_equal(hfembree.sun_shadow(hf, az, el, max_distance=20.0, window=w)[c],
+                                      whole[2][:, rows, cols][c])
+        c = clear_one[rows, cols]
+        np.testing.assert_array_equal(hfembree.sun_shadow(hf, 0.5, 0.1, window=w)[c], whole[3][rows, cols][c])
 
 
 def test_bad_arguments_raise_value_errors_naming_them():
