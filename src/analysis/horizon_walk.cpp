@@ -115,12 +115,48 @@ struct Walk {
     const double rise = double(g.ranges[l][2 * (size_t(bj) * g.blocksX[l] + bi) + 1]) - z0;
     if (rise <= pruneAbove * (rise > 0 ? a : b)) return;  // -inf * 0 is NaN: descend
     if (l == 1) return crossings(a, b);
-    const int f = g.shift[l] - g.shift[l - 1];
-    level(l - 1, bi << f, std::min(g.blocksX[l - 1], (bi + 1) << f), bj << f, std::min(g.blocksY[l - 1], (bj + 1) << f),
-          a, b);
+    children(l - 1, bi << 1, bj << 1, a, b);  // each level's blocks twice as wide as the one below
   }
 
-  // The blocks of level l in [i0, i1) x [j0, j1) that the line meets for s in [s0, s1], in order.
+  // The children of a block, (ci, cj) to (ci + 1, cj + 1) of level l (those inside the grid), that the
+  // line meets for s in [a, b], in order: it moves to the other column where it crosses the vertical
+  // midline, to the other row at the horizontal one (a quadtree's walk: no DDA to set up for two steps).
+  void children(int l, uint32_t ci, uint32_t cj, double a, double b) {
+    const double size = double(uint32_t(1) << g.shift[l]);
+    uint32_t qx = 0, qy = 0;      // the child the line is in
+    double tx = kInf, ty = kInf;  // where it moves to the other column, row, within (a, b)
+    if (ci + 1 < g.blocksX[l]) {
+      const double xm = (ci + 1) * size;
+      if (ux != 0) {
+        const double sx = (xm - px) * rux;
+        qx = (sx > a) == (ux < 0);  // before the midline it is on the side it comes from; on it, ahead
+        if (sx > a && sx < b) tx = sx;
+      } else {
+        qx = px >= xm;
+      }
+    }
+    if (cj + 1 < g.blocksY[l]) {
+      const double ym = (cj + 1) * size;
+      if (uy != 0) {
+        const double sy = (ym - py) * ruy;
+        qy = (sy > a) == (uy < 0);
+        if (sy > a && sy < b) ty = sy;
+      } else {
+        qy = py >= ym;
+      }
+    }
+    for (double s = a;;) {
+      const double next = std::min(std::min(tx, ty), b);
+      block(l, ci + qx, cj + qy, s, next);
+      if (stopped || next >= b) return;
+      if (tx <= next) qx ^= 1, tx = kInf;
+      if (ty <= next) qy ^= 1, ty = kInf;
+      s = next;
+    }
+  }
+
+  // The blocks of level l in [i0, i1) x [j0, j1) that the line meets for s in [s0, s1], in order: the top
+  // level's, a 2D DDA.
   void level(int l, uint32_t i0, uint32_t i1, uint32_t j0, uint32_t j1, double s0, double s1) {
     const double size = double(uint32_t(1) << g.shift[l]);
     // The block the line enters at s0: on a block line, the one ahead.
