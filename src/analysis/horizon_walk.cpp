@@ -66,11 +66,15 @@ struct Walk {
   // comes first in the next block, whose a is this b.
   void crossings(double a, double b) {
     const int64_t lastX = int64_t(nx - 1), lastY = int64_t(ny) - 1;
+    int64_t lo, hi;
+    // The integers between p + a u and p + b u.
+    const auto range = [&](double p, double u) {
+      const double p0 = p + a * u, p1 = p + b * u;
+      lo = ceilToInt(std::min(p0, p1)), hi = floorToInt(std::max(p0, p1));
+    };
     if (ux != 0) {  // X = i: between samples (i, j) and (i, j+1)
-      const double p0 = px + a * ux, p1 = px + b * ux;
-      const int64_t lo = std::max<int64_t>(ceilToInt(std::min(p0, p1)), 0);
-      const int64_t hi = floorToInt(std::max(p0, p1));
-      for (int64_t i = lo; i <= hi; ++i) {
+      range(px, ux);
+      for (int64_t i = std::max<int64_t>(lo, 0); i <= hi; ++i) {
         const double s = (double(i) - px) * rux, Y = py + s * uy;
         const int64_t j = std::min(int64_t(std::max(Y, 0.0)), lastY - 1);
         const size_t k = size_t(j) * nx + size_t(std::min(i, lastX));
@@ -79,10 +83,8 @@ struct Walk {
       }
     }
     if (uy != 0) {  // Y = j: between samples (i, j) and (i+1, j)
-      const double p0 = py + a * uy, p1 = py + b * uy;
-      const int64_t lo = std::max<int64_t>(ceilToInt(std::min(p0, p1)), 0);
-      const int64_t hi = floorToInt(std::max(p0, p1));
-      for (int64_t j = lo; j <= hi; ++j) {
+      range(py, uy);
+      for (int64_t j = std::max<int64_t>(lo, 0); j <= hi; ++j) {
         const double s = (double(j) - py) * ruy, X = px + s * ux;
         const int64_t i = std::min(int64_t(std::max(X, 0.0)), lastX - 1);
         const size_t k = size_t(std::min(j, lastY)) * nx + size_t(i);
@@ -92,8 +94,7 @@ struct Walk {
     }
     if (ux != uy) {  // X - Y = k: the diagonal of cell (i, i - k), from (i, j) to (i+1, j+1)
       const double d = px - py, ud = ux - uy, rud = 1 / ud;
-      const double p0 = d + a * ud, p1 = d + b * ud;
-      const int64_t lo = ceilToInt(std::min(p0, p1)), hi = floorToInt(std::max(p0, p1));
+      range(d, ud);
       for (int64_t kd = lo; kd <= hi; ++kd) {
         const double s = (double(kd) - d) * rud, X = px + s * ux;
         // The cells whose diagonal is X - Y = k: i in [k, k + ny - 2] and in [0, nx - 2]. None past the
