@@ -107,7 +107,7 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
       "azimuths by the exact walk, and by HORAYZON's bisection with occlusion rays (to 0.25 degrees) through the "
       "heightfield geometry and through Embree's triangle mesh (robust mode); --repeats rounds rotating the order, at "
       "each --threads count: time, "
-      "the walk's speed over each, rays a query, memory kept and peak RSS, error against the walk. On "
+      "the walk's speed over each, rays a query, memory kept and the rise of peak RSS, error against the walk. On "
       "--terrain files in their own units (default SHARED/dem/N44W072.hgt) and --fbm sizes at 30 m a sample. "
       "Markdown on stdout");
   app.add_option("--azimuths", o->azimuths, "--horizon: even azimuths (default 32)")

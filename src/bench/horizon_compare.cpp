@@ -96,6 +96,7 @@ Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>&
     for (const analysis::Point2& cell : cells) points.push_back({p.x0 + cell.x * p.dx, p.y0 + cell.y * p.dy});
   }
   resetPeakResident();
+  const int64_t residentAtStart = residentBytes();
   const auto t0 = std::chrono::steady_clock::now();
   if (isWalk(m)) {
     analysis::detail::WalkLevers levers;
@@ -124,7 +125,7 @@ Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>&
     }
     rtcReleaseDevice(device);
   }
-  run.peakRss = peakResidentBytes();
+  run.peakRss = peakResidentBytes() - residentAtStart;
   return run;
 }
 
@@ -207,7 +208,7 @@ void writeHorizonCompareMarkdown(std::ostream& out, const HorizonCompareConfig& 
   for (const HorizonCompareRow& r : rows) {
     out << fmt::format("### {} ({} x {}, {}): {} queries\n\n", r.terrain, r.nx, r.ny, r.description, r.queries);
     out << "| method | threads | time s | Mqueries/s | walk's speed over it | walk-accurate's speed over it | rays a "
-           "query | kept MiB | peak RSS MiB | max error deg | mean error deg "
+           "query | kept MiB | peak RSS growth MiB | max error deg | mean error deg "
            "|\n|---|---|---|---|---|---|---|---|---|---|---|"
            "\n";
     for (const HorizonMethodFigures& f : r.methods)

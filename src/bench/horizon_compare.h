@@ -7,7 +7,7 @@
 // other load falls on all alike; times are medians, the walk's speed over each method the median of the
 // ratio round by round. Each method's error is against the walk's angles (exact: test_analysis holds it
 // within 6e-8 rad of the brute-force oracle); memory is what each keeps for the query (samples and
-// hierarchy; the geometry and Embree's allocations; the mesh and its BVH) and the process's peak while it
+// hierarchy; the geometry and Embree's allocations; the mesh and its BVH) and how far the process's peak rose while it
 // runs.
 #pragma once
 
@@ -43,7 +43,8 @@ struct HorizonMethodFigures {
   double accurateSpeedup = 0;  // the same over walk-accurate's
   double raysPerQuery = 0;     // occlusion rays (0 for the walk)
   size_t structureBytes = 0;   // kept for the queries
-  int64_t peakRssBytes = 0;    // the process's peak while the method ran (first round)
+  int64_t peakRssBytes = 0;    // how far the process's peak rose above its size at the method's start
+                               // (first round: the other methods' results are held by then)
   double maxErrorDeg = 0, meanErrorDeg = 0;  // against the walk
   std::string error;                         // what stopped it (e.g. out of memory), empty if measured
 };
