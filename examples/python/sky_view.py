@@ -8,9 +8,9 @@ Writes, north at the top:
 - sky_view.png: the sky-view factor (HORAYZON's slope-aware one), 8-bit, its lowest value (to 0.05
   below) as black and 1 as white;
 - horizon_<azimuth>.png: the horizon's elevation angle in one azimuth, 0..--horizon-scale degrees as 0..255;
-- sky_view.tif and horizon_<azimuth>.tif, float32, where the input is georeferenced (SRTM tiles, named by
-  their south-west corner): each with a world file (.tfw, the pixel size and the north-west pixel's centre
-  in degrees of longitude and latitude, WGS 84), which GDAL and QGIS read as its georeferencing.
+- sky_view.tif and horizon_<azimuth>.tif, float32 GeoTIFFs, where the input is georeferenced (SRTM tiles,
+  named by their south-west corner): geographic WGS 84 (EPSG:4326), each pixel the area around its sample,
+  so that GDAL and QGIS place them as the tiles (written with tifffile, Debian's python3-tifffile).
 
 One DEM file (any format hfembree.load reads) or several .hgt tiles covering a rectangle of degrees (a
 mosaic, hfembree.dask.srtm_mosaic). The work is split into --tile x --tile chunks, each with a halo of
@@ -63,12 +63,26 @@ def write_png(path, values, lo, hi):
     hfembree.write_image(str(path), np.ascontiguousarray(pixels))
 
 
-def write_georeferenced(path, values, geo):
-    """A float32 TIFF and its world file: pixel (0, 0) is the north-west sample."""
-    hfembree.write_image(str(path), np.ascontiguousarray(values[::-1].astype(np.float32)))
+# GeoTIFF's tags and keys (GeoTIFF 1.1, OGC 19-008r4).
+MODEL_PIXEL_SCALE, MODEL_TIEPOINT, GEO_KEY_DIRECTORY = 33550, 33922, 34735
+GEO_KEYS = [1, 1, 0, 4,            # directory version 1.1.0, four keys, each (id, location 0: inline, count 1, value):
+            1024, 0, 1, 2,         # GTModelTypeGeoKey: geographic (latitude, longitude)
+            1025, 0, 1, 1,         # GTRasterTypeGeoKey: pixel is area
+            2048, 0, 1, 4326,      # GeographicTypeGeoKey: WGS 84
+            2054, 0, 1, 9102]      # GeogAngularUnitsGeoKey: degrees
+
+
+def write_geotiff(path, values, geo):
+    """A float32 GeoTIFF, row 0 north: pixel (i, j) is the area of step x step degrees around the sample
+    at (west + i step, north - j step)."""
+    import tifffile  # only for georeferenced output
+
     south, west, step = geo
     north = south + step * (values.shape[0] - 1)
-    path.with_suffix(".tfw").write_text(f"{step!r}\n0.0\n0.0\n{-step!r}\n{float(west)!r}\n{north!r}\n")
+    tifffile.imwrite(path, np.ascontiguousarray(values[::-1].astype(np.float32)), extratags=[
+        (MODEL_PIXEL_SCALE, "d", 3, (step, step, 0.0), True),
+        (MODEL_TIEPOINT, "d", 6, (0.0, 0.0, 0.0, west - step / 2, north + step / 2, 0.0), True),
+        (GEO_KEY_DIRECTORY, "H", len(GEO_KEYS), GEO_KEYS, True)])
 
 
 def main(argv=None):
@@ -122,9 +136,9 @@ def main(argv=None):
     write_png(args.output / f"{name}.png", np.degrees(hz_values), 0.0, args.horizon_scale)
     written = ["sky_view.png", f"{name}.png"]
     if geo:
-        write_georeferenced(args.output / "sky_view.tif", svf_values, geo)
-        write_georeferenced(args.output / f"{name}.tif", np.degrees(hz_values), geo)
-        written += ["sky_view.tif", f"{name}.tif (+ .tfw)"]
+        write_geotiff(args.output / "sky_view.tif", svf_values, geo)
+        write_geotiff(args.output / f"{name}.tif", np.degrees(hz_values), geo)
+        written += ["sky_view.tif", f"{name}.tif"]
     ny, nx = svf_values.shape
     print(f"{nx} x {ny} samples, {args.azimuths} azimuths, reach {args.max_distance:g} m: {seconds:.1f} s; "
           f"sky-view factor {svf_values.min():.3f}..{svf_values.max():.3f}; wrote {', '.join(written)} "

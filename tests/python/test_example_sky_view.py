@@ -1,7 +1,7 @@
 """examples/python/sky_view.py as a user runs it: on two SRTM tiles (a mosaic, georeferenced) and on one
 PNG DEM (not). Its PNGs must be the one-machine hfembree.sky_view_factor and horizon of the same terrain
-(assembled here with numpy from the files), scaled as it says; its TIFFs those values; its world files
-the tiles' degrees."""
+(assembled here with numpy from the files), scaled as it says; its TIFFs those values, georeferenced as
+GeoTIFFs in the tiles' degrees."""
 import pathlib
 import subprocess
 import sys
@@ -63,8 +63,17 @@ def test_sky_view_of_two_srtm_tiles(tmp_path):
     black = darkest(svf)
     png_equal(read(out / "sky_view.png"), np.round(255 * np.clip((svf - black) / (1 - black), 0, 1)))
     png_equal(read(out / "horizon_90.png"), np.round(255 * np.clip(hz / 45, 0, 1)))
-    world = [float(v) for v in (out / "sky_view.tfw").read_text().split()]
-    assert world == pytest.approx([3 / 3600, 0, 0, -3 / 3600, 20.0, 11.0])
+    # The GeoTIFF keys, as tifffile decodes them: WGS 84 degrees, the north-west pixel's area around 20 E,
+    # 11 N, 3 arc seconds a pixel.
+    tifffile = pytest.importorskip("tifffile")
+    step = 3 / 3600
+    for name in ("sky_view.tif", "horizon_90.tif"):
+        with tifffile.TiffFile(out / name) as tif:
+            geo = tif.pages[0].geotiff_tags
+        assert int(geo["GTModelTypeGeoKey"]) == 2 and int(geo["GTRasterTypeGeoKey"]) == 1
+        assert int(geo["GeographicTypeGeoKey"]) == 4326 and int(geo["GeogAngularUnitsGeoKey"]) == 9102
+        assert list(geo["ModelPixelScale"]) == pytest.approx([step, step, 0])
+        assert list(geo["ModelTiepoint"]) == pytest.approx([0, 0, 0, 20 - step / 2, 11 + step / 2, 0])
 
 
 def test_sky_view_of_a_png_and_bad_input(tmp_path):
