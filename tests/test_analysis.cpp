@@ -272,8 +272,9 @@ TEST(SunShadow, IsWhereTheHorizonIsAboveTheSun) {
 }
 
 // With an accuracy, each horizon is at most that far below the exact one, so the sky-view factor is at
-// least the exact one's and above it by at most the accuracy (the integrands' slopes in h are at most 1
-// for the flat model, and 1 + |tilt| for the slope-aware one).
+// least the exact one's and above it by at most sqrt(5) times the accuracy: the integrands' slopes in the
+// horizon angle are at most 1 (flat: sin 2h) and n_z sin 2Z + 2 (n . a) sin^2 Z <= n_z + 2 |n_h| <= sqrt(5)
+// (slope-aware).
 TEST(SkyViewFactor, WithAnAccuracyIsWithinItsBoundOfTheExactOne) {
   const Heightfield hf = fbmHeightfield(65, 49, 5, 300, 0.3f, Placement{0, 0, 30, 20});
   const std::vector<double> az = evenAzimuths(32);
@@ -285,7 +286,7 @@ TEST(SkyViewFactor, WithAnAccuracyIsWithinItsBoundOfTheExactOne) {
       for (size_t p = 0; p < exact.size(); ++p) {
         const double d = double(loose[p]) - exact[p];
         ASSERT_GE(d, -1e-6) << "sample " << p;
-        ASSERT_LE(d, 2 * accuracy) << "sample " << p;
+        ASSERT_LE(d, std::sqrt(5.0) * accuracy) << "sample " << p;
         most = std::max(most, d);
       }
       std::printf("[sky view] accuracy %.4f: at most %.3g above the exact factor\n", accuracy, most);

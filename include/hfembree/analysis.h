@@ -8,10 +8,11 @@
 // - an elevation angle is in radians above the horizontal, negative where the terrain falls away;
 // - the observer stands observerHeight above the surface at each point.
 //
-// The horizon is exact (up to double rounding, then float's), or within HorizonOptions::accuracy below: along one azimuth the surface is piecewise
-// linear, so the steepest elevation angle is reached where the line crosses a grid line or a cell's
-// diagonal, and the walk takes the maximum over those crossings, skipping the blocks of the min-max
-// hierarchy whose highest sample cannot raise it.
+// The horizon is exact (up to double rounding, then float's), or at most HorizonOptions::accuracy below:
+// along one azimuth the surface is piecewise linear, so the steepest elevation angle is reached where the
+// line crosses a grid line or a cell's diagonal, and the walk takes the maximum over those crossings,
+// skipping the blocks of the min-max hierarchy whose highest sample cannot raise it (by more than the
+// accuracy).
 #pragma once
 
 #include <hfembree/hfembree.h>

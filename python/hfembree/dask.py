@@ -134,9 +134,13 @@ def _sun_shadow_of(hf, window, azimuth, elevation, **kw):
 
 def _accuracy(accuracy):
     """hfembree's accuracy argument, checked before any task runs (the module checks it again)."""
-    if not (isinstance(accuracy, (int, float)) and 0 <= accuracy <= 0.1):
+    try:
+        value = float(accuracy)
+    except (TypeError, ValueError):
+        value = math.nan
+    if not 0 <= value <= 0.1:
         raise ValueError(f"accuracy must be in [0, 0.1] radians (0: exact), got {accuracy!r}")
-    return float(accuracy)
+    return value
 
 
 def horizon(heights, azimuths, *, max_distance, x0=0.0, y0=0.0, dx=1.0, dy=1.0, height=0.0, accuracy=0.0):

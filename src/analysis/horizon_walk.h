@@ -72,7 +72,7 @@ struct WalkLevers {
 
 // The walks from one point after another (neighbours, as a row of samples), each in every azimuth, each
 // started where the previous azimuth's walk from this point and the previous point's walk in this azimuth
-// found their maxima, as the levers allow. One per thread.
+// found their maxima, as the levers allow. One per task: it is not shared between threads.
 class NeighbourWalks {
  public:
   NeighbourWalks(const HorizonWalker& walker, const HorizonOptions& options, size_t azimuths,

@@ -104,10 +104,11 @@ bool parseArgs(int argc, char** argv, Options* o, std::vector<TerrainSpec>* terr
   CLI::Option* horizon = app.add_flag(
       "--horizon", o->horizon,
       "issue 22's side by side, alone: the horizon from every sample but the outer ring in --azimuths "
-      "azimuths by the exact walk, and by HORAYZON's bisection with occlusion rays (to 0.25 degrees) through the "
-      "heightfield geometry and through Embree's triangle mesh (robust mode); --repeats rounds rotating the order, at "
-      "each --threads count: time, "
-      "the walk's speed over each, rays a query, memory kept and the rise of peak RSS, error against the walk. On "
+      "azimuths by the walk (exact; to 0.25 degrees; exact without each look-first lever), and by HORAYZON's two "
+      "searches with occlusion rays (to 0.25 degrees) through the heightfield geometry and through Embree's "
+      "triangle mesh (robust mode); --repeats rounds rotating the order, at each --threads count: time, the "
+      "walk's and walk-accurate's speed over each, rays a query, memory kept and the rise of peak RSS, error "
+      "against the exact walk. On "
       "--terrain files in their own units (default SHARED/dem/N44W072.hgt) and --fbm sizes at 30 m a sample. "
       "Markdown on stdout");
   app.add_option("--azimuths", o->azimuths, "--horizon: even azimuths (default 32)")

@@ -91,7 +91,7 @@ def test_an_accuracy_leaves_each_angle_at_most_that_far_below_the_exact_one():
                     assert exact - acc - 1e-5 <= got[j, i, k] <= exact + 1e-5, (i, j, k)
         svf = hfembree.sky_view_factor(hf, AZ, accuracy=acc)
         exact_svf = hfembree.sky_view_factor(hf, AZ)
-        assert np.all(svf >= exact_svf - 1e-6) and np.all(svf <= exact_svf + 2 * acc)
+        assert np.all(svf >= exact_svf - 1e-6) and np.all(svf <= exact_svf + np.sqrt(5) * acc)
 
 
 def test_results_follow_the_grid_orientation():

@@ -63,7 +63,7 @@ def test_tiled_equals_untiled(client):
     assert np.all(loose <= exact + 1e-6) and np.all(loose >= exact - acc - 1e-6)
     svf = hd.sky_view_factor(heights, AZ, max_distance=1500.0, dx=DX, dy=DY, accuracy=acc).compute()
     svf_exact = hfembree.sky_view_factor(hf, AZ, max_distance=1500.0)
-    assert np.all(svf >= svf_exact - 1e-6) and np.all(svf <= svf_exact + 2 * acc)
+    assert np.all(svf >= svf_exact - 1e-6) and np.all(svf <= svf_exact + np.sqrt(5) * acc)
     # A halo wider than the chunks: they are widened, the result is the same.
     close(hd.horizon(da.from_array(h, chunks=(20, 25)), AZ, max_distance=900.0, dx=DX, dy=DY).compute(),
           hfembree.horizon(hf, AZ, max_distance=900.0))
