@@ -11,6 +11,7 @@ add_library(hfembree
   core/hit_point.cpp
   core/isa.cpp
   core/shading_normals.cpp
+  core/triangle_footprint.cpp
   core/triangle_mesh.cpp
   core/wide_tree.cpp
   core/wide_walk_avx2.cpp

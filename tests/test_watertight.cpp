@@ -625,5 +625,81 @@ TEST_F(Watertight, TinyRaysFromASubnormalDistanceKeepTheirT) {
   }
 }
 
+// Rays in the plane of one of a cell's triangles, to rounding, on grids of cells far longer than wide
+// (found by fuzz_geometry: cells of 5.6e10 by 4e-28, a ray along the sloped triangle of the first cell).
+// Such a ray meets the triangle along a segment, and the triangle test's t = T / den is a ratio of two
+// rounding errors: it put the hit at t = 0.5, off the grid, on no triangle. Every hit must lie on its
+// triangle (the brute force's plane hit, or for a ray exactly in the plane in double, its point), by both
+// walks, and the fuzzer's ray must still hit.
+TEST_F(Watertight, RaysInATrianglesPlaneHitOnIt) {
+  struct Case {
+    std::vector<float> heights;
+    Placement placement;
+    std::vector<Ray> rays;
+  };
+  std::vector<Case> cases;
+  Ray found;
+  found.org = {-0x1.fd58d8p+36f, -0x1.fea2a2p-92f, 0x1.6e8decp+36f};
+  found.dir = {0x1.a2faa2p+37f, 0x1.fea2a2p-91f, -0x1.3a79d8p+36f};
+  found.tfar = 2;
+  const float hLow = 0x1.a0a0ap+33f;
+  cases.push_back({{0x1.a2a2p+35f, 0x1.a2a2a2p+33f, hLow, hLow, hLow, hLow},
+                   Placement{0, 0, 0x1.a2faa2p+35f, 0x1.fea2a2p-92f},
+                   {found}});
+  // The same shape at other scales and slopes. Triangle 1 of cell (0, 0) (p00, p11, p01, with h11 = h01)
+  // is the plane z = h00 + (h01 - h00) y / dy; the rays run in it (y a multiple of dy, as the fuzzer's),
+  // from before the grid in x, every value rounded to float.
+  util::SplitMix64 rng(29);
+  for (int c = 0; c < 24; ++c) {
+    const double dx = std::ldexp(1.0 + rng.uniform(), 10 + int(rng.uniform() * 27));
+    const double dy = std::ldexp(1.0 + rng.uniform(), -100 + int(rng.uniform() * 60));
+    const double h00 = dx * (0.5 + rng.uniform()), h01 = h00 * rng.uniform();
+    Case k{{float(h00), float(h00 * rng.uniform()), float(h01), float(h01), float(h01), float(h01)},
+           Placement{0, 0, float(dx), float(dy)},
+           {}};
+    const double slope = double(k.heights[3]) - double(k.heights[0]);  // z per dy
+    for (int r = 0; r < 40; ++r) {
+      // Through the point (fa dx, ya dy) of the triangle (ya >= fa) at t0, in steps of a quarter of dy.
+      const double fa = 0.5 * rng.uniform(), ya = fa + (1 - fa) * rng.uniform(), t0 = 0.25 + 1.5 * rng.uniform();
+      const double n = 0.25 * (1 + int(rng.uniform() * 16)), dirX = dx * (1 + 4 * rng.uniform());
+      Ray ray;
+      ray.org = {float(fa * dx - t0 * dirX), float((ya - t0 * n) * k.placement.dy),
+                 float(k.heights[0] + (ya - t0 * n) * slope)};
+      ray.dir = {float(dirX), float(n * k.placement.dy), float(n * slope)};
+      ray.tfar = 2;
+      k.rays.push_back(ray);
+    }
+    cases.push_back(std::move(k));
+  }
+  for (const auto walk : {detail::WalkConfig::Walk::Wide, detail::WalkConfig::Walk::Scalar}) {
+    detail::WalkConfig config;
+    config.walk = walk;
+    const char* name = walk == detail::WalkConfig::Walk::Wide ? "wide" : "scalar";
+    uint64_t rays = 0, hitCount = 0, impossible = 0;
+    std::string ex;
+    for (size_t c = 0; c < cases.size(); ++c) {
+      const Heightfield hf(3, 2, cases[c].heights.data(), cases[c].placement);
+      const Scenes scenes(device_.get(), hf, config);
+      const auto hits = trace(scenes.dda(false), cases[c].rays, Path::Intersect1);
+      if (c == 0) EXPECT_TRUE(hits[0].hit) << name << ": the fuzzer's ray";
+      for (size_t k = 0; k < hits.size(); ++k) {
+        ++rays;
+        if (!hits[k].hit) continue;
+        ++hitCount;
+        if (impossibleHit(hf, cases[c].rays[k], hits[k])) {
+          ++impossible;
+          if (ex.size() < 2000)
+            ex += "impossible hit: " + describe(cases[c].rays[k]) + "; got t " + hex(hits[k].t) + "\n";
+        }
+      }
+    }
+    std::printf("[in a triangle's plane] %s walk: rays %" PRIu64 " hits %" PRIu64 ": impossible %" PRIu64 "\n", name,
+                rays, hitCount, impossible);
+    EXPECT_EQ(impossible, 0u) << name << "\n" << ex;
+    // Most miss, as Embree's mesh does: in its plane to rounding, the projected triangle is a sliver.
+    EXPECT_GT(hitCount, rays / 8) << name << ": too few hits to say anything";
+  }
+}
+
 }  // namespace
 }  // namespace hfe::test

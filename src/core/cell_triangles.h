@@ -87,20 +87,49 @@ HFE_INLINE bool sameSign(double a, double b, double c) {
   return (a >= 0.0 && b >= 0.0 && c >= 0.0) || (a <= 0.0 && b <= 0.0 && c <= 0.0);
 }
 
-// Embree's t, u, v and Ng for a ray known to pass through triangle (v0, v1, v2); false if the ray is in
-// its plane, or t is outside (tnear, tfar] or not finite.
-HFE_INLINE bool triangleHit(const CellRay& ray, V3 v0, V3 v1, V3 v2, float tnear, float tfar, TriangleHit& hit) {
+// Where a candidate hit at t is off triangle k's footprint of cell c (onTriangleFootprint said no): t kept
+// on the footprint as the inside test sees it, padded for the projection's rounding (triangle_footprint.cpp).
+// Unchanged if it is on that; else moved to its nearest end, and false if that is outside (tnear, tfar].
+// Out of line, in the baseline ISA: a ray near a side pays for it, the walk's hot loop does not.
+bool keepOnFootprint(const CellRay& ray, const CellCorners& c, int k, float tnear, float tfar, float& t);
+
+// Whether the ray's point at t is on triangle k's footprint, unpadded (triangleSpan's sides without their
+// move): the common case, in a few double products and no division. The point is within 1e-16 of the
+// float ray's; the products are of floats, exact or one rounding of double's, far from its range's ends.
+HFE_INLINE bool onTriangleFootprint(const CellRay& ray, const CellCorners& c, int k, float t) {
+  const double px = double(ray.org.x) + double(t) * double(ray.dir.x);
+  const double py = double(ray.org.y) + double(t) * double(ray.dir.y);
+  const double fx = px - double(c.p00.x), fy = py - double(c.p00.y);
+  const double wx = double(c.p10.x) - double(c.p00.x), wy = double(c.p01.y) - double(c.p00.y);
+  const double side = fx * wy - fy * wx;  // s wx wy: >= 0 on triangle 0, <= 0 on triangle 1
+  return fx >= 0.0 && fx <= wx && fy >= 0.0 && fy <= wy && (k == 0 ? side >= 0.0 : side <= 0.0);
+}
+
+// Embree's t, u, v and Ng for a ray known to pass through triangle k (v0, v1, v2) of cell c; false if the
+// ray is in its plane, or t is outside (tnear, tfar] or not finite, before or after it is kept on the
+// footprint.
+//
+// t = T / den is well conditioned where the ray crosses the plane at an angle, and then lies on the
+// triangle's footprint to rounding. For a ray in the plane to rounding (fuzz_geometry: a cell 1e38 times
+// longer than wide, a ray along its sloped triangle) T and den are both rounding noise and t can land
+// anywhere on the ray, far outside the cell, a point on no triangle. The inside test passed, so the ray
+// does meet the triangle: a t off its footprint (padded for the projection's rounding, so a hit Embree's
+// mesh reports is not moved) is taken to the footprint's nearest end. Only a candidate hit pays for it.
+HFE_INLINE bool triangleHit(const CellRay& ray, const CellCorners& c, int k, V3 v0, V3 v1, V3 v2, float tnear,
+                            float tfar, TriangleHit& hit) {
   const V3 e1 = v0 - v1, e2 = v2 - v0;
   const V3 Ng = cross(e2, e1);
   const float den = dot(Ng, ray.dir);
   const float absDen = std::fabs(den);
   const float sgn = den < 0.0f ? -1.0f : 1.0f;
   const float T = dot(Ng, v0 - ray.org) * sgn;
-  if (!(den != 0.0f && absDen * tnear < T && T <= absDen * tfar)) return false;
+  if (!(den != 0.0f && absDen * tnear < T && T <= absDen * tfar)) return false;  // Embree's own test, in T
   const float inv = 1.0f / absDen;
-  const float t = T * inv;
+  float t = T * inv;
   // A denominator that underflows would put the hit at infinity: no hit a float t can report.
   if (!(t < kInf)) return false;
+  // Near a side, or the rare t of a ray in the plane.
+  if (!onTriangleFootprint(ray, c, k, t) && !keepOnFootprint(ray, c, k, tnear, tfar, t)) return false;
   const V3 R = cross(v0 - ray.org, ray.dir);
   const float U = dot(R, e2), V = dot(R, e1);
   // The projected edges decided inside; Moeller-Trumbore's own rounding can leave u or v a hair below 0.
@@ -119,9 +148,10 @@ HFE_INLINE unsigned intersectCellAlong(const CellRay& ray, const CellCorners& c,
   const double right = edge(q10, q11), top = edge(q01, q11);
   unsigned mask = 0;
   // k=0, (p00, p10, p11): edges p00->p10, p10->p11, p11->p00.
-  if (sameSign(bottom, right, -diagonal) && triangleHit(ray, c.p00, c.p10, c.p11, tnear, tfar, hits[0])) mask |= 1u;
+  if (sameSign(bottom, right, -diagonal) && triangleHit(ray, c, 0, c.p00, c.p10, c.p11, tnear, tfar, hits[0]))
+    mask |= 1u;
   // k=1, (p00, p11, p01): edges p00->p11, p11->p01, p01->p00.
-  if (sameSign(diagonal, -top, -left) && triangleHit(ray, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
+  if (sameSign(diagonal, -top, -left) && triangleHit(ray, c, 1, c.p00, c.p11, c.p01, tnear, tfar, hits[1])) mask |= 2u;
   return mask;
 }
 

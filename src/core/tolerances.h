@@ -38,6 +38,13 @@ static_assert(kRangePad >= gamma(7) * 290.0f, "kRangePad covers gamma(7) at R = 
 constexpr float kOnLine = 4.0f * std::numeric_limits<float>::epsilon();
 static_assert(kOnLine >= 3.0f * gamma(2), "kOnLine covers a line's rounding three times over, at least");
 
+// How far the cell test's projection moves a vertex along x or y, relative to gamma(3)'s factor there,
+// |a_x| + |d_x / d_kz| |a_kz| (cell_triangles.h): 8 eps = 16u is over five times gamma(3). A triangle's
+// footprint padded by it holds every point the exact inside test can accept, and its ends stay within the
+// brute force's rounding.
+constexpr float kProjectionMove = 8.0f * std::numeric_limits<float>::epsilon();
+static_assert(kProjectionMove >= 5.0f * gamma(3), "kProjectionMove covers the projection five times over");
+
 // Widening of the box Embree culls with, relative to each coordinate, plus the smallest normal float so
 // a coordinate at 0 widens too: 8 eps = 16u. Embree's default (non-robust) slab test rounds its
 // subtraction, its refined reciprocal and its product, gamma(3) and about one more ulp for the

@@ -135,14 +135,37 @@ inline bool robustHit(const BruteHit& bf, const DRay& ray, double tol) {
 // 1e-54 is a float 0).
 inline double floatTRounding(double t) { return 4 * std::max(kFloatEps * std::abs(t), 0x1p-149); }
 
+// For a ray in the triangle's plane, which meets it along a segment and has no one hit for intersectPlane:
+// the point at t is on the triangle within tol times its rounding, the float ray's eps (|C| + |t D|), C =
+// v0 - org. The origin must be that close to the plane; the barycentrics are solved in the projection that
+// drops n's largest component, k, where the triangle's doubled area is |n_k| >= |n| / sqrt(3).
+inline bool pointOnTriangleInPlane(const std::array<DVec, 3>& tri, const DRay& ray, double t, double tol) {
+  const DVec e1 = tri[1] - tri[0], e2 = tri[2] - tri[0], n = cross(e1, e2), c = tri[0] - ray.org;
+  const double nl = length(n), rounding = kFloatEps * (length(c) + std::abs(t) * length(ray.dir));
+  if (!(nl > 0) || std::abs(dot(c, n)) > tol * rounding * nl) return false;
+  const DVec q = ray.org + t * ray.dir - tri[0];
+  const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+  // The 2D cross product of the projections (cyclic axes), equal to n_k for (e1, e2).
+  auto cross2 = [&](const DVec& a, const DVec& b) {
+    if (az >= ax && az >= ay) return a.x * b.y - a.y * b.x;
+    if (ay >= ax) return a.z * b.x - a.x * b.z;
+    return a.y * b.z - a.z * b.y;
+  };
+  const double area = cross2(e1, e2), u = cross2(q, e2) / area, v = cross2(e1, q) / area;
+  const double emax = std::max({length(e1), length(e2), length(tri[2] - tri[1])});
+  return std::min({u, v, 1 - u - v}) >= -tol * rounding * emax / std::abs(area);
+}
+
 // A reported hit lies on a triangle of the grid: primID in range, t finite and inside [tnear, tfar], and
 // the point on that triangle within tol times the rounding bounds of the exact ray-plane hit; t, itself a
 // float, also within its own rounding (floatTRounding), which a far origin makes larger than the bound.
+// A ray exactly parallel to the plane in double hits it only if it lies in it (pointOnTriangleInPlane).
 inline bool hitOnTriangle(const Heightfield& hf, const DRay& ray, unsigned primID, double t, double tol) {
   if (!std::isfinite(t) || t < ray.tnear || t > ray.tfar || primID >= hf.triangleCount()) return false;
-  const PlaneHit own = intersectPlane(triangleVertices(hf, primID), ray);
-  return own.valid && own.minBary() >= -tol * own.baryRounding &&
-         std::abs(own.t - t) <= tol * own.tRounding + floatTRounding(own.t);
+  const auto tri = triangleVertices(hf, primID);
+  const PlaneHit own = intersectPlane(tri, ray);
+  if (!own.valid) return pointOnTriangleInPlane(tri, ray, t, tol);
+  return own.minBary() >= -tol * own.baryRounding && std::abs(own.t - t) <= tol * own.tRounding + floatTRounding(own.t);
 }
 
 // Calls visit(primID) for every triangle whose cell the ray segment can touch: the cells of each row
