@@ -45,6 +45,11 @@ static_assert(kOnLine >= 3.0f * gamma(2), "kOnLine covers a line's rounding thre
 constexpr float kProjectionMove = 8.0f * std::numeric_limits<float>::epsilon();
 static_assert(kProjectionMove >= 5.0f * gamma(3), "kProjectionMove covers the projection five times over");
 
+// And what no relative bound covers: sx = d_kx / d_kz and sx a_kz can fall below float's normal range and
+// round to a multiple of 2^-149, absolutely (a ray with a subnormal y motion has sx = 0: fuzz_geometry).
+// Each is off by up to 2^-150, which moves the vertex by 2^-150 (|a_kz| + 1); this is twice that.
+constexpr double kProjectionUnderflow = 0x1p-149;
+
 // Widening of the box Embree culls with, relative to each coordinate, plus the smallest normal float so
 // a coordinate at 0 widens too: 8 eps = 16u. Embree's default (non-robust) slab test rounds its
 // subtraction, its refined reciprocal and its product, gamma(3) and about one more ulp for the

@@ -12,8 +12,9 @@ namespace {
 // [x0, x1] x [y0, y1], on k's side of the diagonal, where s = (x - x0) / (x1 - x0) - (y - y0) / (y1 - y0)
 // is >= 0 for k = 0 and <= 0 for k = 1. The inside test is exact for the vertices as projected, which is
 // as if each vertex had moved along kx by gamma(3) (|a_kx| + |sx a_kz|), a = p - o, and along ky alike,
-// not along kz (cellRay's note). Each side is moved out by that, kProjectionMove of it for x and y (a
-// bound that holds for every kz), so a hit Embree's mesh reports stays inside. In double, from the float
+// not along kz (cellRay's note), and by what underflow adds to that. Each side is moved out by that,
+// kProjectionMove of it for x and y (a bound that holds for every kz) and kProjectionUnderflow, so a hit
+// Embree's mesh reports stays inside. In double, from the float
 // corners and ray: no float magnitude (a cell 1e38 times longer than wide) overflows it, and a side the
 // ray runs along (the diagonal's vertical plane, or no motion in x) moves to infinity and bounds nothing.
 struct TriangleSpan {
@@ -27,8 +28,9 @@ TriangleSpan triangleSpan(const CellRay& ray, const CellCorners& c, int k) {
   const double dx = ray.dir.x, dy = ray.dir.y;
   const double dkz = std::fabs(ray.kz == 0 ? dx : ray.kz == 1 ? dy : double(ray.dir.z));
   const double akz = ray.kz == 0 ? ax : ray.kz == 1 ? ay : az;
-  const double moveX = double(kProjectionMove) * (ax + std::fabs(dx) / dkz * akz);
-  const double moveY = double(kProjectionMove) * (ay + std::fabs(dy) / dkz * akz);
+  const double underflow = kProjectionUnderflow * (akz + 1);
+  const double moveX = double(kProjectionMove) * (ax + std::fabs(dx) / dkz * akz) + underflow;
+  const double moveY = double(kProjectionMove) * (ay + std::fabs(dy) / dkz * akz) + underflow;
   double lo = -HUGE_VAL, hi = HUGE_VAL;
   // The ray's t where f = f0 + t f1 reaches `bound`, kept as a lower end if the footprint is f >= bound
   // and f grows along the ray (or f <= bound and it falls), as an upper end otherwise.
@@ -54,7 +56,9 @@ TriangleSpan triangleSpan(const CellRay& ray, const CellCorners& c, int k) {
 
 bool keepOnFootprint(const CellRay& ray, const CellCorners& c, int k, float tnear, float tfar, float& t) {
   const TriangleSpan span = triangleSpan(ray, c, k);
-  if (t >= span.lo && t <= span.hi) return true;
+  // An empty footprint, where the inside test found the ray in it, is a case the pads do not cover: the
+  // triangle test's t stands, as it did before there was a footprint.
+  if (!(span.lo <= span.hi) || (t >= span.lo && t <= span.hi)) return true;
   t = float(std::min(std::max(double(t), span.lo), span.hi));
   return tnear < t && t <= tfar && t < kInf;
 }
