@@ -20,7 +20,6 @@ bar; --scheduler ADDRESS sends them to a dask.distributed cluster instead.
 import argparse
 import math
 import pathlib
-import re
 import sys
 import time
 
@@ -31,22 +30,12 @@ import numpy as np
 import hfembree
 import hfembree.dask as hd
 
-SRTM_NAME = re.compile(r"^([NS])(\d\d)([EW])(\d\d\d)\.hgt$", re.IGNORECASE)
-
-
-def south_west_corner(path):
-    m = SRTM_NAME.match(pathlib.Path(path).name)
-    if not m:
-        return None
-    return (int(m[2]) * (1 if m[1].upper() == "N" else -1), int(m[4]) * (1 if m[3].upper() == "E" else -1))
-
-
 def heights_and_placement(paths, tile):
     """The heights as a dask array (row j = y, north up), their placement and, for SRTM tiles, the
     degrees of the south-west sample and the sample spacing in degrees."""
     if all(p.suffix.lower() == ".hgt" for p in paths):
         heights, placement = hd.srtm_mosaic(paths, voids="interpolate")
-        corners = [south_west_corner(p) for p in paths]
+        corners = [hd.srtm_tile_corner(p) for p in paths]
         step = 1.0 / (heights.shape[1] - 1) * (len({c[1] for c in corners}))
         geo = (min(c[0] for c in corners), min(c[1] for c in corners), step)
         return heights.rechunk(tile), placement, geo

@@ -194,6 +194,15 @@ def _tile_heights(path, first_row, first_col, voids, void_fill):
 _TILE_NAME = re.compile(r"^([NS])(\d\d)([EW])(\d\d\d)\.hgt$", re.IGNORECASE)
 
 
+def srtm_tile_corner(path):
+    """The south-west corner of the SRTM tile a path names (N44W072.hgt), as (latitude, longitude) in
+    whole degrees, north and east positive; None for a name that is not an SRTM tile's."""
+    m = _TILE_NAME.match(os.path.basename(str(path)))
+    if not m:
+        return None
+    return (int(m[2]) * (1 if m[1].upper() == "N" else -1), int(m[4]) * (1 if m[3].upper() == "E" else -1))
+
+
 def srtm_mosaic(paths, *, voids="error", void_fill=0.0):
     """SRTM tiles (.hgt paths, all of one size, covering a whole rectangle of degrees) as one lazy dask
     array of heights, one chunk a tile, and its placement: (heights, dict(x0, y0, dx, dy)), as
@@ -203,11 +212,10 @@ def srtm_mosaic(paths, *, voids="error", void_fill=0.0):
     the task that needs it; a tile that is missing or not an SRTM tile raises hfembree.Error naming it."""
     tiles = {}
     for p in paths:
-        m = _TILE_NAME.match(os.path.basename(str(p)))
-        if not m:
+        corner = srtm_tile_corner(p)
+        if corner is None:
             raise ValueError(f"paths: {p} is not named as an SRTM tile (N44W072.hgt)")
-        lat = int(m[2]) * (1 if m[1].upper() == "N" else -1)
-        lon = int(m[4]) * (1 if m[3].upper() == "E" else -1)
+        lat, lon = corner
         if (lat, lon) in tiles:
             raise ValueError(f"paths: {p} and {tiles[(lat, lon)]} are the same tile")
         tiles[(lat, lon)] = str(p)

@@ -154,5 +154,14 @@ def test_srtm_tiles_assemble_as_a_mosaic(client, tmp_path):
         hd.srtm_mosaic([tmp_path / "dem.hgt"])
 
 
+def test_srtm_tile_corner_reads_the_name():
+    # The oracle: the names _tile_name writes, every quadrant and both cases, and names that are no tile's.
+    for lat, lon in [(44, -72), (-1, 10), (0, 0), (-56, -180), (59, 179)]:
+        assert hd.srtm_tile_corner(_tile_name(lat, lon)) == (lat, lon)
+        assert hd.srtm_tile_corner("/some/dir/" + _tile_name(lat, lon).lower()) == (lat, lon)
+    for name in ["dem.hgt", "N44W072.tif", "N4W072.hgt", "X44W072.hgt", "N44W072.hgt.zip"]:
+        assert hd.srtm_tile_corner(name) is None
+
+
 def _tile_name(lat, lon):
     return f"{'N' if lat >= 0 else 'S'}{abs(lat):02d}{'E' if lon >= 0 else 'W'}{abs(lon):03d}.hgt"
