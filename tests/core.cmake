@@ -82,9 +82,15 @@ if(NOT HFE_SANITIZE)
   set_tests_properties(qemu_nehalem.watertight PROPERTIES FIXTURES_REQUIRED hfe_qemu_nehalem)
 endif()
 
-# hfembree_analysis against the exact horizon and closed forms; with the loaders, on an SRTM tile too.
+# hfembree_analysis against the exact horizon and closed forms; with the loaders, on an SRTM tile too. Its
+# row walk has an ISA file per set too, run as a Nehalem like the core's.
 hfe_add_test(test_analysis SOURCES test_analysis.cpp LIBS hfe_test_support hfembree_analysis_internal hfe_terrain)
 if(TARGET hfembree_io)
   target_link_libraries(test_analysis PRIVATE hfembree_io)
   target_compile_definitions(test_analysis PRIVATE HFE_TEST_WITH_IO=1)
+endif()
+if(NOT HFE_SANITIZE)
+  hfe_add_qemu_test(analysis test_analysis Horizon.EveryRowWalkIsaMatchesTheExactHorizon
+    Horizon.MatchesTheExactHorizonOnStiffTerrains SkyViewFactor.IsTheIntegralOfTheHorizon)
+  set_tests_properties(qemu_nehalem.analysis PROPERTIES FIXTURES_REQUIRED hfe_qemu_nehalem)
 endif()

@@ -7,6 +7,7 @@
 #include <hfembree/analysis.h>
 
 #include "analysis/horizon_bisection.h"
+#include "analysis/horizon_walk.h"
 #include "support/horizon_oracle.h"
 #include "support/shared_data.h"
 #include "support/terrains.h"
@@ -54,7 +55,7 @@ struct Worst {
 // Every sample (horizonAtSamples; with a stride, every stride-th through horizon) and random points
 // (horizon) against the oracle.
 Worst compareWithOracle(const Heightfield& hf, const HorizonOptions& options, int randomPoints, uint64_t seed,
-                        uint32_t sampleStride = 1) {
+                        uint32_t sampleStride = 1, const analysis::detail::WalkLevers& levers = {}) {
   const std::vector<double> az = testAzimuths(hf);
   Worst worst;
   const auto check = [&](double X, double Y, float got, double a, const char* kind) {
@@ -72,7 +73,7 @@ Worst compareWithOracle(const Heightfield& hf, const HorizonOptions& options, in
   const Placement& p = hf.placement();
   std::vector<Point2> points;
   if (sampleStride == 1) {
-    const std::vector<float> all = analysis::horizonAtSamples(hf, az, options);
+    const std::vector<float> all = analysis::detail::horizonAtSamples(hf, az, options, {}, levers);
     for (uint32_t j = 0; j < hf.ny(); ++j)
       for (uint32_t i = 0; i < hf.nx(); ++i)
         for (size_t k = 0; k < az.size(); ++k)
@@ -130,6 +131,35 @@ TEST(Horizon, MatchesTheExactHorizonOnStiffTerrains) {
                   w.error, w.below);
       EXPECT_LE(w.error, kAngleTolerance) << c.name << ", accuracy " << accuracy << ": " << w.where;
     }
+  }
+}
+
+// The row walk (kRowLanes samples of a row at once) in each instruction set this CPU runs, and the one
+// picked for it (Best: SSE2 under qemu_nehalem.analysis), on grids whose rows hold no full set of lanes,
+// exactly one, and one and a remainder, so that lanes end at every side; and on 16-bit samples.
+TEST(Horizon, EveryRowWalkIsaMatchesTheExactHorizon) {
+  const std::vector<float> fbm = fbmHeights(41, 19, 3, 300, 0.3f);
+  std::vector<uint16_t> q(fbm.size());
+  for (size_t k = 0; k < q.size(); ++k) q[k] = uint16_t(std::lround((fbm[k] + 300) * 100));
+  std::vector<std::pair<std::string, Heightfield>> grids;
+  grids.emplace_back("cliffs 7 x 7", cliffs(7, 9));
+  grids.emplace_back("cliffs 8 x 8", cliffs(8, 10));
+  grids.emplace_back("cliffs 9 x 9", cliffs(9, 11));
+  grids.emplace_back("cliffs 37 x 37", cliffs(37, 12));
+  grids.emplace_back("fbm 16-bit 41 x 19",
+                     Heightfield(41, 19, q.data(), Quantization{-300, 0.01f}, Placement{1e5f, 2e5f, 30, 20}));
+  for (const detail::Isa isa : {detail::Isa::Best, detail::Isa::Sse2, detail::Isa::Avx2, detail::Isa::Avx512}) {
+    if (!detail::isaSupported(isa)) {
+      std::printf("[ SKIPPED  ] the row walk for %s: this CPU lacks it\n", detail::isaName(isa));
+      continue;
+    }
+    analysis::detail::WalkLevers levers;
+    levers.isa = isa;
+    for (const auto& [name, hf] : grids)
+      for (const HorizonOptions options : {HorizonOptions{}, HorizonOptions{0.5, 200, 0.25 * M_PI / 180}}) {
+        const Worst w = compareWithOracle(hf, options, 0, 1, 1, levers);
+        EXPECT_LE(w.error, kAngleTolerance) << detail::isaName(isa) << ", " << name << ": " << w.where;
+      }
   }
 }
 

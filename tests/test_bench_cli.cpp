@@ -149,8 +149,8 @@ TEST_F(BenchCommandLine, BadFbmSizesGiveAClearErrorAndNonZeroExit) {
   }
 }
 
-// --horizon: a row for each method, the walk without either look-first lever equal to the walk to float
-// rounding, and walk-accurate and the bisections within their 0.25 degrees of the exact walk (whose own
+// --horizon: a row for each method, the walk without either look-first lever, without its row lanes and in
+// each instruction set equal to the walk to float rounding, and walk-accurate and the bisections within their 0.25 degrees of the exact walk (whose own
 // exactness test_analysis checks against the oracle); with other modes it is an error.
 TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
   ASSERT_TRUE(run({"--horizon", "--fbm", "40", "--azimuths", "8", "--repeats", "1", "--threads", "1"}).succeeded())
@@ -158,8 +158,9 @@ TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
       << output();
   const std::string out = last_.out;
   EXPECT_NE(out.find("### fbm40 (40 x 40, fBm, 30 m a sample, float): 11552 queries"), std::string::npos) << out;
-  for (const std::string method :
-       {"walk", "walk-accurate", "walk-nolookfirst", "walk-nolookbeside", "bisect-dda", "bisect-mesh"}) {
+  for (const std::string method : {"walk", "walk-accurate", "walk-nolookfirst", "walk-nolookbeside", "walk-norowlanes",
+                                   "walk-sse2", "walk-avx2", "bisect-dda", "bisect-mesh"}) {
+    if (method == "walk-avx2" && !__builtin_cpu_supports("avx2")) continue;  // hf_bench leaves it out
     const size_t row = out.find(std::string("| ") + method + " | 1 | ");
     ASSERT_NE(row, std::string::npos) << method << "\n" << out;
     std::vector<std::string> cells;
@@ -167,9 +168,9 @@ TEST_F(BenchCommandLine, HorizonComparesTheWalkWithBothBisections) {
     for (std::string cell; std::getline(line, cell, '|');) cells.push_back(cell);
     ASSERT_EQ(cells.size(), 12u) << out;
     const double maxError = std::stod(cells[10]);
-    EXPECT_LE(maxError, method == "walk"                  ? 0.0
-                        : method.find("walk-nolook") == 0 ? 1e-5
-                                                          : 0.25)
+    EXPECT_LE(maxError, method == "walk"                                         ? 0.0
+                        : method != "walk-accurate" && method.find("walk-") == 0 ? 1e-5
+                                                                                 : 0.25)
         << method << "\n"
         << out;
   }

@@ -7,6 +7,8 @@ add_library(hfembree_analysis
   horizon.cpp
   horizon_bisection.cpp
   horizon_walk.cpp
+  row_walk_avx2.cpp
+  row_walk_avx512.cpp
   sky_view.cpp)
 add_library(hfembree::analysis ALIAS hfembree_analysis)
 # The core's internal headers at build time only: the installed static library needs hfembree and TBB.

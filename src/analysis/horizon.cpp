@@ -40,24 +40,33 @@ std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azi
   return detail::horizon(hf, azimuths, points, options, detail::WalkLevers{});
 }
 
+namespace detail {
+
 std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
-                                    const HorizonOptions& options, const SampleWindow& samples) {
-  detail::checkOptions("horizonAtSamples", options);
-  const std::vector<detail::Direction> dirs = detail::directions("horizonAtSamples", azimuths);
-  const SampleWindow w = detail::sampleWindow("horizonAtSamples", hf, samples);
-  const HorizonWalker walker(hf);
+                                    const HorizonOptions& options, const SampleWindow& samples,
+                                    const WalkLevers& levers) {
+  checkOptions("horizonAtSamples", options);
+  const std::vector<Direction> dirs = directions("horizonAtSamples", azimuths);
+  const SampleWindow w = sampleWindow("horizonAtSamples", hf, samples);
+  const HorizonWalker walker(hf, levers.isa);
   std::vector<float> out(size_t(w.nx) * w.ny * dirs.size());
   tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
-    detail::NeighbourWalks walks(walker, options, dirs.size());
-    for (uint32_t j = rows.begin(); j != rows.end(); ++j)
-      for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
-        const double z0 = double(hf.height(i, j)) + options.observerHeight;
-        float* o = &out[(size_t(j - w.j0) * w.nx + (i - w.i0)) * dirs.size()];
-        for (size_t a = 0; a < dirs.size(); ++a)
-          o[a] = detail::elevation(walks.maxTangent(i, j, z0, a, dirs[a].sin, dirs[a].cos));
-      }
+    RowWalks walks(walker, options, dirs, levers);
+    std::vector<double> tangents(size_t(w.nx) * dirs.size());
+    for (uint32_t j = rows.begin(); j != rows.end(); ++j) {
+      walks.row(w.i0, w.i0 + w.nx, j, tangents.data());
+      float* o = &out[size_t(j - w.j0) * w.nx * dirs.size()];
+      for (size_t k = 0; k < tangents.size(); ++k) o[k] = elevation(tangents[k]);
+    }
   });
   return out;
+}
+
+}  // namespace detail
+
+std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
+                                    const HorizonOptions& options, const SampleWindow& samples) {
+  return detail::horizonAtSamples(hf, azimuths, options, samples, detail::WalkLevers{});
 }
 
 std::vector<uint8_t> sunShadow(const Heightfield& hf, const std::vector<double>& azimuth,

@@ -5,7 +5,10 @@
 
 #include <hfembree/analysis.h>
 
+#include "analysis/analysis_args.h"
+#include "analysis/row_walk.h"
 #include "core/hierarchy.h"
+#include "core/isa.h"
 
 #include <cmath>
 #include <limits>
@@ -45,9 +48,14 @@ struct TangentFound {
   double distance;  // the s where it was found; 0 where nothing beat the floor
 };
 
+using hfe::detail::Isa;
+
 class HorizonWalker {
  public:
-  explicit HorizonWalker(const Heightfield& hf);
+  // isa: the row walk's instruction set (Best: the widest this CPU runs), a lever; hfe::Error if this CPU
+  // lacks it.
+  explicit HorizonWalker(const Heightfield& hf, Isa isa = Isa::Best);
+  const Heightfield& heightfield() const { return hf_; }
   size_t bytes() const { return hierarchy_.bytes; }  // the hierarchy's (the samples are the heightfield's)
 
   double surface(double X, double Y) const { return surfaceAt(hf_, X, Y); }  // of this walker's heightfield
@@ -58,9 +66,19 @@ class HorizonWalker {
   TangentFound maxTangent(double X, double Y, double z0, double sinAzimuth, double cosAzimuth, double maxDistance,
                           const TangentSearch& search = {}) const;
 
+  // maxTangent from each of the kRowLanes samples (i + n, j), n < kRowLanes, of one row (all of them in
+  // the grid), of heights z0[n], as one walk: tangents[n]. Exact, or as tanAccuracy allows
+  // (TangentSearch's); -inf where the line leaves the grid at once.
+  void maxTangentsAlongRow(uint32_t i, uint32_t j, const double* z0, double sinAzimuth, double cosAzimuth,
+                           double maxDistance, double tanAccuracy, double* tangents) const;
+
  private:
+  template <class F>
+  auto withSamples(const F& f) const;  // f(FloatSamples or Uint16Samples)
+
   const Heightfield& hf_;
   hfe::detail::Hierarchy hierarchy_;
+  Isa isa_;  // never Best
 };
 
 // Where the walks an analysis makes start (TangentSearch::lookFirst, lookBeside), unless a lever turns it
@@ -68,6 +86,8 @@ class HorizonWalker {
 struct WalkLevers {
   bool lookFirst = true;   // the previous azimuth's maximum; off: hf_bench --horizon's walk-nolookfirst
   bool lookBeside = true;  // the previous point's in this azimuth; off: walk-nolookbeside
+  bool rowLanes = true;    // a row's samples kRowLanes at a time (RowWalks); off: walk-norowlanes
+  Isa isa = Isa::Best;     // the row walk's instruction set: walk-sse2, walk-avx2
 };
 
 // The walks from one point after another (neighbours, as a row of samples), each in every azimuth, each
@@ -88,8 +108,30 @@ class NeighbourWalks {
   std::vector<double> beside_;  // each azimuth's maximum's distance from the previous point
 };
 
+// The largest tangents from every sample of a row, in every azimuth: kRowLanes samples at a time
+// (HorizonWalker::maxTangentsAlongRow), the rest one by one (NeighbourWalks). One per task.
+class RowWalks {
+ public:
+  RowWalks(const HorizonWalker& walker, const HorizonOptions& options, const std::vector<Direction>& directions,
+           const WalkLevers& levers = {});
+  // tangents[(i - i0) * directions + a] from the samples (i, j), i0 <= i < i1, each observer
+  // HorizonOptions::observerHeight above its sample.
+  void row(uint32_t i0, uint32_t i1, uint32_t j, double* tangents);
+
+ private:
+  const HorizonWalker& walker_;
+  const std::vector<Direction>& directions_;
+  double observerHeight_, maxDistance_, tanAccuracy_;
+  bool rowLanes_;
+  NeighbourWalks walks_;
+};
+
 // horizon() with its levers given: the public one is this with the defaults.
 std::vector<float> horizon(const Heightfield& hf, const std::vector<double>& azimuths,
                            const std::vector<Point2>& points, const HorizonOptions& options, const WalkLevers& levers);
+// horizonAtSamples() with its levers given.
+std::vector<float> horizonAtSamples(const Heightfield& hf, const std::vector<double>& azimuths,
+                                    const HorizonOptions& options, const SampleWindow& samples,
+                                    const WalkLevers& levers);
 
 }  // namespace hfe::analysis::detail

@@ -44,10 +44,12 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
   const uint32_t nx = hf.nx(), ny = hf.ny();
   std::vector<float> out(size_t(w.nx) * w.ny);
   tbb::parallel_for(tbb::blocked_range<uint32_t>(w.j0, w.j0 + w.ny), [&](const tbb::blocked_range<uint32_t>& rows) {
-    detail::NeighbourWalks walks(walker, options, dirs.size());
-    for (uint32_t j = rows.begin(); j != rows.end(); ++j)
+    detail::RowWalks walks(walker, options, dirs);
+    std::vector<double> tangents(size_t(w.nx) * dirs.size());
+    for (uint32_t j = rows.begin(); j != rows.end(); ++j) {
+      walks.row(w.i0, w.i0 + w.nx, j, tangents.data());
       for (uint32_t i = w.i0; i < w.i0 + w.nx; ++i) {
-        const double z = hf.height(i, j), z0 = z + options.observerHeight;
+        const double* tangent = &tangents[size_t(i - w.i0) * dirs.size()];
         // The surface's normal: central differences, one-sided at the edges.
         const uint32_t i0 = i > 0 ? i - 1 : i, i1 = i + 1 < nx ? i + 1 : i;
         const uint32_t j0 = j > 0 ? j - 1 : j, j1 = j + 1 < ny ? j + 1 : j;
@@ -57,7 +59,7 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
         const double nx_ = -gx / norm, ny_ = -gy / norm, nz = 1 / norm;
         double sum = 0;
         for (size_t a = 0; a < dirs.size(); ++a) {
-          const double h = std::atan(walks.maxTangent(i, j, z0, a, dirs[a].sin, dirs[a].cos));
+          const double h = std::atan(tangent[a]);
           if (model == SkyViewModel::Flat) {
             const double c = std::cos(std::max(h, 0.0));
             sum += weights[a] * c * c;
@@ -71,6 +73,7 @@ std::vector<float> skyViewFactor(const Heightfield& hf, const std::vector<double
         }
         out[size_t(j - w.j0) * w.nx + (i - w.i0)] = float(sum / (2 * M_PI));
       }
+    }
   });
   return out;
 }

@@ -21,35 +21,54 @@ namespace {
 
 // walk: exact, the shipped levers; walk-accurate: the same to the bisection's accuracy
 // (HorizonOptions::accuracy), the like-for-like one; walk-nolookfirst, walk-nolookbeside: the exact walk
-// without one of its levers (each walk from scratch, or not from the previous point's maximum).
+// without one of its levers (each walk from scratch, or not from the previous point's maximum);
+// walk-norowlanes: every sample's walks one by one, not kRowLanes samples of a row at a time;
+// walk-sse2, walk-avx2: the row walk in that instruction set, not the widest this CPU runs.
 enum class HorizonMethod {
   Walk,
   WalkAccurate,
   WalkNoLookFirst,
   WalkNoLookBeside,
+  WalkNoRowLanes,
+  WalkSse2,
+  WalkAvx2,
   BisectDda,
   BisectMesh,
   GuessDda,
   GuessMesh
 };
-constexpr HorizonMethod kMethods[] = {HorizonMethod::Walk,
-                                      HorizonMethod::WalkAccurate,
-                                      HorizonMethod::WalkNoLookFirst,
-                                      HorizonMethod::WalkNoLookBeside,
-                                      HorizonMethod::BisectDda,
-                                      HorizonMethod::BisectMesh,
-                                      HorizonMethod::GuessDda,
-                                      HorizonMethod::GuessMesh};
-constexpr size_t kAccurate = 1;  // kMethods[kAccurate] is walk-accurate
+constexpr HorizonMethod kAllMethods[] = {HorizonMethod::Walk,
+                                         HorizonMethod::WalkAccurate,
+                                         HorizonMethod::WalkNoLookFirst,
+                                         HorizonMethod::WalkNoLookBeside,
+                                         HorizonMethod::WalkNoRowLanes,
+                                         HorizonMethod::WalkSse2,
+                                         HorizonMethod::WalkAvx2,
+                                         HorizonMethod::BisectDda,
+                                         HorizonMethod::BisectMesh,
+                                         HorizonMethod::GuessDda,
+                                         HorizonMethod::GuessMesh};
+// All but the row walks in an instruction set this CPU lacks.
+std::vector<HorizonMethod> methodsOfThisCpu() {
+  std::vector<HorizonMethod> out;
+  for (HorizonMethod m : kAllMethods)
+    if (m != HorizonMethod::WalkAvx2 || hfe::detail::isaSupported(hfe::detail::Isa::Avx2)) out.push_back(m);
+  return out;
+}
+constexpr size_t kAccurate = 1;  // methods[kAccurate] is walk-accurate
 bool isWalk(HorizonMethod m) {
   return m == HorizonMethod::Walk || m == HorizonMethod::WalkAccurate || m == HorizonMethod::WalkNoLookFirst ||
-         m == HorizonMethod::WalkNoLookBeside;
+         m == HorizonMethod::WalkNoLookBeside || m == HorizonMethod::WalkNoRowLanes || m == HorizonMethod::WalkSse2 ||
+         m == HorizonMethod::WalkAvx2;
 }
 const char* methodName(HorizonMethod m) {
   switch (m) {
     case HorizonMethod::Walk: return "walk";
     case HorizonMethod::WalkNoLookFirst: return "walk-nolookfirst";
     case HorizonMethod::WalkNoLookBeside: return "walk-nolookbeside";
+    case HorizonMethod::WalkNoRowLanes: return "walk-norowlanes";
+    case HorizonMethod::WalkSse2: return "walk-sse2";
+    case HorizonMethod::WalkAvx2: return "walk-avx2";
     case HorizonMethod::WalkAccurate: return "walk-accurate";
     case HorizonMethod::BisectDda: return "bisect-dda";
     case HorizonMethod::BisectMesh: return "bisect-mesh";
@@ -86,12 +105,15 @@ struct Run {
   int64_t peakRss = 0;
 };
 
+// cells: the samples of `every` in its order where given (the walks then take them as horizonAtSamples
+// does, a row at a time), or any points.
 Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>& az,
-              const std::vector<analysis::Point2>& cells, const HorizonCompareConfig& c) {
+              const std::vector<analysis::Point2>& cells, const analysis::SampleWindow* every,
+              const HorizonCompareConfig& c) {
   Run run;
   analysis::HorizonOptions options{c.observerHeight, std::numeric_limits<double>::infinity()};
   std::vector<analysis::Point2> points;
-  if (isWalk(m)) {
+  if (isWalk(m) && !every) {
     const Placement& p = hf.placement();
     for (const analysis::Point2& cell : cells) points.push_back({p.x0 + cell.x * p.dx, p.y0 + cell.y * p.dy});
   }
@@ -102,8 +124,12 @@ Run runMethod(HorizonMethod m, const Heightfield& hf, const std::vector<double>&
     analysis::detail::WalkLevers levers;
     levers.lookFirst = m != HorizonMethod::WalkNoLookFirst;
     levers.lookBeside = m != HorizonMethod::WalkNoLookBeside;
+    levers.rowLanes = m != HorizonMethod::WalkNoRowLanes;
+    if (m == HorizonMethod::WalkSse2) levers.isa = analysis::detail::Isa::Sse2;
+    if (m == HorizonMethod::WalkAvx2) levers.isa = analysis::detail::Isa::Avx2;
     if (m == HorizonMethod::WalkAccurate) options.accuracy = c.accuracy * M_PI / 180;
-    run.angles = analysis::detail::horizon(hf, az, points, options, levers);
+    run.angles = every ? analysis::detail::horizonAtSamples(hf, az, options, *every, levers)
+                       : analysis::detail::horizon(hf, az, points, options, levers);
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     run.structureBytes = hf.sampleBytes() + analysis::detail::HorizonWalker(hf).bytes();
   } else {
@@ -135,6 +161,7 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
   std::vector<double> az;
   for (int k = 0; k < c.azimuths; ++k) az.push_back(2 * M_PI * k / c.azimuths);
   std::vector<HorizonCompareRow> rows;
+  const std::vector<HorizonMethod> methods = methodsOfThisCpu();
   for (const TerrainSpec& spec : c.terrains) {
     HorizonCompareRow row;
     const std::unique_ptr<Heightfield> hf = metricTerrain(spec, &row.description);
@@ -144,6 +171,7 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
     // across, which Embree's triangle test, robust or not, may not count (horizons up to 112 degrees low
     // there, measured); the walk and the heightfield geometry include them.
     std::vector<analysis::Point2> cells;
+    const analysis::SampleWindow inner{1, 1, hf->nx() - 2, hf->ny() - 2};
     if (c.points == 0) {
       for (uint32_t j = 1; j + 1 < hf->ny(); ++j)
         for (uint32_t i = 1; i + 1 < hf->nx(); ++i) cells.push_back({double(i), double(j)});
@@ -155,28 +183,27 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
     row.queries = cells.size() * az.size();
     for (int threads : c.threads) {
       const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, size_t(threads));
-      std::vector<std::vector<double>> seconds(std::size(kMethods)), ratios(std::size(kMethods)),
-          accurateRatios(std::size(kMethods));
-      std::vector<Run> first(std::size(kMethods));
+      std::vector<std::vector<double>> seconds(methods.size()), ratios(methods.size()), accurateRatios(methods.size());
+      std::vector<Run> first(methods.size());
       for (int round = 0; round < c.rounds; ++round) {
-        std::vector<double> t(std::size(kMethods));
-        for (size_t n = 0; n < std::size(kMethods); ++n) {
-          const size_t m = (n + size_t(round)) % std::size(kMethods);  // each method first in turn
-          c.log(fmt::format("{}: {} with {} thread(s), round {}", row.terrain, methodName(kMethods[m]), threads,
+        std::vector<double> t(methods.size());
+        for (size_t n = 0; n < methods.size(); ++n) {
+          const size_t m = (n + size_t(round)) % methods.size();  // each method first in turn
+          c.log(fmt::format("{}: {} with {} thread(s), round {}", row.terrain, methodName(methods[m]), threads,
                             round + 1));
-          Run run = runMethod(kMethods[m], *hf, az, cells, c);
+          Run run = runMethod(methods[m], *hf, az, cells, c.points == 0 ? &inner : nullptr, c);
           t[m] = run.seconds;
           seconds[m].push_back(run.seconds);
           if (round == 0) first[m] = std::move(run);
         }
-        for (size_t m = 0; m < std::size(kMethods); ++m) {
+        for (size_t m = 0; m < methods.size(); ++m) {
           ratios[m].push_back(t[m] / t[0]);
           accurateRatios[m].push_back(t[m] / t[kAccurate]);
         }
       }
-      for (size_t m = 0; m < std::size(kMethods); ++m) {
+      for (size_t m = 0; m < methods.size(); ++m) {
         HorizonMethodFigures f;
-        f.method = methodName(kMethods[m]);
+        f.method = methodName(methods[m]);
         f.threads = threads;
         f.seconds = median(seconds[m]);
         f.walkSpeedup = median(ratios[m]);
