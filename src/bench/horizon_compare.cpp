@@ -48,18 +48,22 @@ constexpr HorizonMethod kAllMethods[] = {HorizonMethod::Walk,
                                          HorizonMethod::BisectMesh,
                                          HorizonMethod::GuessDda,
                                          HorizonMethod::GuessMesh};
-// All but the row walks in an instruction set this CPU lacks.
-std::vector<HorizonMethod> methodsOfThisCpu() {
+bool isRowLever(HorizonMethod m) {
+  return m == HorizonMethod::WalkNoRowLanes || m == HorizonMethod::WalkSse2 || m == HorizonMethod::WalkAvx2;
+}
+// The row walk's levers only for every sample (rows), and none in an instruction set this CPU lacks.
+std::vector<HorizonMethod> methodsFor(bool rows) {
   std::vector<HorizonMethod> out;
   for (HorizonMethod m : kAllMethods)
-    if (m != HorizonMethod::WalkAvx2 || hfe::detail::isaSupported(hfe::detail::Isa::Avx2)) out.push_back(m);
+    if ((rows || !isRowLever(m)) &&
+        (m != HorizonMethod::WalkAvx2 || hfe::detail::isaSupported(hfe::detail::Isa::Avx2)))
+      out.push_back(m);
   return out;
 }
 constexpr size_t kAccurate = 1;  // methods[kAccurate] is walk-accurate
 bool isWalk(HorizonMethod m) {
   return m == HorizonMethod::Walk || m == HorizonMethod::WalkAccurate || m == HorizonMethod::WalkNoLookFirst ||
-         m == HorizonMethod::WalkNoLookBeside || m == HorizonMethod::WalkNoRowLanes || m == HorizonMethod::WalkSse2 ||
-         m == HorizonMethod::WalkAvx2;
+         m == HorizonMethod::WalkNoLookBeside || isRowLever(m);
 }
 const char* methodName(HorizonMethod m) {
   switch (m) {
@@ -161,7 +165,7 @@ std::vector<HorizonCompareRow> compareHorizons(const HorizonCompareConfig& c) {
   std::vector<double> az;
   for (int k = 0; k < c.azimuths; ++k) az.push_back(2 * M_PI * k / c.azimuths);
   std::vector<HorizonCompareRow> rows;
-  const std::vector<HorizonMethod> methods = methodsOfThisCpu();
+  const std::vector<HorizonMethod> methods = methodsFor(c.points == 0);
   for (const TerrainSpec& spec : c.terrains) {
     HorizonCompareRow row;
     const std::unique_ptr<Heightfield> hf = metricTerrain(spec, &row.description);
