@@ -114,7 +114,7 @@ struct RowLines {
   int64_t lastX;
   int64_t firstLane;  // the first lane's column minus the followed line's: 0 or -(W - 1)
   double tanAccuracy;
-  Lanes z0{}, best{}, pruneAbove{}, end{};
+  Lanes z0{}, best{}, bestS{}, pruneAbove{}, end{};
   bool stopped = false;  // never: there is no stopAbove
 
   HFE_INLINE void crossing(double s, size_t k, Edge edge, int64_t column, double f) {
@@ -153,13 +153,18 @@ struct RowLines {
     const double rs = 1 / s;
     for (int q = 0; q < kVectors; ++q) {
       const LaneVector t = (h0.v[q] + fn.v[q] * (h1.v[q] - h0.v[q]) - z0.v[q]) * rs;
-      best.v[q] = (valid[q] & (t > best.v[q])) ? t : best.v[q];
+      const MaskVector better = valid[q] & (t > best.v[q]);
+      best.v[q] = better ? t : best.v[q];
+      bestS.v[q] = better ? s + LaneVector{} : bestS.v[q];
     }
   }
+  // pruneAbove = tanPlusAccuracy(best) for each lane, and -inf (descend everywhere) for a lane that has
+  // nothing yet: -inf * 0 would make the bound NaN there.
   HFE_INLINE void settle() {
     for (int q = 0; q < kVectors; ++q) {
       const LaneVector den = 1 - best.v[q] * tanAccuracy;
-      pruneAbove.v[q] = den > 0 ? (best.v[q] + tanAccuracy) / den : kInf + LaneVector{};
+      const LaneVector bound = den > 0 ? (best.v[q] + tanAccuracy) / den : kInf + LaneVector{};
+      pruneAbove.v[q] = best.v[q] > -kInf ? bound : best.v[q];
     }
   }
 
@@ -336,19 +341,27 @@ void rowTangents(const RowWalk& r, const Samples& samples, double* tangents) {
   const double X = double(r.i + followed), Y = r.j;
   const size_t nx = r.hf.nx();
   RowLines<Samples> lines{samples, nx, int64_t(nx) - 1, -followed, r.tanAccuracy};
-  double ends[kRowLanes], best[kRowLanes];
+  double ends[kRowLanes], best[kRowLanes], bestS[kRowLanes];
   for (int n = 0; n < kRowLanes; ++n) {
     ends[n] = lineEnd(r.hf, double(r.i + n), Y, r.ux, r.uy, r.maxDistance);
-    best[n] = -kInf;
+    best[n] = -kInf, bestS[n] = 0;
+    // Any point of the line is a lower bound: the one where the previous azimuth's maximum was.
+    const double first = r.lookFirst ? r.lookFirst[n] : 0;
+    if (first > 0 && first < ends[n]) {
+      best[n] = (surfaceAt(r.hf, r.i + n + first * r.ux, Y + first * r.uy) - r.z0[n]) / first;
+      bestS[n] = first;
+    }
   }
-  lines.z0.set(r.z0), lines.end.set(ends), lines.best.set(best), lines.pruneAbove.set(best);
+  lines.z0.set(r.z0), lines.end.set(ends), lines.best.set(best), lines.bestS.set(bestS);
+  lines.settle();
   Walk<RowLines<Samples>> w{r.grid, nx, r.hf.ny(), X, Y, r.ux, r.uy, lines, 1 / r.ux, 1 / r.uy};
   if (ends[followed] > 0) traverse(w, ends[followed]);
-  lines.best.get(best);
+  lines.best.get(best), lines.bestS.get(bestS);
   for (int n = 0; n < kRowLanes; ++n) {
     const double e = ends[n];
     const double t = e > 0 ? (surfaceAt(r.hf, r.i + n + e * r.ux, Y + e * r.uy) - r.z0[n]) / e : -kInf;
     tangents[n] = std::max(best[n], t);
+    if (r.lookFirst) r.lookFirst[n] = t > best[n] ? e : bestS[n];
   }
 }
 

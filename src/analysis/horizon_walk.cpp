@@ -66,10 +66,11 @@ TangentFound HorizonWalker::maxTangent(double X, double Y, double z0, double sin
 }
 
 void HorizonWalker::maxTangentsAlongRow(uint32_t i, uint32_t j, const double* z0, double sinAzimuth, double cosAzimuth,
-                                        double maxDistance, double tanAccuracy, double* tangents) const {
+                                        double maxDistance, double tanAccuracy, double* lookFirst,
+                                        double* tangents) const {
   const Placement& p = hf_.placement();
-  const RowWalk r{hf_,         hierarchy_.grid, i, j, z0, sinAzimuth / double(p.dx), cosAzimuth / double(p.dy),
-                  maxDistance, tanAccuracy};
+  const RowWalk r{hf_,         hierarchy_.grid, i,        j, z0, sinAzimuth / double(p.dx), cosAzimuth / double(p.dy),
+                  maxDistance, tanAccuracy,     lookFirst};
   switch (isa_) {
     case Isa::Avx512: return rowTangentsAvx512(r, tangents);
     case Isa::Avx2: return rowTangentsAvx2(r, tangents);
@@ -101,6 +102,7 @@ RowWalks::RowWalks(const HorizonWalker& walker, const HorizonOptions& options, c
       maxDistance_(options.maxDistance),
       tanAccuracy_(searchFor(options).tanAccuracy),
       rowLanes_(levers.rowLanes),
+      lookFirst_(levers.lookFirst),
       walks_(walker, options, directions.size(), levers) {}
 
 void RowWalks::row(uint32_t i0, uint32_t i1, uint32_t j, double* tangents) {
@@ -109,10 +111,11 @@ void RowWalks::row(uint32_t i0, uint32_t i1, uint32_t j, double* tangents) {
   uint32_t i = i0;
   if (rowLanes_)
     for (; i1 - i >= uint32_t(kRowLanes); i += kRowLanes) {
-      double z0[kRowLanes], t[kRowLanes];
+      double z0[kRowLanes], t[kRowLanes], first[kRowLanes] = {};
       for (int n = 0; n < kRowLanes; ++n) z0[n] = double(hf.height(i + n, j)) + observerHeight_;
       for (size_t a = 0; a < azimuths; ++a) {
-        walker_.maxTangentsAlongRow(i, j, z0, directions_[a].sin, directions_[a].cos, maxDistance_, tanAccuracy_, t);
+        walker_.maxTangentsAlongRow(i, j, z0, directions_[a].sin, directions_[a].cos, maxDistance_, tanAccuracy_,
+                                    lookFirst_ ? first : nullptr, t);
         for (int n = 0; n < kRowLanes; ++n) tangents[(i - i0 + n) * azimuths + a] = t[n];
       }
     }

@@ -70,7 +70,7 @@ class HorizonWalker {
   // the grid), of heights z0[n], as one walk: tangents[n]. Exact, or as tanAccuracy allows
   // (TangentSearch's); -inf where the line leaves the grid at once.
   void maxTangentsAlongRow(uint32_t i, uint32_t j, const double* z0, double sinAzimuth, double cosAzimuth,
-                           double maxDistance, double tanAccuracy, double* tangents) const;
+                           double maxDistance, double tanAccuracy, double* lookFirst, double* tangents) const;
 
  private:
   template <class F>
@@ -122,7 +122,7 @@ class RowWalks {
   const HorizonWalker& walker_;
   const std::vector<Direction>& directions_;
   double observerHeight_, maxDistance_, tanAccuracy_;
-  bool rowLanes_;
+  bool rowLanes_, lookFirst_;
   NeighbourWalks walks_;
 };
 

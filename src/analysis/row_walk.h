@@ -23,6 +23,9 @@ struct RowWalk {
   const double* z0;                        // kRowLanes observers' heights
   double ux, uy;                           // the azimuth in cell units a metre
   double maxDistance, tanAccuracy;         // HorizonOptions::maxDistance, TangentSearch::tanAccuracy
+  // Null, or each lane's distance to take first (the previous azimuth's maximum's; 0: none), replaced by
+  // the distance of this walk's maximum (TangentSearch::lookFirst, a lane at a time).
+  double* lookFirst;
 };
 
 // tangents[n]: lane n's largest tangent, as HorizonWalker::maxTangent's.

@@ -55,8 +55,7 @@ bool isRowLever(HorizonMethod m) {
 std::vector<HorizonMethod> methodsFor(bool rows) {
   std::vector<HorizonMethod> out;
   for (HorizonMethod m : kAllMethods)
-    if ((rows || !isRowLever(m)) &&
-        (m != HorizonMethod::WalkAvx2 || hfe::detail::isaSupported(hfe::detail::Isa::Avx2)))
+    if ((rows || !isRowLever(m)) && (m != HorizonMethod::WalkAvx2 || hfe::detail::isaSupported(hfe::detail::Isa::Avx2)))
       out.push_back(m);
   return out;
 }
