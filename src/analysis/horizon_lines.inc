@@ -40,9 +40,9 @@ template <class Samples>
 struct OneLine {
   Samples samples;
   size_t nx;
-  double z0, best, stopAbove;
-  double tanAccuracy = 0;  // TangentSearch's
-  double pruneAbove = 0;   // tan(atan(best) + accuracy): a block that cannot beat it is skipped
+  double z0;
+  double best = -kInf, stopAbove = kInf, tanAccuracy = 0;  // TangentSearch's floor, stopAbove, tanAccuracy
+  double pruneAbove = -kInf;  // tan(atan(best) + accuracy): a block that cannot beat it is skipped
   double bestS = 0;
   bool stopped = false;
 

@@ -52,8 +52,9 @@ TangentFound HorizonWalker::maxTangent(double X, double Y, double z0, double sin
   const double end = lineEnd(hf_, X, Y, ux, uy, maxDistance);
   if (!(end > 0)) return {search.floor, 0};
   return withSamples([&](auto samples) {
-    OneLine<decltype(samples)> line{samples,          hf_.nx(),           z0,          search.floor,
-                                    search.stopAbove, search.tanAccuracy, search.floor};
+    OneLine<decltype(samples)> line{samples, hf_.nx(), z0};
+    line.best = line.pruneAbove = search.floor;
+    line.stopAbove = search.stopAbove, line.tanAccuracy = search.tanAccuracy;
     Walk<decltype(line)> w{hierarchy_.grid, hf_.nx(), hf_.ny(), X, Y, ux, uy, line, 1 / ux, 1 / uy};
     for (const double first : {search.lookFirst, search.lookBeside})
       if (first > 0 && first < end) line.consider(first, surface(X + first * ux, Y + first * uy));
@@ -69,8 +70,8 @@ void HorizonWalker::maxTangentsAlongRow(uint32_t i, uint32_t j, const double* z0
                                         double maxDistance, double tanAccuracy, double* lookFirst,
                                         double* tangents) const {
   const Placement& p = hf_.placement();
-  const RowWalk r{hf_,         hierarchy_.grid, i,        j, z0, sinAzimuth / double(p.dx), cosAzimuth / double(p.dy),
-                  maxDistance, tanAccuracy,     lookFirst};
+  const double ux = sinAzimuth / double(p.dx), uy = cosAzimuth / double(p.dy);
+  const RowWalk r{hf_, hierarchy_.grid, i, j, z0, ux, uy, maxDistance, tanAccuracy, lookFirst};
   switch (isa_) {
     case Isa::Avx512: return rowTangentsAvx512(r, tangents);
     case Isa::Avx2: return rowTangentsAvx2(r, tangents);

@@ -68,7 +68,8 @@ class HorizonWalker {
 
   // maxTangent from each of the kRowLanes samples (i + n, j), n < kRowLanes, of one row (all of them in
   // the grid), of heights z0[n], as one walk: tangents[n]. Exact, or as tanAccuracy allows
-  // (TangentSearch's); -inf where the line leaves the grid at once.
+  // (TangentSearch's); -inf where the line leaves the grid at once. lookFirst: null, or each lane's
+  // TangentSearch::lookFirst, replaced by the distance of its maximum (for the next azimuth).
   void maxTangentsAlongRow(uint32_t i, uint32_t j, const double* z0, double sinAzimuth, double cosAzimuth,
                            double maxDistance, double tanAccuracy, double* lookFirst, double* tangents) const;
 
