@@ -96,8 +96,10 @@ std::vector<MemoryTargetRow> memoryRows(const std::vector<Record>& records) {
   for (const Record& r : records)
     for (const auto& [method, limit] : kMemoryLimits) {
       if (r.method != method) continue;
-      auto it = std::find_if(rows.begin(), rows.end(),
-                             [&](const MemoryTargetRow& m) { return m.terrain == r.terrain && m.method == method; });
+      // A structured binding is not capturable before C++20 (clang 14 refuses it): captured by name.
+      auto it = std::find_if(rows.begin(), rows.end(), [&r, &name = method](const MemoryTargetRow& m) {
+        return m.terrain == r.terrain && m.method == name;
+      });
       if (it == rows.end()) {
         MemoryTargetRow row;
         row.terrain = r.terrain, row.method = method, row.nx = r.nx, row.ny = r.ny, row.limit = limit;
